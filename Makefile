@@ -1,0 +1,48 @@
+# cloudsig: the two Quick-start commands (`make reproduce`, `make test`) and the rest.
+VENV ?= .venv
+STAMP := $(VENV)/.cloudsig-installed
+export PATH := $(abspath $(VENV))/bin:$(PATH)
+JOBS ?= 2
+
+.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features lint clean dry-run
+
+setup: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml tools/setup-env.sh
+	VENV=$(VENV) tools/setup-env.sh
+	touch $(STAMP)
+
+reproduce: $(STAMP)  ## set up and run the whole study on the embedded dataset
+	snakemake -j$(JOBS)
+
+test: $(STAMP)  ## set up and run the test suite (includes the small end-to-end workflow)
+	python -m pytest -m "not cluster" -q
+
+test-fast: $(STAMP)
+	python -m pytest -m "not slow and not cluster" -q
+
+test-cluster: $(STAMP)  ## one-node SLURM cluster on localhost (root, Debian)
+	python -m pytest tests/cluster -m cluster -q
+
+figures: $(STAMP)
+	snakemake -j$(JOBS) figures
+
+report: $(STAMP)
+	snakemake -j$(JOBS)
+	snakemake --report results/report.html
+
+bench: $(STAMP)
+	python -m cloudsig.cli bench all
+
+bench-features: $(STAMP)
+	python -m cloudsig.cli bench features
+
+dry-run: $(STAMP)
+	snakemake -n -j$(JOBS)
+
+lint: $(STAMP)
+	snakemake --lint
+
+clean:
+	rm -rf results/* .snakemake
+	git checkout -- results/README.md

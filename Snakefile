@@ -1,0 +1,29 @@
+# cloudsig: reproduce the point-cloud recognition study end to end.
+#   snakemake -j2                 everything (default target `all`)
+#   snakemake -j2 features        up to the two feature matrices
+#   snakemake -j2 learning        up to the learning summary and impact tables
+#   snakemake -j2 figures         re-draw every figure and table from cached results
+#   snakemake --report results/report.html
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/dataset.smk"
+include: "workflow/rules/clouds.smk"
+include: "workflow/rules/features.smk"
+include: "workflow/rules/matrices.smk"
+include: "workflow/rules/learning.smk"
+include: "workflow/rules/impact.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        dataset_targets(),
+        feature_targets(),
+        learning_targets(),

@@ -1,0 +1,90 @@
+# cloudsig workflow configuration: every tunable of the study lives here.
+# Defaults reproduce the dissertation (Chapters 3-5); workflow/schemas/config.schema.yaml
+# documents and validates every key. Overlays (configs/*.yaml) change a few keys.
+
+seed: 20161212            # global seed: object seeds, sampling, scans, CV folds, model seeds
+
+dataset:
+  kind: synthetic         # synthetic (embedded 50-class generator) | folder (<root>/<class>/[train|test/]<name>.<ext>)
+  root: null              # folder datasets only
+  units: m                # units of the input coordinates: m | cm | mm
+  extensions: [".off", ".ply", ".obj", ".stl", ".pcd", ".xyz", ".npy"]
+  on_bad_object: fail     # fail: stop naming the file; skip: exclude it, list it in results/dataset/excluded.tsv
+  classes: null           # null = all classes; or a list of class names to keep
+  max_per_class: null     # null = all objects; or an integer cap per class (small test runs)
+  scan_fraction: 0.3      # synthetic only: share of objects made by the simulated scanner (Section 3.3)
+
+cloud:
+  n_points: 10000         # points per object (surface samples)
+  method: uniform         # uniform (area-weighted) | poisson (blue-noise elimination)
+  resample_point_clouds: false   # inputs that are already clouds: keep as given (false) or resample to n_points
+  scan:                   # the scanner simulation of Sections 3.3-3.4
+    n_horizontal: 8       # views on the 360-degree horizontal ring
+    n_vertical: 4         # views on the vertical passes
+    distance_factor: 3.0  # device distance / object radius
+    depth_noise: 0.002    # depth noise sigma, relative to the object radius
+    pose_drift_deg: 1.0   # sigma of the rotational drift of each recorded pose
+    pose_drift_m: 0.005   # sigma of the translational drift, relative to the object radius
+    icp_max_distance: 0.05  # ICP correspondence distance, relative to the object radius
+    icp_iterations: 30
+
+normalization:
+  cube_side: 1.0          # side l of the fixed cube (4.3.4)
+  align: none             # none (the dissertation) | pca (rotate to principal axes first)
+
+size_classes:
+  thresholds_cm3: [200, 1000, 100000, 10000000]   # Table 4.2: very small | small | medium | large | very large
+
+descriptors:              # the ten shape distributions of 4.3.5
+  D1: {sampling_rate: 0.5, bins: 64}
+  D2: {sampling_rate: 0.5, bins: 64}
+  A1: {sampling_rate: 0.5, bins: 64}
+  A2: {sampling_rate: 0.5, bins: 64}
+  T1: {sampling_rate: 0.5, bins: 64}
+  T2: {sampling_rate: 0.5, bins: 64}
+  Ar1: {sampling_rate: 0.5, bins: 64}
+  Ar2: {sampling_rate: 0.5, bins: 64}
+  V1: {sampling_rate: 0.5, bins: 64}
+  V2: {sampling_rate: 0.5, bins: 64}
+
+fits:
+  order: 8                # gauss8 / sin8 / fourier8 (Appendix A)
+  poly_degree: 5          # Poly(5,5) surface
+
+symmetry:
+  sphere_fraction: 0.05   # small-sphere radius / enclosing-sphere radius
+  rotation_deg: 15.0      # rotation step theta
+  n_rotations: 4          # rotations averaged (step 9)
+
+invariance:
+  n_objects: 12           # objects sampled for the invariance report
+  n_trials: 3             # random rotations / translations / scalings per object
+
+learning:
+  vectors: [fourier_polynomial, gaussian_sinusoid_polynomial]
+  models: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest,
+           boosting_tree, boosting_mlp, boosting_forest, stacking_tree, stacking_mlp, stacking_forest]
+  threads: 1              # threads per model run (BLAS / OpenMP limited to this)
+  hyperparameters:
+    tree: {criterion: entropy, min_samples_leaf: 2, collapse: true}
+    mlp: {hidden: a, learning_rate: 0.3, momentum: 0.2, epochs: 500, batch_size: 32}
+    forest: {n_estimators: 10, max_features: log2+1}
+    bagging: {n_estimators: 10, max_samples: 1.0}
+    boosting: {n_estimators: 10}
+    stacking: {cv_folds: 10}
+
+evaluation:
+  protocol: cv            # cv (10-fold, the dissertation) | holdout (the dataset's train/test split)
+  cv:
+    folds: 10
+    repeats: 1
+
+impact:
+  selection_rule: accuracy_then_roc   # best model: highest accuracy, ties by weighted ROC area
+
+figures:
+  example_objects: [boot, chair, clip, glass_bottle, truck]   # classes of the Chapter 4 examples
+  style:
+    dpi: 150
+    font_size: 9
+    cmap: viridis

@@ -1,0 +1,40 @@
+"""Raw model → point cloud (Sections 3.2-3.4): surface sampling, or the scanner simulation
+with pose registration, or pass-through for inputs that already are clouds."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+#: Offset of the cloud stage's random stream from the descriptors' streams (see features.py).
+CLOUD_STREAM = 1000
+
+
+def make_cloud(row: Mapping[str, Any], cloud: Mapping[str, Any], units: str = "m") -> NDArray[np.float64]:
+    """The point cloud (metres) of one manifest row.
+
+    ``row`` holds ``path``, ``source`` (cad, scan, mesh or cloud) and ``seed``; ``cloud`` is the
+    ``cloud`` section of the configuration.
+    """
+    from cloudsig.io import PointCloud, load_geometry, validate_points
+    from cloudsig.sampling import resample_points, sample_surface
+
+    rng = np.random.default_rng([int(row["seed"]), CLOUD_STREAM])
+    path = str(row["path"])
+    geometry = load_geometry(path, units if row["source"] in ("mesh", "cloud") else "m")
+    n_points = int(cloud["n_points"])
+    if isinstance(geometry, PointCloud):
+        points = geometry.points
+        if cloud.get("resample_point_clouds", False):
+            points = resample_points(points, n_points, rng)
+    elif row["source"] == "scan":
+        from cloudsig.scan import scan_object
+
+        points = scan_object(geometry, rng, n_points, **dict(cloud.get("scan", {})))
+    else:
+        points = sample_surface(geometry, n_points, rng, method=str(cloud["method"]))
+    validate_points(points, path)
+    return np.asarray(points, dtype=np.float64)

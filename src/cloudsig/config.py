@@ -1,0 +1,45 @@
+"""Checks on the workflow configuration that a JSON schema cannot express.
+
+The schema (``workflow/schemas/config.schema.yaml``) rejects unknown keys, wrong types and
+out-of-range values; :func:`check_config` adds the cross-field rules. Both run when the
+Snakefile is parsed, before any job starts, and every error names the key.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from cloudsig.errors import ConfigError
+
+
+def check_config(config: Mapping[str, Any]) -> None:
+    """Raise :class:`ConfigError` naming the key for any inconsistent setting."""
+    dataset = config["dataset"]
+    if dataset["kind"] == "folder":
+        root = dataset.get("root")
+        if not root:
+            raise ConfigError("dataset.root", "required when dataset.kind is 'folder'")
+        if not Path(root).is_dir():
+            raise ConfigError("dataset.root", f"folder {root!r} does not exist")
+    elif dataset.get("classes"):
+        from cloudsig.generator import CLASS_COUNTS
+
+        unknown = sorted(set(dataset["classes"]) - set(CLASS_COUNTS))
+        if unknown:
+            raise ConfigError(
+                "dataset.classes",
+                f"unknown classes {unknown}; allowed: {', '.join(CLASS_COUNTS)}",
+            )
+    thresholds = list(config["size_classes"]["thresholds_cm3"])
+    if thresholds != sorted(thresholds) or len(set(thresholds)) != len(thresholds):
+        raise ConfigError("size_classes.thresholds_cm3", f"must be strictly increasing, got {thresholds}")
+    folds = config.get("evaluation", {}).get("cv", {}).get("folds", 10)
+    if config.get("evaluation", {}).get("protocol") == "holdout" and dataset["kind"] != "folder":
+        raise ConfigError(
+            "evaluation.protocol",
+            "'holdout' needs a folder dataset with train/ and test/ splits; use 'cv' for synthetic data",
+        )
+    if folds < 2:
+        raise ConfigError("evaluation.cv.folds", "must be at least 2")

@@ -1,0 +1,128 @@
+"""The validated object table (manifest) the per-object DAG is built from (Chapter 3).
+
+Two sources: the embedded generator of Table 3.1's 50 classes (meshes written as PLY), or a
+user folder laid out as ``<root>/<class>/[train|test/]<name>.<ext>``. Every object is loaded and
+validated here once, so a bad file is reported (or, with ``on_bad_object: skip``, excluded and
+listed) before any per-object job starts.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from cloudsig.atomic import atomic_write_text
+from cloudsig.errors import BadInputError
+
+MANIFEST_COLUMNS = ("object_id", "class", "source", "seed", "n_vertices", "n_faces", "split", "path")
+EXCLUDED_COLUMNS = ("object_id", "path", "reason")
+
+
+def synthetic_manifest(
+    dataset: Mapping[str, Any], global_seed: int, mesh_dir: str | Path
+) -> list[dict[str, Any]]:
+    """Generate the embedded dataset's meshes into ``mesh_dir`` and return the manifest rows."""
+    from cloudsig.generator import dataset_plan, generate_object
+    from cloudsig.io import validate_mesh, write_ply_mesh
+
+    plan = dataset_plan(
+        global_seed,
+        scan_fraction=float(dataset.get("scan_fraction", 0.3)),
+        classes=dataset.get("classes"),
+        instances_per_class=dataset.get("max_per_class"),
+    )
+    rows = []
+    for spec in plan:
+        mesh = generate_object(spec.class_name, spec.seed)
+        path = Path(mesh_dir) / f"{spec.object_id}.ply"
+        validate_mesh(mesh, str(path))
+        write_ply_mesh(path, mesh)
+        rows.append(
+            {
+                "object_id": spec.object_id,
+                "class": spec.class_name,
+                "source": spec.source,
+                "seed": spec.seed,
+                "n_vertices": len(mesh.vertices),
+                "n_faces": len(mesh.faces),
+                "split": "all",
+                "path": str(path),
+            }
+        )
+    return rows
+
+
+def folder_manifest(
+    dataset: Mapping[str, Any], global_seed: int
+) -> tuple[list[dict[str, Any]], list[dict[str, str]]]:
+    """Scan and validate a user folder; returns (manifest rows, excluded rows).
+
+    With ``on_bad_object: fail`` the first bad file raises :class:`BadInputError` naming it.
+    """
+    from cloudsig.generator import object_seed
+    from cloudsig.io import PointCloud, load_geometry, scan_dataset, validate_mesh, validate_points
+
+    entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or ()) or None)
+    entries = _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
+    rows: list[dict[str, Any]] = []
+    excluded: list[dict[str, str]] = []
+    for entry in entries:
+        try:
+            geometry = load_geometry(entry.path, dataset["units"])
+            if isinstance(geometry, PointCloud):
+                validate_points(geometry.points, str(entry.path))
+                n_vertices, n_faces, source = len(geometry.points), 0, "cloud"
+            else:
+                validate_mesh(geometry, str(entry.path))
+                n_vertices, n_faces, source = len(geometry.vertices), len(geometry.faces), "mesh"
+        except BadInputError as error:
+            if dataset["on_bad_object"] == "fail":
+                raise
+            excluded.append({"object_id": entry.object_id, "path": str(entry.path), "reason": error.reason})
+            continue
+        rows.append(
+            {
+                "object_id": entry.object_id,
+                "class": entry.class_name,
+                "source": source,
+                "seed": object_seed(global_seed, entry.object_id),
+                "n_vertices": n_vertices,
+                "n_faces": n_faces,
+                "split": entry.split,
+                "path": str(entry.path),
+            }
+        )
+    if not rows:
+        raise BadInputError(str(dataset["root"]), "no usable object found")
+    return rows, excluded
+
+
+def _filter_entries(entries: Sequence[Any], classes: Iterable[str] | None, max_per_class: int | None) -> list[Any]:
+    keep = set(classes) if classes else None
+    counts: dict[str, int] = {}
+    chosen = []
+    for entry in entries:
+        if keep is not None and entry.class_name not in keep:
+            continue
+        counts[entry.class_name] = counts.get(entry.class_name, 0) + 1
+        if max_per_class is None or counts[entry.class_name] <= max_per_class:
+            chosen.append(entry)
+    return chosen
+
+
+def write_table(rows: Sequence[Mapping[str, Any]], columns: Sequence[str], path: str | Path) -> None:
+    """Write rows as a tab-separated table with a header, atomically."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(columns), delimiter="\t", lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write_text(path, buffer.getvalue())
+
+
+def read_table(path: str | Path) -> list[dict[str, str]]:
+    """Read a table written by :func:`write_table`."""
+    with open(path, newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle, delimiter="\t"))

@@ -1,0 +1,204 @@
+"""The per-object feature pipeline of Figure 4.1: bounding box → size class → normalization →
+shape distributions, their fits, the Poly(5,5) surface and the degree of symmetry.
+
+Every descriptor draws from its own random stream, seeded by the object seed and the
+descriptor's position in :data:`cloudsig.distributions.DESCRIPTORS`, so a descriptor computed
+alone (a partial re-run after one descriptor's parameters changed) is identical to the same
+descriptor computed in a full run. Computed descriptors are cached under a key that hashes
+everything they depend on (cloud content, normalization, their own parameters, the seed and the
+code version); a cache hit skips the sampling and the fits.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from cloudsig import __version__
+from cloudsig.atomic import atomic_write_text
+from cloudsig.distributions import DESCRIPTORS, shape_distribution
+from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
+
+#: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
+#: distance, area and volume; Sinusoid for angle and torsion; Fourier for all ten.
+CURVE_MODELS: dict[str, tuple[str, ...]] = {
+    d: (("sin", "fourier") if d[0] in "AT" else ("gauss", "fourier")) for d in DESCRIPTORS
+}
+
+#: The two feature vectors of Table 4.3 and the curve model each takes per descriptor.
+VECTORS: dict[str, dict[str, str]] = {
+    "fourier_polynomial": {d: "fourier" for d in DESCRIPTORS},
+    "gaussian_sinusoid_polynomial": {d: CURVE_MODELS[d][0] for d in DESCRIPTORS},
+}
+
+
+def descriptor_seed(object_seed: int, descriptor: str) -> np.random.Generator:
+    """The random stream of one descriptor of one object (independent of the other nine)."""
+    return np.random.default_rng([int(object_seed), DESCRIPTORS.index(descriptor)])
+
+
+def population_size(n_points: int, sampling_rate: float) -> int:
+    """Number of sampled tuples: the sampling rate times the number of points (4.3.5, 50 %)."""
+    return max(1, int(round(sampling_rate * n_points)))
+
+
+def cache_key(payload: Mapping[str, Any]) -> str:
+    """A short, stable hash of a JSON-serializable payload."""
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.blake2b(text.encode(), digest_size=10).hexdigest()
+
+
+def points_digest(points: NDArray[np.float64]) -> str:
+    """Content hash of a point array (its exact float64 bytes)."""
+    return hashlib.blake2b(np.ascontiguousarray(points, dtype=np.float64).tobytes(), digest_size=16).hexdigest()
+
+
+def compute_descriptor(
+    normalized: NDArray[np.float64],
+    descriptor: str,
+    descriptor_params: Mapping[str, Any],
+    fit_order: int,
+    cube_side: float,
+    object_seed: int,
+    source: str = "",
+) -> dict[str, Any]:
+    """One shape distribution and its curve fits, as a JSON-ready dict.
+
+    x of every fit is the bin centre in the descriptor's own units (cube sides for D, Ar, V;
+    radians for A, T); y is the probability per bin.
+    """
+    from cloudsig import fitting
+
+    fitters = {"gauss": fitting.fit_gauss, "sin": fitting.fit_sin, "fourier": fitting.fit_fourier}
+    start = time.perf_counter()
+    population = population_size(len(normalized), float(descriptor_params["sampling_rate"]))
+    hist = shape_distribution(
+        normalized,
+        descriptor,
+        population=population,
+        bins=int(descriptor_params["bins"]),
+        rng=descriptor_seed(object_seed, descriptor),
+        cube_side=cube_side,
+        source=source,
+    )
+    sampled = time.perf_counter()
+    fits: dict[str, Any] = {}
+    fit_times: dict[str, float] = {}
+    for model in CURVE_MODELS[descriptor]:
+        t0 = time.perf_counter()
+        fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).to_dict()
+        fit_times[model] = time.perf_counter() - t0
+    return {
+        "histogram": {
+            "edges": hist.edges.tolist(),
+            "probabilities": hist.probabilities.tolist(),
+            "n_samples": int(hist.n_samples),
+            "n_dropped": int(hist.n_dropped),
+        },
+        "population": population,
+        "fits": fits,
+        "timings_s": {"distribution": sampled - start, **{f"fit_{m}": t for m, t in fit_times.items()}},
+    }
+
+
+def _load_cached(path: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def extract_features(
+    points: NDArray[np.float64],
+    params: Mapping[str, Any],
+    object_seed: int,
+    cache_dir: str | Path | None = None,
+    source: str = "",
+) -> dict[str, Any]:
+    """All features of one object (Figure 4.1), as the per-object JSON document.
+
+    ``params`` holds ``normalization`` (cube_side, align), ``size_classes`` (thresholds_cm3),
+    ``descriptors`` (per descriptor: sampling_rate, bins), ``fits`` (order, poly_degree) and
+    ``symmetry`` (sphere_fraction, rotation_deg, n_rotations). ``points`` are in metres.
+    """
+    from cloudsig.fitting import fit_poly_surface
+    from cloudsig.symmetry import degree_of_symmetry
+
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    bbox_m = bounding_box(points)
+    volume = bbox_volume_cm3(bbox_m)
+    size = size_class(volume, tuple(params["size_classes"]["thresholds_cm3"]))
+    norm = params["normalization"]
+    normalized = normalize(points, cube_side=float(norm["cube_side"]), align=str(norm["align"]), source=source)
+    timings["normalization"] = time.perf_counter() - t0
+
+    digest = points_digest(points)
+    descriptors: dict[str, Any] = {}
+    for descriptor in DESCRIPTORS:
+        dparams = dict(params["descriptors"][descriptor])
+        key = cache_key(
+            {
+                "cloud": digest,
+                "normalization": norm,
+                "descriptor": descriptor,
+                "params": dparams,
+                "fit_order": params["fits"]["order"],
+                "seed": int(object_seed),
+                "version": __version__,
+            }
+        )
+        cached_path = Path(cache_dir) / f"{descriptor}-{key}.json" if cache_dir is not None else None
+        entry = _load_cached(cached_path) if cached_path is not None and cached_path.exists() else None
+        computed = entry is None
+        if entry is None:
+            entry = compute_descriptor(
+                normalized, descriptor, dparams, int(params["fits"]["order"]),
+                float(norm["cube_side"]), object_seed, source,
+            )
+            if cached_path is not None:
+                atomic_write_text(cached_path, json.dumps(entry))
+        descriptors[descriptor] = {**entry, "params": dparams, "cache_key": key, "computed": computed}
+
+    t0 = time.perf_counter()
+    poly = fit_poly_surface(normalized, degree=int(params["fits"]["poly_degree"]))
+    timings["poly_surface"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sym = params["symmetry"]
+    symmetry = degree_of_symmetry(
+        normalized,
+        sphere_fraction=float(sym["sphere_fraction"]),
+        rotation_deg=float(sym["rotation_deg"]),
+        n_rotations=int(sym["n_rotations"]),
+    )
+    timings["symmetry"] = time.perf_counter() - t0
+    return {
+        "n_points": int(len(points)),
+        "bounding_box_mm": (np.asarray(bbox_m) * 1000.0).tolist(),
+        "bbox_volume_cm3": float(volume),
+        "size_class": size,
+        "symmetry": float(symmetry),
+        "descriptors": descriptors,
+        "poly_surface": poly.to_dict(),
+        "timings_s": timings,
+        "cloud_digest": digest,
+    }
+
+
+def failed_fits(features: Mapping[str, Any], vector: str) -> list[str]:
+    """Descriptors (and ``poly``) whose fit for ``vector`` did not succeed, with their status."""
+    bad = [
+        f"{d}.{model}: {features['descriptors'][d]['fits'][model]['status']}"
+        for d, model in VECTORS[vector].items()
+        if features["descriptors"][d]["fits"][model]["status"] == "failed"
+    ]
+    if features["poly_surface"]["status"] == "failed":
+        bad.append("poly: failed")
+    return bad

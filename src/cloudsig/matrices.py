@@ -1,0 +1,136 @@
+"""The two feature matrices of Table 4.3, as Parquet (with provenance) and as Weka ARFF.
+
+Columns: ``object_id``, ``label``, ``split`` (identification, not attributes), then the
+attributes: ``size_class`` (ordered nominal), ``symmetry``, one column per fitted coefficient
+named ``<descriptor>.<model>.<coefficient>`` (e.g. ``D2.fourier.a3``, ``A1.sin.b2``) in the
+order of :data:`cloudsig.distributions.DESCRIPTORS`, and the 21 ``poly.pij`` coefficients in
+MATLAB's poly55 order. Fourier–Polynomial has 203 attributes, Gaussian–Sinusoid–Polynomial 263.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from cloudsig.atomic import atomic_write, atomic_write_text
+from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features import VECTORS, failed_fits
+from cloudsig.geometry import SIZE_CLASSES
+
+ID_COLUMNS = ("object_id", "label", "split")
+
+
+def attribute_names(features: Mapping[str, Any], vector: str) -> list[str]:
+    """Attribute column names of ``vector`` for one object's feature document."""
+    names = ["size_class", "symmetry"]
+    for descriptor, model in VECTORS[vector].items():
+        fit = features["descriptors"][descriptor]["fits"][model]
+        names += [f"{descriptor}.{model}.{c}" for c in fit["coefficient_names"]]
+    names += [f"poly.{c}" for c in features["poly_surface"]["coefficient_names"]]
+    return names
+
+
+def attribute_values(features: Mapping[str, Any], vector: str) -> list[Any]:
+    """Attribute values of ``vector`` in the order of :func:`attribute_names`."""
+    values: list[Any] = [features["size_class"], float(features["symmetry"])]
+    for descriptor, model in VECTORS[vector].items():
+        values += [_number(v) for v in features["descriptors"][descriptor]["fits"][model]["coefficients"]]
+    values += [_number(v) for v in features["poly_surface"]["coefficients"]]
+    return values
+
+
+def _number(value: Any) -> float:
+    return math.nan if value is None else float(value)
+
+
+def build_matrix(
+    documents: Sequence[Mapping[str, Any]],
+    vector: str,
+    on_bad_object: str = "fail",
+) -> tuple["pd.DataFrame", list[tuple[str, str]]]:  # noqa: F821
+    """One row per object document (each holds ``object_id``, ``label``, ``split``, ``features``).
+
+    An object with a failed fit either stops the build (``on_bad_object="fail"``, the error
+    names object and descriptor) or is left out and returned in the excluded list
+    (``"skip"``). Never is a NaN written into the matrix.
+    """
+    import pandas as pd
+
+    if vector not in VECTORS:
+        raise ValueError(f"unknown feature vector {vector!r}; choose one of {sorted(VECTORS)}")
+    rows: list[list[Any]] = []
+    excluded: list[tuple[str, str]] = []
+    columns: list[str] | None = None
+    for doc in documents:
+        feats = doc["features"]
+        bad = failed_fits(feats, vector)
+        if bad:
+            reason = f"failed fits ({vector}): " + ", ".join(bad)
+            if on_bad_object == "fail":
+                raise ValueError(f"object {doc['object_id']}: {reason}")
+            excluded.append((doc["object_id"], reason))
+            continue
+        names = attribute_names(feats, vector)
+        if columns is None:
+            columns = names
+        elif names != columns:
+            raise ValueError(f"object {doc['object_id']}: attribute layout differs from the first object")
+        rows.append([doc["object_id"], doc["label"], doc.get("split", "all"), *attribute_values(feats, vector)])
+    if columns is None:
+        raise ValueError(f"no object left to build the {vector} matrix")
+    frame = pd.DataFrame(rows, columns=[*ID_COLUMNS, *columns])
+    frame["size_class"] = pd.Categorical(frame["size_class"], categories=list(SIZE_CLASSES), ordered=True)
+    return frame, excluded
+
+
+def write_parquet(frame: "pd.DataFrame", path: str | Path, provenance: Mapping[str, Any]) -> None:  # noqa: F821
+    """Write the matrix with its provenance (parameters, code version) in the schema metadata.
+
+    Written without pandas' own metadata timestamps so equal inputs give byte-identical files.
+    """
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta[b"cloudsig"] = json.dumps(provenance, sort_keys=True, default=str).encode()
+    table = table.replace_schema_metadata(meta)
+    with atomic_write(path, "wb") as handle:
+        pq.write_table(table, handle, compression="zstd")
+
+
+def write_arff(frame: "pd.DataFrame", path: str | Path, relation: str, comment: str = "") -> None:  # noqa: F821
+    """Write the matrix as Weka ARFF: size class and label nominal, coefficients numeric."""
+    lines = [f"% {line}" for line in comment.splitlines()]
+    lines.append(f"@RELATION {relation}")
+    lines.append("")
+    lines.append("@ATTRIBUTE object_id STRING")
+    for column in frame.columns:
+        if column in ("object_id", "label", "split"):
+            continue
+        if column == "size_class":
+            lines.append("@ATTRIBUTE size_class {" + ",".join(SIZE_CLASSES) + "}")
+        else:
+            lines.append(f"@ATTRIBUTE '{column}' NUMERIC")
+    labels = sorted(frame["label"].unique())
+    lines.append("@ATTRIBUTE class {" + ",".join(_arff_quote(v) for v in labels) + "}")
+    lines.append("")
+    lines.append("@DATA")
+    attributes = [c for c in frame.columns if c not in ("object_id", "label", "split")]
+    for record in frame.itertuples(index=False, name=None):
+        values = dict(zip(frame.columns, record))
+        fields = [_arff_quote(values["object_id"])]
+        for column in attributes:
+            value = values[column]
+            fields.append(str(value) if column == "size_class" else repr(float(value)))
+        fields.append(_arff_quote(values["label"]))
+        lines.append(",".join(fields))
+    atomic_write_text(path, "\n".join(lines) + "\n")
+
+
+def _arff_quote(value: str) -> str:
+    text = str(value)
+    return text if text.replace("_", "").isalnum() else "'" + text.replace("'", "\\'") + "'"

@@ -1,0 +1,118 @@
+# Configuration validation and the input functions every stage shares.
+import csv
+import functools
+from pathlib import Path
+
+from snakemake.utils import validate
+
+from cloudsig.config import check_config
+from cloudsig.provenance import code_version
+
+validate(config, schema="../schemas/config.schema.yaml")
+check_config(config)
+
+VECTORS = config["learning"]["vectors"]
+MODELS = config["learning"]["models"]
+GROUPS = [
+    "size_class",
+    "symmetry",
+    "distance",
+    "angle",
+    "torsion",
+    "area",
+    "volume",
+    "polynomial",
+]
+CODE = code_version()
+
+
+wildcard_constraints:
+    object=r"[A-Za-z0-9_\-]+",
+    vector="|".join(VECTORS),
+    model="|".join(MODELS),
+    group="|".join(GROUPS),
+
+
+def log_path(stage, name):
+    return f"results/logs/{stage}/{name}.log"
+
+
+@functools.lru_cache(maxsize=4)
+def _read_manifest(path, mtime):
+    with open(path, newline="", encoding="utf-8") as handle:
+        return {row["object_id"]: row for row in csv.DictReader(handle, delimiter="\t")}
+
+
+def manifest():
+    """The validated object table; resolving it waits for the manifest checkpoint."""
+    path = checkpoints.manifest.get().output.manifest
+    return _read_manifest(path, Path(path).stat().st_mtime_ns)
+
+
+def object_ids():
+    return sorted(manifest())
+
+
+def manifest_row(wildcards):
+    return manifest()[wildcards.object]
+
+
+def cloud_inputs(wildcards):
+    """The manifest, plus the user's own file for folder datasets (so an edit re-runs it)."""
+    inputs = {"manifest": checkpoints.manifest.get().output.manifest}
+    if config["dataset"]["kind"] == "folder":
+        inputs["raw"] = manifest_row(wildcards)["path"]
+    return inputs
+
+
+def feature_jsons(wildcards):
+    return expand("results/features/{object}.json", object=object_ids())
+
+
+def invariance_clouds(wildcards):
+    """A deterministic sample of objects (spread over classes) for the invariance report."""
+    from cloudsig.invariance import pick_objects
+
+    rows = manifest()
+    picked = pick_objects(
+        [(oid, rows[oid]["class"]) for oid in sorted(rows)],
+        config["invariance"]["n_objects"],
+        config["seed"],
+    )
+    return expand("results/clouds/{object}.ply", object=picked)
+
+
+def feature_params():
+    """Everything a feature JSON depends on besides the cloud (the params re-run trigger)."""
+    return {key: config[key] for key in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}
+
+
+def provenance(stage):
+    return {"stage": stage, "code": CODE, "seed": config["seed"]}
+
+
+def dataset_targets():
+    return [
+        "results/dataset/manifest.tsv",
+        "results/dataset/excluded.tsv",
+        "results/dataset/contact_sheet.png",
+    ]
+
+
+def feature_targets():
+    return expand(
+        "results/matrices/{vector}.{ext}",
+        vector=["fourier_polynomial", "gaussian_sinusoid_polynomial"],
+        ext=["parquet", "arff"],
+    ) + ["results/reports/invariance.csv"]
+
+
+def learning_targets():
+    return [
+        "results/learning/summary.csv",
+        "results/impact/best_models.json",
+        *expand("results/impact/{vector}/subtraction.csv", vector=VECTORS),
+        *expand("results/impact/{vector}/singleton.csv", vector=VECTORS),
+        *expand("results/impact/{vector}/attribute_selection.json", vector=VECTORS),
+        *expand("results/models/{vector}.skops", vector=VECTORS),
+    ]

@@ -1,0 +1,42 @@
+# Phase 1a (Chapter 3): the validated object table, the embedded meshes, the contact sheet.
+
+
+checkpoint manifest:
+    output:
+        manifest="results/dataset/manifest.tsv",
+        excluded="results/dataset/excluded.tsv",
+        meshes=directory("results/dataset/meshes"),
+    params:
+        dataset=config["dataset"],
+        seed=config["seed"],
+        provenance=provenance("manifest"),
+    log:
+        log_path("dataset", "manifest"),
+    benchmark:
+        "results/benchmarks/rules/manifest.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/manifest.py"
+
+
+rule contact_sheet:
+    input:
+        manifest="results/dataset/manifest.tsv",
+    output:
+        png="results/dataset/contact_sheet.png",
+        pdf="results/dataset/contact_sheet.pdf",
+    params:
+        units=config["dataset"]["units"],
+        seed=config["seed"],
+    log:
+        log_path("dataset", "contact_sheet"),
+    benchmark:
+        "results/benchmarks/rules/contact_sheet.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/contact_sheet.py"

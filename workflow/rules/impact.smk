@@ -1,0 +1,99 @@
+# Phase 3 (5.3): best model per vector, attribute selection, subtraction, singleton training,
+# and the retrained best model that `cloudsig predict` loads.
+
+
+rule best_models:
+    input:
+        summary="results/learning/summary.csv",
+    output:
+        best="results/impact/best_models.json",
+    params:
+        rule=config["impact"]["selection_rule"],
+    log:
+        log_path("impact", "best_models"),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/best_models.py"
+
+
+rule attribute_selection:
+    input:
+        matrix="results/matrices/{vector}.parquet",
+    output:
+        selection="results/impact/{vector}/attribute_selection.json",
+        ranking="results/impact/{vector}/info_gain.csv",
+        groups="results/impact/{vector}/info_gain_groups.csv",
+    params:
+        hyperparameters=config["learning"]["hyperparameters"],
+        seed=config["seed"],
+    log:
+        log_path("impact", "{vector}.attribute_selection"),
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/attribute_selection.py"
+
+
+rule impact_run:
+    input:
+        matrix="results/matrices/{vector}.parquet",
+        best="results/impact/best_models.json",
+    output:
+        metrics="results/impact/{vector}/{analysis}/{group}.json",
+    wildcard_constraints:
+        analysis="subtraction|singleton",
+    params:
+        hyperparameters=config["learning"]["hyperparameters"],
+        evaluation=config["evaluation"],
+        seed=config["seed"],
+    log:
+        log_path("impact", "{vector}.{analysis}.{group}"),
+    benchmark:
+        "results/benchmarks/rules/impact_run/{vector}.{analysis}.{group}.tsv"
+    threads: config["learning"]["threads"]
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    script:
+        "../scripts/impact_run.py"
+
+
+rule impact_table:
+    input:
+        full="results/impact/best_models.json",
+        runs=expand("results/impact/{{vector}}/{{analysis}}/{group}.json", group=GROUPS),
+    output:
+        table="results/impact/{vector}/{analysis}.csv",
+    wildcard_constraints:
+        analysis="subtraction|singleton",
+    log:
+        log_path("impact", "{vector}.{analysis}.table"),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/impact_table.py"
+
+
+rule final_model:
+    input:
+        matrix="results/matrices/{vector}.parquet",
+        best="results/impact/best_models.json",
+    output:
+        model="results/models/{vector}.skops",
+    params:
+        hyperparameters=config["learning"]["hyperparameters"],
+        seed=config["seed"],
+        features=feature_params(),
+        cloud=config["cloud"],
+        units=config["dataset"]["units"],
+    log:
+        log_path("impact", "{vector}.final_model"),
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    script:
+        "../scripts/final_model.py"

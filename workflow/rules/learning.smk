@@ -1,0 +1,38 @@
+# Phase 3 (5.2): every model cross-validated on every feature vector, and their summary.
+
+
+rule model_run:
+    input:
+        matrix="results/matrices/{vector}.parquet",
+    output:
+        metrics="results/learning/runs/{vector}/{model}.json",
+        predictions="results/learning/runs/{vector}/{model}.parquet",
+    params:
+        hyperparameters=config["learning"]["hyperparameters"],
+        evaluation=config["evaluation"],
+        seed=config["seed"],
+        provenance=provenance("model_run"),
+    log:
+        log_path("learning", "{vector}.{model}"),
+    benchmark:
+        "results/benchmarks/rules/model_run/{vector}.{model}.tsv"
+    threads: config["learning"]["threads"]
+    resources:
+        mem_mb=3000,
+        runtime=30,
+    script:
+        "../scripts/model_run.py"
+
+
+rule learning_summary:
+    input:
+        runs=expand("results/learning/runs/{vector}/{model}.json", vector=VECTORS, model=MODELS),
+    output:
+        summary="results/learning/summary.csv",
+    log:
+        log_path("learning", "summary"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/learning_summary.py"

@@ -1,0 +1,24 @@
+# Phase 2 output (Table 4.3): the two feature matrices, Parquet for Python and ARFF for Weka.
+
+
+rule matrix:
+    input:
+        manifest="results/dataset/manifest.tsv",
+        features=feature_jsons,
+    output:
+        parquet="results/matrices/{vector}.parquet",
+        arff="results/matrices/{vector}.arff",
+        excluded="results/matrices/{vector}.excluded.tsv",
+    params:
+        on_bad_object=config["dataset"]["on_bad_object"],
+        provenance=provenance("matrix"),
+        features=feature_params(),
+    log:
+        log_path("matrices", "{vector}"),
+    benchmark:
+        "results/benchmarks/rules/matrix/{vector}.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/matrix.py"

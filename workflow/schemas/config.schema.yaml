@@ -1,0 +1,237 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: cloudsig workflow configuration
+description: Every tunable of the cloudsig study. Unknown keys are errors.
+type: object
+additionalProperties: false
+$defs:
+  descriptor:
+    type: object
+    additionalProperties: false
+    description: Parameters of one shape distribution (4.3.5).
+    properties:
+      sampling_rate:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        description: Population of sampled tuples as a multiple of the number of points (0.5 = the dissertation's 50 %).
+      bins:
+        type: integer
+        minimum: 8
+        maximum: 4096
+        description: Number of histogram bins over the descriptor's support.
+    required: [sampling_rate, bins]
+properties:
+  seed:
+    type: integer
+    minimum: 0
+    description: Global seed; every random step derives its seed from it.
+  dataset:
+    type: object
+    additionalProperties: false
+    properties:
+      kind:
+        enum: [synthetic, folder]
+        description: synthetic = the embedded 50-class generator; folder = a user dataset under root.
+      root:
+        type: [string, "null"]
+        description: Dataset folder laid out as <root>/<class>/[train|test/]<name>.<ext> (kind folder).
+      units:
+        enum: [m, cm, mm]
+        description: Units of the input coordinates.
+      extensions:
+        type: array
+        items: {enum: [".off", ".ply", ".obj", ".stl", ".pcd", ".xyz", ".npy"]}
+        minItems: 1
+        description: File extensions read from a folder dataset.
+      on_bad_object:
+        enum: [fail, skip]
+        description: fail stops naming the file; skip excludes it and lists it in results/dataset/excluded.tsv.
+      classes:
+        type: [array, "null"]
+        items: {type: string}
+        description: Keep only these classes (null = all).
+      max_per_class:
+        type: [integer, "null"]
+        minimum: 1
+        description: Cap on objects per class (null = all).
+      scan_fraction:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: Synthetic data only, the share of objects made by the simulated scanner.
+    required: [kind, units, on_bad_object]
+  cloud:
+    type: object
+    additionalProperties: false
+    properties:
+      n_points:
+        type: integer
+        minimum: 16
+        maximum: 10000000
+        description: Points sampled per object.
+      method:
+        enum: [uniform, poisson]
+        description: Surface sampling method.
+      resample_point_clouds:
+        type: boolean
+        description: Resample inputs that are already point clouds to n_points.
+      scan:
+        type: object
+        additionalProperties: false
+        description: Scanner simulation (Sections 3.3-3.4).
+        properties:
+          n_horizontal: {type: integer, minimum: 1, description: Views on the horizontal ring.}
+          n_vertical: {type: integer, minimum: 0, description: Views on the vertical passes.}
+          distance_factor: {type: number, exclusiveMinimum: 1, description: Device distance over object radius.}
+          depth_noise: {type: number, minimum: 0, description: Depth noise sigma relative to the object radius.}
+          pose_drift_deg: {type: number, minimum: 0, description: Rotational pose drift sigma in degrees.}
+          pose_drift_m: {type: number, minimum: 0, description: Translational drift sigma relative to the object radius.}
+          icp_max_distance: {type: number, exclusiveMinimum: 0, description: ICP correspondence distance relative to the object radius.}
+          icp_iterations: {type: integer, minimum: 1, description: ICP iterations per view.}
+    required: [n_points, method]
+  normalization:
+    type: object
+    additionalProperties: false
+    properties:
+      cube_side: {type: number, exclusiveMinimum: 0, description: Side l of the fixed normalization cube (4.3.4).}
+      align: {enum: [none, pca], description: none = the dissertation; pca = rotate to principal axes first.}
+    required: [cube_side, align]
+  size_classes:
+    type: object
+    additionalProperties: false
+    properties:
+      thresholds_cm3:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 4
+        maxItems: 4
+        description: Table 4.2's four bounding-box volume thresholds in cm3, increasing.
+    required: [thresholds_cm3]
+  descriptors:
+    type: object
+    additionalProperties: false
+    properties:
+      D1: {$ref: "#/$defs/descriptor"}
+      D2: {$ref: "#/$defs/descriptor"}
+      A1: {$ref: "#/$defs/descriptor"}
+      A2: {$ref: "#/$defs/descriptor"}
+      T1: {$ref: "#/$defs/descriptor"}
+      T2: {$ref: "#/$defs/descriptor"}
+      Ar1: {$ref: "#/$defs/descriptor"}
+      Ar2: {$ref: "#/$defs/descriptor"}
+      V1: {$ref: "#/$defs/descriptor"}
+      V2: {$ref: "#/$defs/descriptor"}
+    required: [D1, D2, A1, A2, T1, T2, Ar1, Ar2, V1, V2]
+  fits:
+    type: object
+    additionalProperties: false
+    properties:
+      order: {type: integer, minimum: 1, maximum: 8, description: Order of gauss / sin / fourier (8 in Appendix A).}
+      poly_degree: {type: integer, minimum: 1, maximum: 5, description: Degree of the Poly(n,n) surface.}
+    required: [order, poly_degree]
+  symmetry:
+    type: object
+    additionalProperties: false
+    properties:
+      sphere_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: Small-sphere radius over enclosing-sphere radius.}
+      rotation_deg: {type: number, description: Rotation step theta in degrees.}
+      n_rotations: {type: integer, minimum: 1, description: Number of rotations averaged.}
+    required: [sphere_fraction, rotation_deg, n_rotations]
+  invariance:
+    type: object
+    additionalProperties: false
+    properties:
+      n_objects: {type: integer, minimum: 1, description: Objects sampled for the invariance report.}
+      n_trials: {type: integer, minimum: 1, description: Random transforms per object.}
+  learning:
+    type: object
+    additionalProperties: false
+    properties:
+      vectors:
+        type: array
+        items: {enum: [fourier_polynomial, gaussian_sinusoid_polynomial]}
+        minItems: 1
+        description: Feature vectors to learn from.
+      models:
+        type: array
+        minItems: 1
+        items:
+          enum: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest, boosting_tree, boosting_mlp,
+                 boosting_forest, stacking_tree, stacking_mlp, stacking_forest]
+        description: Models to cross-validate (Chapter 5).
+      threads: {type: integer, minimum: 1, description: Threads per model run.}
+      hyperparameters:
+        type: object
+        additionalProperties: false
+        description: Hyper-parameters, the dissertation's / Weka's values by default.
+        properties:
+          tree:
+            type: object
+            additionalProperties: false
+            properties:
+              criterion: {enum: [entropy, gini]}
+              min_samples_leaf: {type: integer, minimum: 1}
+              collapse: {type: boolean, description: Apply J48's collapse rule when counting leaves and nodes.}
+          mlp:
+            type: object
+            additionalProperties: false
+            properties:
+              hidden: {type: [string, integer], description: "'a' = (attributes + classes) / 2, or a number of hidden nodes."}
+              learning_rate: {type: number, exclusiveMinimum: 0}
+              momentum: {type: number, minimum: 0, maximum: 1}
+              epochs: {type: integer, minimum: 1}
+              batch_size: {type: integer, minimum: 1}
+          forest:
+            type: object
+            additionalProperties: false
+            properties:
+              n_estimators: {type: integer, minimum: 1}
+              max_features: {type: [string, integer], description: "'log2+1' = Weka's K = int(log2 M) + 1."}
+          bagging:
+            type: object
+            additionalProperties: false
+            properties:
+              n_estimators: {type: integer, minimum: 1}
+              max_samples: {type: number, exclusiveMinimum: 0, maximum: 1}
+          boosting:
+            type: object
+            additionalProperties: false
+            properties:
+              n_estimators: {type: integer, minimum: 1}
+          stacking:
+            type: object
+            additionalProperties: false
+            properties:
+              cv_folds: {type: integer, minimum: 2}
+  evaluation:
+    type: object
+    additionalProperties: false
+    properties:
+      protocol: {enum: [cv, holdout], description: cv = stratified k-fold; holdout = the dataset's train/test split.}
+      cv:
+        type: object
+        additionalProperties: false
+        properties:
+          folds: {type: integer, minimum: 2}
+          repeats: {type: integer, minimum: 1}
+  impact:
+    type: object
+    additionalProperties: false
+    properties:
+      selection_rule: {enum: [accuracy_then_roc], description: Rule that picks each vector's best model.}
+  figures:
+    type: object
+    additionalProperties: false
+    properties:
+      example_objects:
+        type: array
+        items: {type: string}
+        description: Classes whose first object illustrates Chapter 4's figures.
+      style:
+        type: object
+        additionalProperties: false
+        properties:
+          dpi: {type: integer, minimum: 50, maximum: 600}
+          font_size: {type: number, minimum: 4, maximum: 30}
+          cmap: {type: string}
+required: [seed, dataset, cloud, normalization, size_classes, descriptors, fits, symmetry, learning, evaluation]

@@ -1,0 +1,31 @@
+"""What every rule script shares: its log file and one-line error messages.
+
+A :class:`cloudsig.errors.CloudsigError` (bad input, bad config) is printed as one line to the
+job's log and to the terminal, and the job exits with status 1; Snakemake then removes the
+job's outputs, so no partial file is left. Any other exception keeps its traceback in the log.
+"""
+
+import sys
+import traceback
+
+
+def run(snakemake, main):
+    """Redirect stderr to the rule's log, call ``main(snakemake)``, report errors in one line."""
+    terminal = sys.__stderr__
+    log = open(snakemake.log[0], "w", encoding="utf-8")
+    sys.stderr = log
+    try:
+        main(snakemake)
+    except Exception as error:  # noqa: BLE001 - re-reported below, never swallowed
+        from cloudsig.errors import CloudsigError
+
+        if isinstance(error, CloudsigError):
+            message = f"cloudsig error in rule {snakemake.rule}: {error}"
+        else:
+            traceback.print_exc(file=log)
+            message = f"cloudsig: rule {snakemake.rule} failed: {type(error).__name__}: {error} (see {snakemake.log[0]})"
+        print(message, file=log)
+        print(message, file=terminal)
+        log.close()
+        sys.exit(1)
+    log.close()

@@ -1,0 +1,12 @@
+"""Rule best_models: each vector's best classifier by the stated rule (5.3)."""
+
+from _glue import run
+
+
+def main(snakemake):
+    from cloudsig.study import write_best_models
+
+    write_best_models(snakemake.input.summary, snakemake.output.best, snakemake.params.rule)
+
+
+run(snakemake, main)  # noqa: F821

@@ -1,0 +1,24 @@
+"""Rule final_model: the best model of one vector retrained on all data, saved for `cloudsig predict`."""
+
+from _glue import run
+
+
+def main(snakemake):
+    from cloudsig.study import train_final_model
+
+    train_final_model(
+        matrix_path=snakemake.input.matrix,
+        best_path=snakemake.input.best,
+        vector=snakemake.wildcards.vector,
+        hyperparameters=snakemake.params.hyperparameters,
+        seed=snakemake.params.seed,
+        pipeline={
+            "features": snakemake.params.features,
+            "cloud": snakemake.params.cloud,
+            "units": snakemake.params.units,
+        },
+        output_path=snakemake.output.model,
+    )
+
+
+run(snakemake, main)  # noqa: F821

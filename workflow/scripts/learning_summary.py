@@ -1,0 +1,12 @@
+"""Rule learning_summary: one row per (vector, model) run."""
+
+from _glue import run
+
+
+def main(snakemake):
+    from cloudsig.study import write_summary
+
+    write_summary(snakemake.input.runs, snakemake.output.summary)
+
+
+run(snakemake, main)  # noqa: F821

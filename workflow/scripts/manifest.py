@@ -1,0 +1,24 @@
+"""Rule manifest: build and validate the object table (and the embedded meshes)."""
+
+from _glue import run
+
+
+def main(snakemake):
+    from pathlib import Path
+
+    from cloudsig.dataset import EXCLUDED_COLUMNS, MANIFEST_COLUMNS, folder_manifest, synthetic_manifest, write_table
+
+    dataset = snakemake.params.dataset
+    mesh_dir = Path(snakemake.output.meshes)
+    mesh_dir.mkdir(parents=True, exist_ok=True)
+    if dataset["kind"] == "synthetic":
+        rows, excluded = synthetic_manifest(dataset, snakemake.params.seed, mesh_dir), []
+    else:
+        rows, excluded = folder_manifest(dataset, snakemake.params.seed)
+    for row in excluded:
+        print(f"excluded {row['path']}: {row['reason']}")
+    write_table(excluded, EXCLUDED_COLUMNS, snakemake.output.excluded)
+    write_table(rows, MANIFEST_COLUMNS, snakemake.output.manifest)
+
+
+run(snakemake, main)  # noqa: F821

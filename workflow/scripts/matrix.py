@@ -1,0 +1,31 @@
+"""Rule matrix: one feature vector's matrix (Table 4.3) as Parquet and ARFF."""
+
+from _glue import run
+
+
+def main(snakemake):
+    import json
+
+    from cloudsig.dataset import write_table
+    from cloudsig.matrices import build_matrix, write_arff, write_parquet
+
+    documents, excluded = [], []
+    for path in snakemake.input.features:
+        with open(path, encoding="utf-8") as handle:
+            document = json.load(handle)
+        if "excluded" in document:
+            excluded.append((document["object_id"], document["excluded"]))
+        else:
+            documents.append(document)
+    vector = snakemake.wildcards.vector
+    frame, failed = build_matrix(documents, vector, snakemake.params.on_bad_object)
+    excluded += failed
+    provenance = {**snakemake.params.provenance, "vector": vector, "parameters": snakemake.params.features}
+    write_parquet(frame, snakemake.output.parquet, provenance)
+    write_arff(frame, snakemake.output.arff, relation=vector, comment=json.dumps(provenance, sort_keys=True))
+    write_table(
+        [{"object_id": o, "reason": r} for o, r in excluded], ("object_id", "reason"), snakemake.output.excluded
+    )
+
+
+run(snakemake, main)  # noqa: F821

@@ -1,0 +1,22 @@
+"""Rule model_run: one model cross-validated (or held out) on one feature vector (5.2)."""
+
+from _glue import run
+
+
+def main(snakemake):
+    from cloudsig.study import run_and_write
+
+    run_and_write(
+        matrix_path=snakemake.input.matrix,
+        model=snakemake.wildcards.model,
+        hyperparameters=snakemake.params.hyperparameters,
+        evaluation=snakemake.params.evaluation,
+        seed=snakemake.params.seed,
+        threads=snakemake.threads,
+        metrics_path=snakemake.output.metrics,
+        predictions_path=snakemake.output.predictions,
+        provenance={**snakemake.params.provenance, "vector": snakemake.wildcards.vector},
+    )
+
+
+run(snakemake, main)  # noqa: F821
