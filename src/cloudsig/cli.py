@@ -1,0 +1,112 @@
+"""The ``cloudsig`` command line: predict, inspect features, plot distributions, benchmark."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+
+def _predict(args: argparse.Namespace) -> int:
+    from cloudsig.errors import CloudsigError
+    from cloudsig.predict import predict_files
+
+    try:
+        results = predict_files(args.model, args.files, top=args.top)
+    except CloudsigError as error:
+        print(f"cloudsig predict: {error}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(results, indent=1))
+    for result in results:
+        if not result["ok"]:
+            print(f"error: {result['error']}", file=sys.stderr)
+        elif not args.json:
+            ranked = ", ".join(f"{t['class']} {t['probability']:.3f}" for t in result["top"])
+            print(f"{result['file']}: {result['predicted']}  ({ranked})")
+    return 0 if all(r["ok"] for r in results) else 1
+
+
+def _features(args: argparse.Namespace) -> int:
+    import yaml
+
+    from cloudsig.errors import CloudsigError
+    from cloudsig.predict import file_features
+
+    with open(args.config, encoding="utf-8") as handle:
+        config = yaml.safe_load(handle)
+    pipeline = {
+        "features": {k: config[k] for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")},
+        "cloud": config["cloud"],
+        "units": args.units or config["dataset"]["units"],
+    }
+    try:
+        features = file_features(args.file, pipeline, int(config["seed"]))
+    except CloudsigError as error:
+        print(f"cloudsig features: {error}", file=sys.stderr)
+        return 1
+    text = json.dumps({"file": args.file, "features": features}, indent=1)
+    if args.output:
+        from cloudsig.atomic import atomic_write_text
+
+        atomic_write_text(args.output, text)
+    else:
+        print(text)
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from cloudsig.plots import plot_distributions
+
+    with open(args.features, encoding="utf-8") as handle:
+        document = json.load(handle)
+    features = document.get("features", document)
+    title = document.get("object_id") or document.get("file") or args.features
+    plot_distributions(features, args.output, title=str(title))
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from cloudsig.bench import run_benchmarks
+
+    return run_benchmarks(args.what, args.output)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="cloudsig", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("predict", help="classify mesh or cloud files with a saved model")
+    p.add_argument("model", help="a model file written by the workflow (results/models/*.skops)")
+    p.add_argument("files", nargs="+", help="mesh (.off .ply .obj .stl) or cloud (.ply .pcd .xyz .npy) files")
+    p.add_argument("--top", type=int, default=5, help="number of ranked classes to print")
+    p.add_argument("--json", action="store_true", help="print machine-readable JSON")
+    p.set_defaults(func=_predict)
+
+    p = sub.add_parser("features", help="compute one file's feature document")
+    p.add_argument("file")
+    p.add_argument("--config", default="config.yaml")
+    p.add_argument("--units", choices=["m", "cm", "mm"], default=None)
+    p.add_argument("-o", "--output", default=None, help="write JSON here instead of stdout")
+    p.set_defaults(func=_features)
+
+    p = sub.add_parser("plot-distributions", help="the ten distributions of one object with both fits")
+    p.add_argument("features", help="a results/features/*.json (or `cloudsig features` output)")
+    p.add_argument("-o", "--output", required=True, help="PNG or PDF path")
+    p.set_defaults(func=_plot)
+
+    p = sub.add_parser("bench", help="benchmarks (results under results/benchmarks/)")
+    p.add_argument("what", choices=["features", "all"])
+    p.add_argument("--output", default="results/benchmarks")
+    p.set_defaults(func=_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(args.func(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""Figures drawn from a per-object feature document (Chapter 4, Figures 4.8-4.58)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: Axis labels with units of each descriptor's x (the fits' x).
+X_LABELS = {
+    "D": "distance (cube sides l)",
+    "A": "angle (rad)",
+    "T": "torsion angle (rad)",
+    "Ar": "sqrt(area) (l)",
+    "V": "cbrt(volume) (l)",
+}
+MODEL_LABELS = {"gauss": "Gaussian (8)", "sin": "Sinusoid (8)", "fourier": "Fourier (8)"}
+MODEL_COLORS = {"gauss": "tab:green", "sin": "tab:green", "fourier": "tab:red"}
+
+
+def descriptor_family(descriptor: str) -> str:
+    """``D``, ``A``, ``T``, ``Ar`` or ``V``."""
+    return descriptor.rstrip("12")
+
+
+def draw_distribution(ax: Any, descriptor: str, entry: Mapping[str, Any]) -> None:
+    """One descriptor on ``ax``: histogram as blue dots, each fit as a curve with R² in the legend."""
+    from cloudsig.fitting import evaluate
+
+    edges = np.asarray(entry["histogram"]["edges"])
+    centers = 0.5 * (edges[:-1] + edges[1:])
+    ax.plot(centers, entry["histogram"]["probabilities"], "o", ms=2.5, color="tab:blue", label="distribution")
+    fine = np.linspace(edges[0], edges[-1], 400)
+    for model, fit in entry["fits"].items():
+        if fit["status"] == "failed":
+            continue
+        coefficients = np.array([np.nan if c is None else c for c in fit["coefficients"]], dtype=float)
+        ax.plot(
+            fine,
+            evaluate(model, coefficients, fine),
+            color=MODEL_COLORS[model],
+            lw=1.2,
+            label=f"{MODEL_LABELS[model]} R²={fit['r2']:.3f}",
+        )
+    ax.set_title(descriptor)
+    ax.set_xlabel(X_LABELS[descriptor_family(descriptor)])
+    ax.set_ylabel("probability per bin")
+    ax.legend(fontsize="x-small", loc="best")
+
+
+def plot_distributions(features: Mapping[str, Any], output: str | Path, title: str = "") -> None:
+    """All ten distributions of one object (2 × 5 panels) with both fits overlaid."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    descriptors = features["descriptors"]
+    fig, axes = plt.subplots(2, 5, figsize=(17, 6.5), constrained_layout=True)
+    for ax, (name, entry) in zip(axes.T.ravel(), descriptors.items()):
+        draw_distribution(ax, name, entry)
+    fig.suptitle(f"Shape distributions and their fits — {title}")
+    Path(output).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(output, dpi=110)
+    plt.close(fig)

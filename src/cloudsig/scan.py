@@ -1,0 +1,315 @@
+"""A simulated handheld laser scan: poses, views and their registration (Sections 3.3, 3.4, 3.6).
+
+Section 3.4: a Google Tango device measures depth points in its momentary *local* frame (z is
+the line of gaze) and reports its pose in a fixed *global* frame as a position ``P = (px, py, pz)``
+and a unit quaternion ``Q = (qx, qy, qz, w)``; each point is mapped to the global frame by a
+rotation and a translation. Section 3.3: the object is scanned in a 360 degree horizontal ring
+and in vertical passes over the top and bottom, and the views are pose-registered into one
+cloud. Section 3.6: the estimated pose drifts ("a non-deterministic drag"), so the recorded
+poses are slightly wrong and the views must be matched (we use ICP).
+
+:func:`simulate_scan` produces such views from a mesh, :func:`register_views` stitches them.
+open3d (hidden-point removal, ICP) and scipy are imported only inside the functions that need
+them. Every random step draws from an explicit :class:`numpy.random.Generator`; the open3d
+steps used (hidden-point removal, voxel down-sampling, point-to-point ICP) are deterministic.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from cloudsig.mesh import Mesh
+from cloudsig.sampling import resample_points, sample_surface
+
+__all__ = [
+    "ScanView",
+    "quaternion_to_rotation",
+    "rotation_to_quaternion",
+    "local_to_global",
+    "global_to_local",
+    "look_at_rotation",
+    "scan_poses",
+    "simulate_scan",
+    "ICP_METHODS",
+    "register_views",
+    "scan_object",
+]
+
+
+@dataclass(frozen=True)
+class ScanView:
+    """One momentary scan (Section 3.4): points in the device frame and the device's recorded pose.
+
+    ``points_local`` (k, 3) metres, z along the line of gaze; ``position`` P (3,) and
+    ``quaternion`` Q = (qx, qy, qz, w) as the device reports them, drift included (Section 3.6).
+    """
+
+    points_local: NDArray[np.float64]
+    position: NDArray[np.float64]
+    quaternion: NDArray[np.float64]
+
+
+# --------------------------------------------------------------------------------------------
+# Poses
+# --------------------------------------------------------------------------------------------
+
+
+def quaternion_to_rotation(q: ArrayLike) -> NDArray[np.float64]:
+    """Rotation matrix (3, 3) of the quaternion ``q = (qx, qy, qz, w)`` (Tango's order, Section 3.4).
+
+    ``q`` is normalized first; Hamilton convention, so ``R @ p`` rotates a column vector ``p``
+    and ``q`` and ``-q`` give the same matrix. This is the transpose of the 3x3 block printed in
+    Section 3.4, which is written for row vectors (see docs/deviations.d/scan.md).
+    """
+    qa = np.asarray(q, dtype=np.float64).reshape(4)
+    norm = np.linalg.norm(qa)
+    if not np.isfinite(norm) or norm == 0.0:
+        raise ValueError(f"quaternion {qa.tolist()} has no direction")
+    x, y, z, w = qa / norm
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def rotation_to_quaternion(rotation: ArrayLike) -> NDArray[np.float64]:
+    """Unit quaternion ``(qx, qy, qz, w)`` with ``w >= 0`` of a proper rotation matrix (Shepperd's method)."""
+    m = np.asarray(rotation, dtype=np.float64).reshape(3, 3)
+    trace = np.trace(m)
+    # Pick the largest of 4w^2, 4x^2, 4y^2, 4z^2 for numerical stability.
+    diag = np.array([trace, m[0, 0], m[1, 1], m[2, 2]])
+    k = int(np.argmax(diag))
+    if k == 0:
+        s = 2.0 * np.sqrt(1.0 + trace)
+        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, s / 4]
+    elif k == 1:
+        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        q = [s / 4, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
+    elif k == 2:
+        s = 2.0 * np.sqrt(1.0 - m[0, 0] + m[1, 1] - m[2, 2])
+        q = [(m[0, 1] + m[1, 0]) / s, s / 4, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
+    else:
+        s = 2.0 * np.sqrt(1.0 - m[0, 0] - m[1, 1] + m[2, 2])
+        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4, (m[1, 0] - m[0, 1]) / s]
+    qa = np.asarray(q)
+    qa /= np.linalg.norm(qa)
+    return -qa if qa[3] < 0 else qa
+
+
+def local_to_global(points_local: ArrayLike, position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
+    """Map device-frame points to the global frame: ``p_g = R(Q) p + P`` (Section 3.4, corrected)."""
+    pts = np.asarray(points_local, dtype=np.float64).reshape(-1, 3)
+    return pts @ quaternion_to_rotation(quaternion).T + np.asarray(position, dtype=np.float64).reshape(3)
+
+
+def global_to_local(points_global: ArrayLike, position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
+    """Inverse of :func:`local_to_global`: ``p = R(Q)^T (p_g - P)``."""
+    pts = np.asarray(points_global, dtype=np.float64).reshape(-1, 3)
+    return (pts - np.asarray(position, dtype=np.float64).reshape(3)) @ quaternion_to_rotation(quaternion)
+
+
+def look_at_rotation(eye: ArrayLike, target: ArrayLike, up: ArrayLike = (0.0, 0.0, 1.0)) -> NDArray[np.float64]:
+    """Device orientation (columns: device x, y, z in global coordinates) with z gazing from ``eye`` to ``target``.
+
+    Section 3.4: the local z-axis is the line of gaze. Device x is horizontal (perpendicular to
+    ``up`` and the gaze); when gazing along ``up`` the global x-axis is used instead.
+    """
+    gaze = np.asarray(target, dtype=np.float64) - np.asarray(eye, dtype=np.float64)
+    z_axis = gaze / np.linalg.norm(gaze)
+    up_vec = np.asarray(up, dtype=np.float64)
+    x_axis = np.cross(up_vec, z_axis)
+    if np.linalg.norm(x_axis) < 1e-9:
+        x_axis = np.cross(np.array([1.0, 0.0, 0.0]), z_axis)
+        if np.linalg.norm(x_axis) < 1e-9:
+            x_axis = np.cross(np.array([0.0, 1.0, 0.0]), z_axis)
+    x_axis /= np.linalg.norm(x_axis)
+    y_axis = np.cross(z_axis, x_axis)
+    return np.column_stack([x_axis, y_axis, z_axis])
+
+
+def scan_poses(
+    center: ArrayLike, radius: float, n_horizontal: int = 8, n_vertical: int = 4
+) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
+    """True device poses ``(P, R)`` of the scanning procedure of Section 3.3, all gazing at ``center``.
+
+    First a 360 degree horizontal ring of ``n_horizontal`` views at the object's height (global
+    z is up), then a 360 degree vertical ring of ``n_vertical`` views in a vertical plane at
+    elevations ``360 (k + 1/2) / n_vertical`` degrees, which passes over the top and under the
+    bottom of the object (for 4 views: +-45 degrees, front and back) without repeating a
+    horizontal view. The vertical plane is turned by half a horizontal step from the first view.
+    """
+    c = np.asarray(center, dtype=np.float64).reshape(3)
+    poses = []
+    azimuths = 2.0 * np.pi * np.arange(n_horizontal) / max(n_horizontal, 1)
+    for a in azimuths:
+        eye = c + radius * np.array([np.cos(a), np.sin(a), 0.0])
+        poses.append((eye, look_at_rotation(eye, c)))
+    plane = np.pi / max(n_horizontal, 1)
+    for k in range(n_vertical):
+        e = 2.0 * np.pi * (k + 0.5) / n_vertical
+        eye = c + radius * np.array([np.cos(e) * np.cos(plane), np.cos(e) * np.sin(plane), np.sin(e)])
+        poses.append((eye, look_at_rotation(eye, c)))
+    return poses
+
+
+def _small_rotation(rng: np.random.Generator, sigma_rad: float) -> NDArray[np.float64]:
+    """Rotation about a uniformly random axis by an angle drawn from N(0, sigma) (Rodrigues)."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    angle = rng.normal(0.0, sigma_rad)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+# --------------------------------------------------------------------------------------------
+# Simulation and registration
+# --------------------------------------------------------------------------------------------
+
+
+def simulate_scan(
+    mesh: Mesh,
+    rng: np.random.Generator,
+    n_points: int = 10000,
+    n_horizontal: int = 8,
+    n_vertical: int = 4,
+    distance_factor: float = 3.0,
+    depth_noise: float = 0.002,
+    pose_drift_deg: float = 1.0,
+    pose_drift_m: float = 0.005,
+    visibility_oversampling: float = 2.0,
+    hpr_radius_factor: float = 100.0,
+) -> list[ScanView]:
+    """Simulate a handheld scan of ``mesh`` (Sections 3.3, 3.4, 3.6) as a list of views.
+
+    The device circles the object at ``distance_factor`` times its bounding radius (half the box
+    diagonal ``D/2``), along the poses of :func:`scan_poses`. Per view, ``visibility_oversampling
+    * n_points / n_views`` points are sampled uniformly on the surface and those visible from the
+    device are kept by hidden-point removal (Katz et al. 2007, open3d; spherical-flip radius
+    ``hpr_radius_factor`` times the farthest point distance), so the views together hold about
+    ``n_points`` points. The visible points are expressed in the device frame (z = gaze) and get
+    Gaussian depth noise along z with standard deviation ``depth_noise * D``.
+
+    The recorded pose is the true one perturbed (Section 3.6): a rotation about a random axis by
+    an angle ~ N(0, ``pose_drift_deg``) and a translation ~ N(0, ``pose_drift_m * D``) per axis,
+    independently per view. The first view is exact: its pose defines the global frame (Tango's
+    frame is the device's start-of-service pose).
+    """
+    import open3d as o3d
+
+    if n_horizontal + n_vertical < 1:
+        raise ValueError("a scan needs at least one view")
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    center = (lo + hi) / 2.0
+    diagonal = float(np.linalg.norm(hi - lo))
+    poses = scan_poses(center, distance_factor * diagonal / 2.0, n_horizontal, n_vertical)
+    per_view = max(4, int(np.ceil(visibility_oversampling * n_points / len(poses))))
+    views: list[ScanView] = []
+    for k, (eye, rotation) in enumerate(poses):
+        surface = sample_surface(mesh, per_view, rng)
+        cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(surface))
+        reach = float(np.linalg.norm(surface - eye, axis=1).max())
+        _, visible = cloud.hidden_point_removal(eye, hpr_radius_factor * reach)
+        local = (surface[np.asarray(visible, dtype=np.int64)] - eye) @ rotation
+        local[:, 2] += rng.normal(0.0, depth_noise * diagonal, size=len(local))
+        if k == 0:
+            recorded_rotation, recorded_eye = rotation, eye
+        else:
+            recorded_rotation = _small_rotation(rng, np.deg2rad(pose_drift_deg)) @ rotation
+            recorded_eye = eye + rng.normal(0.0, pose_drift_m * diagonal, size=3)
+        views.append(ScanView(local, recorded_eye, rotation_to_quaternion(recorded_rotation)))
+    return views
+
+
+ICP_METHODS = ("point_to_point", "point_to_plane")
+
+
+def register_views(
+    views: list[ScanView],
+    voxel_size: float | None = None,
+    icp_max_distance: float | None = None,
+    icp_iterations: int = 50,
+    icp_method: str = "point_to_point",
+    n_points: int | None = None,
+    rng: np.random.Generator | None = None,
+) -> NDArray[np.float64]:
+    """Pose registration of Section 3.3: merge views into one global cloud (metres, (n, 3)).
+
+    Each view is taken to the global frame with its recorded pose (Section 3.4), then refined by
+    ICP (open3d; point-to-point by default, or point-to-plane with normals from the 20 nearest
+    neighbours) against the model merged so far, in scan order: the horizontal ring builds the
+    side cloud and the vertical passes are registered onto it. ICP runs on copies
+    voxel-down-sampled at ``voxel_size`` (default: 1/100 of the bounding-box diagonal ``D`` of
+    all views), coarse to fine: correspondences up to ``icp_max_distance`` (default ``0.03 D``,
+    about twice the default drift of :func:`simulate_scan`), then up to a third of it, which
+    keeps the part of a view not yet in the model from dragging the view sideways. The
+    full-resolution view is moved by the found transform and appended. With ``n_points`` the
+    merged cloud is brought to that size by :func:`resample_points` with ``rng``.
+    """
+    import open3d as o3d
+
+    if not views:
+        raise ValueError("no views to register")
+    if icp_method not in ICP_METHODS:
+        raise ValueError(f"unknown icp_method {icp_method!r}; allowed: {', '.join(ICP_METHODS)}")
+    reg = o3d.pipelines.registration
+    clouds = [local_to_global(v.points_local, v.position, v.quaternion) for v in views]
+    everything = np.concatenate(clouds)
+    diagonal = float(np.linalg.norm(everything.max(axis=0) - everything.min(axis=0)))
+    voxel = voxel_size if voxel_size is not None else diagonal / 100.0
+    max_distance = icp_max_distance if icp_max_distance is not None else 0.03 * diagonal
+    plane = icp_method == "point_to_plane"
+    estimation = reg.TransformationEstimationPointToPlane() if plane else reg.TransformationEstimationPointToPoint()
+    criteria = reg.ICPConvergenceCriteria(max_iteration=icp_iterations)
+
+    def downsampled(points: NDArray[np.float64], normals: bool = False) -> Any:
+        pcd = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
+        if voxel > 0:
+            pcd = pcd.voxel_down_sample(voxel)
+        if normals:
+            pcd.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(20))
+        return pcd
+
+    merged = [clouds[0]]
+    for cloud in clouds[1:]:
+        if len(cloud) >= 3:
+            model = downsampled(np.concatenate(merged), normals=plane)
+            source = downsampled(cloud)
+            transform = np.eye(4)
+            if len(model.points) >= 3 and len(source.points) >= 3:
+                for distance in (max_distance, max_distance / 3.0):
+                    result = reg.registration_icp(source, model, distance, transform, estimation, criteria)
+                    transform = np.asarray(result.transformation)
+            cloud = cloud @ transform[:3, :3].T + transform[:3, 3]
+        merged.append(cloud)
+    points = np.concatenate(merged)
+    if n_points is not None:
+        if rng is None:
+            raise ValueError("register_views needs rng to resample to n_points")
+        points = resample_points(points, n_points, rng)
+    return points
+
+
+_SIMULATE_KEYS = frozenset(inspect.signature(simulate_scan).parameters) - {"mesh", "rng", "n_points"}
+_REGISTER_KEYS = frozenset(inspect.signature(register_views).parameters) - {"views", "n_points", "rng"}
+
+
+def scan_object(mesh: Mesh, rng: np.random.Generator, n_points: int, **params: Any) -> NDArray[np.float64]:
+    """Scan ``mesh`` as a handheld device would and return exactly ``n_points`` points (Sections 3.3-3.6).
+
+    ``params`` are passed to :func:`simulate_scan` or :func:`register_views` by name; an unknown
+    name raises :class:`TypeError`.
+    """
+    unknown = set(params) - _SIMULATE_KEYS - _REGISTER_KEYS
+    if unknown:
+        raise TypeError(f"unknown scan parameters: {', '.join(sorted(unknown))}")
+    views = simulate_scan(mesh, rng, n_points=n_points, **{k: v for k, v in params.items() if k in _SIMULATE_KEYS})
+    registration = {k: v for k, v in params.items() if k in _REGISTER_KEYS}
+    return register_views(views, n_points=n_points, rng=rng, **registration)

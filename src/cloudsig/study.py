@@ -1,0 +1,243 @@
+"""The learning stage's tasks (Chapter 5) as functions of files: what each rule script calls.
+
+Each function reads its inputs, calls :mod:`cloudsig.learning`, and writes its outputs
+atomically with the parameters and code version that made them.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from cloudsig.atomic import atomic_write, atomic_write_text
+from cloudsig.provenance import code_version
+
+#: Columns of ``results/learning/summary.csv`` (timing columns last).
+SUMMARY_COLUMNS = (
+    "vector", "model", "accuracy", "accuracy_std", "weighted_roc_auc", "weighted_roc_auc_std",
+    "n_correct", "n_incorrect", "n_objects", "n_attributes", "n_leaves", "n_nodes", "n_models",
+    "build_time_s", "cv_time_s",
+)
+TIMING_COLUMNS = ("build_time_s", "cv_time_s")
+
+
+def read_matrix(path: str | Path) -> "pd.DataFrame":  # noqa: F821
+    """A feature matrix written by :func:`cloudsig.matrices.write_parquet`."""
+    import pandas as pd
+
+    return pd.read_parquet(path)
+
+
+def _write_json(path: str | Path, payload: Mapping[str, Any]) -> None:
+    atomic_write_text(path, json.dumps(payload, indent=1, sort_keys=True, default=_jsonable) + "\n")
+
+
+def _jsonable(value: Any) -> Any:
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not JSON serializable: {type(value).__name__}")
+
+
+def _evaluation(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
+    cv = evaluation.get("cv", {})
+    return {
+        "protocol": evaluation.get("protocol", "cv"),
+        "folds": int(cv.get("folds", 10)),
+        "repeats": int(cv.get("repeats", 1)),
+        "seed": int(seed),
+    }
+
+
+def run_and_write(
+    matrix_path: str | Path,
+    model: str,
+    hyperparameters: Mapping[str, Any],
+    evaluation: Mapping[str, Any],
+    seed: int,
+    threads: int,
+    metrics_path: str | Path,
+    predictions_path: str | Path,
+    provenance: Mapping[str, Any],
+    columns: Sequence[str] | None = None,
+) -> dict[str, Any]:
+    """Evaluate one model on one matrix; write its metrics JSON and predictions Parquet."""
+    from cloudsig.learning.evaluation import run_model
+
+    frame = read_matrix(matrix_path)
+    metrics, predictions = run_model(
+        frame, model, hyperparameters, _evaluation(evaluation, seed), columns=columns, n_threads=threads
+    )
+    metrics = {**metrics, "model": model, "provenance": dict(provenance)}
+    _write_json(metrics_path, metrics)
+    with atomic_write(predictions_path, "wb") as handle:
+        predictions.to_parquet(handle, index=False)
+    return metrics
+
+
+def summary_row(metrics: Mapping[str, Any], vector: str) -> dict[str, Any]:
+    """One summary row from a run's metrics."""
+    row = {key: metrics.get(key) for key in SUMMARY_COLUMNS}
+    row["vector"] = vector
+    return row
+
+
+def write_summary(run_paths: Sequence[str | Path], summary_path: str | Path) -> None:
+    """``summary.csv``: one row per (vector, model), in the order of the run list."""
+    import pandas as pd
+
+    rows = []
+    for path in run_paths:
+        metrics = json.loads(Path(path).read_text(encoding="utf-8"))
+        rows.append(summary_row(metrics, metrics["provenance"]["vector"]))
+    frame = pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+    atomic_write_text(summary_path, frame.to_csv(index=False, float_format="%.6g"))
+
+
+def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str) -> None:
+    """The best model per vector, chosen by ``rule`` from the summary (never hard-coded)."""
+    import pandas as pd
+
+    from cloudsig.learning.impact import select_best
+
+    summary = pd.read_csv(summary_path)
+    best = select_best(summary)
+    payload: dict[str, Any] = {"rule": rule, "rule_text": "highest accuracy; ties by weighted ROC area; then model order", "best": {}}
+    for vector, model in best.items():
+        row = summary[(summary["vector"] == vector) & (summary["model"] == model)].iloc[0]
+        payload["best"][vector] = {
+            "model": model,
+            "accuracy": float(row["accuracy"]),
+            "weighted_roc_auc": float(row["weighted_roc_auc"]),
+        }
+    payload["code"] = code_version()
+    _write_json(best_path, payload)
+
+
+def best_model_of(best_path: str | Path, vector: str) -> dict[str, Any]:
+    """The entry of ``vector`` in ``best_models.json``."""
+    return json.loads(Path(best_path).read_text(encoding="utf-8"))["best"][vector]
+
+
+def attribute_selection(
+    matrix_path: str | Path,
+    hyperparameters: Mapping[str, Any],
+    seed: int,
+    selection_path: str | Path,
+    ranking_path: str | Path,
+    groups_path: str | Path,
+) -> None:
+    """5.3.1: root and first-level attributes of the tree on all data; information-gain ranking."""
+    from cloudsig.learning.impact import tree_top_attributes
+    from cloudsig.learning.infogain import group_info_gain, info_gain_ranking
+    from cloudsig.learning.models import attribute_columns, build_model, encode_features
+
+    frame = read_matrix(matrix_path)
+    columns = attribute_columns(frame)
+    X = encode_features(frame, columns)
+    y = frame["label"].to_numpy()
+    tree = build_model("tree", hyperparameters, len(columns), len(set(y)), seed).fit(X, y)
+    ranking = info_gain_ranking(frame[columns], y)
+    top = tree_top_attributes(tree, columns)
+    _write_json(selection_path, {**top, "code": code_version()})
+    atomic_write_text(ranking_path, ranking.to_csv(index=False, float_format="%.6g"))
+    atomic_write_text(groups_path, group_info_gain(ranking).to_csv(index=False, float_format="%.6g"))
+
+
+def impact_columns(columns: Sequence[str], analysis: str, group: str) -> list[str]:
+    """The attributes kept by one subtraction (all but ``group``) or singleton (only ``group``) run."""
+    from cloudsig.learning.impact import singleton_sets, subtraction_sets
+
+    sets = subtraction_sets(columns) if analysis == "subtraction" else singleton_sets(columns)
+    return list(sets[group])
+
+
+def impact_run(
+    matrix_path: str | Path,
+    best_path: str | Path,
+    vector: str,
+    analysis: str,
+    group: str,
+    hyperparameters: Mapping[str, Any],
+    evaluation: Mapping[str, Any],
+    seed: int,
+    threads: int,
+    output_path: str | Path,
+) -> None:
+    """5.3.2 / 5.3.3: the vector's best model on a subset of the attributes."""
+    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.models import attribute_columns
+
+    model = best_model_of(best_path, vector)["model"]
+    frame = read_matrix(matrix_path)
+    kept = impact_columns(attribute_columns(frame), analysis, group)
+    metrics, _ = run_model(frame, model, hyperparameters, _evaluation(evaluation, seed), columns=kept, n_threads=threads)
+    _write_json(
+        output_path,
+        {**metrics, "model": model, "vector": vector, "analysis": analysis, "group": group,
+         "n_attributes": len(kept), "code": code_version()},
+    )
+
+
+def impact_table(best_path: str | Path, run_paths: Sequence[str | Path], vector: str, table_path: str | Path) -> None:
+    """One impact analysis as a table: accuracy and ROC area per group and the change against the full vector."""
+    import pandas as pd
+
+    full = best_model_of(best_path, vector)
+    rows = []
+    for path in run_paths:
+        metrics = json.loads(Path(path).read_text(encoding="utf-8"))
+        rows.append(
+            {
+                "vector": vector,
+                "model": metrics["model"],
+                "analysis": metrics["analysis"],
+                "group": metrics["group"],
+                "n_attributes": metrics["n_attributes"],
+                "accuracy": metrics["accuracy"],
+                "weighted_roc_auc": metrics["weighted_roc_auc"],
+                "accuracy_change": metrics["accuracy"] - full["accuracy"],
+                "roc_change": metrics["weighted_roc_auc"] - full["weighted_roc_auc"],
+                "full_accuracy": full["accuracy"],
+                "full_weighted_roc_auc": full["weighted_roc_auc"],
+            }
+        )
+    atomic_write_text(table_path, pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"))
+
+
+def train_final_model(
+    matrix_path: str | Path,
+    best_path: str | Path,
+    vector: str,
+    hyperparameters: Mapping[str, Any],
+    seed: int,
+    pipeline: Mapping[str, Any],
+    output_path: str | Path,
+) -> None:
+    """Retrain the vector's best model on all objects and save it with everything predict needs."""
+    from cloudsig.learning.models import attribute_columns, build_model, encode_features
+    from cloudsig.learning.persistence import save_model
+
+    frame = read_matrix(matrix_path)
+    columns = attribute_columns(frame)
+    y = frame["label"].to_numpy()
+    model_name = best_model_of(best_path, vector)["model"]
+    estimator = build_model(model_name, hyperparameters, len(columns), len(set(y)), seed)
+    estimator.fit(encode_features(frame, columns), y)
+    metadata = {
+        "vector": vector,
+        "model": model_name,
+        "columns": list(columns),
+        "classes": [str(c) for c in estimator.classes_],
+        "pipeline": dict(pipeline),
+        "hyperparameters": dict(hyperparameters),
+        "seed": int(seed),
+        "n_training_objects": int(len(frame)),
+        "code": code_version(),
+    }
+    save_model(output_path, estimator, metadata)
