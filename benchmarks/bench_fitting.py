@@ -1,6 +1,7 @@
 """Time gauss8 / sin8 / fourier8 / poly55 fits on realistic synthetic shape distributions.
 
-Not a test: prints per-model mean / max wall time (one core) and the R² spread over a set of
+Not a test: prints per-model mean / max CPU time (process time, one BLAS thread, so a busy
+machine inflates it less than wall time) and the R² spread over a set of
 64-bin histograms built with plain numpy (D1, D2, A1, T1, Ar1, V1 of surface samples of a
 sphere, a cube, boxes and cylinders; see ``docs/deviations.d/fitting.md`` for the fitting
 choices).  Run:  ``.venv/bin/python benchmarks/bench_fitting.py [--repeat 3]``.
@@ -9,16 +10,12 @@ choices).  Run:  ``.venv/bin/python benchmarks/bench_fitting.py [--repeat 3]``.
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("MKL_NUM_THREADS", "1")
+import numpy as np
+from threadpoolctl import threadpool_limits
 
-import numpy as np  # noqa: E402
-
-from cloudsig import fitting  # noqa: E402
+from cloudsig import fitting
 
 BINS = 64
 
@@ -100,6 +97,12 @@ FITTERS = {"gauss": fitting.fit_gauss, "sin": fitting.fit_sin, "fourier": fittin
 
 
 def main() -> None:
+    """Run the benchmark on one BLAS thread (the per-object budget is for one core)."""
+    with threadpool_limits(limits=1):
+        _run()
+
+
+def _run() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=1, help="time each fit this many times")
     ap.add_argument("--verbose", action="store_true", help="one line per fit")
@@ -117,9 +120,9 @@ def main() -> None:
                 for model in models:
                     best = np.inf
                     for _ in range(args.repeat):
-                        t = time.perf_counter()
+                        t = time.process_time()
                         res = FITTERS[model](x, y, 8)
-                        best = min(best, time.perf_counter() - t)
+                        best = min(best, time.process_time() - t)
                     times[model].append(best)
                     r2s[model].append(res.r2)
                     status[model][res.status] = status[model].get(res.status, 0) + 1
@@ -128,21 +131,23 @@ def main() -> None:
                             f"{shape:7s} {population:6d} {desc:4s} {model:8s} "
                             f"{best * 1e3:7.1f} ms r2={res.r2:.4f} {res.status} n={res.n_starts}"
                         )
-        t = time.perf_counter()
+        t = time.process_time()
         res = fitting.fit_poly_surface(pts - pts.mean(axis=0))
-        times["poly"].append(time.perf_counter() - t)
+        times["poly"].append(time.process_time() - t)
         r2s["poly"].append(res.r2)
         status["poly"][res.status] = status["poly"].get(res.status, 0) + 1
-    print(f"{'model':8s} {'fits':>5s} {'mean ms':>8s} {'max ms':>8s} "
-          f"{'min R2':>7s} {'med R2':>7s}  status")
+    print(
+        f"{'model':8s} {'fits':>5s} {'cpu mean':>8s} {'cpu max':>8s} "
+        f"{'min R2':>7s} {'med R2':>7s}  status"
+    )
     for model, ts in times.items():
         r = np.asarray(r2s[model], dtype=float)
         print(
             f"{model:8s} {len(ts):5d} {np.mean(ts) * 1e3:8.1f} {np.max(ts) * 1e3:8.1f} "
             f"{np.nanmin(r):7.4f} {np.nanmedian(r):7.4f}  {status[model]}"
         )
-    per_object = 6 * np.mean(times["gauss"]) + 4 * np.mean(times["sin"]) + 10 * np.mean(
-        times["fourier"]
+    per_object = (
+        6 * np.mean(times["gauss"]) + 4 * np.mean(times["sin"]) + 10 * np.mean(times["fourier"])
     )
     print(f"estimated per object (6 gauss8 + 4 sin8 + 10 fourier8): {per_object:.3f} s")
 

@@ -170,15 +170,16 @@ def test_support_bounds_are_attained() -> None:
     rng = np.random.default_rng(5)
     side = 2.0
     tri = normalize([[1, 0, 0], [-0.5, np.sqrt(3) / 2, 0], [-0.5, -np.sqrt(3) / 2, 0]], side)
+    octahedron = normalize(np.vstack([np.eye(3), -np.eye(3)]), side)
     cases = {
-        "D1": (normalize([[1, 0, 0], [-1, 0, 0]], side), "max"),
-        "D2": (normalize(REGULAR_TETRAHEDRON, side), "max"),
-        "Ar1": (tri, "max"),
-        "Ar2": (normalize(np.vstack([np.eye(3), -np.eye(3)]), side), "max"),
-        "V1": (normalize(REGULAR_TETRAHEDRON, side), "max"),
-        "V2": (normalize(np.vstack([np.eye(3), -np.eye(3)]), side), "max"),
+        "D1": normalize([[1, 0, 0], [-1, 0, 0]], side),
+        "D2": normalize(REGULAR_TETRAHEDRON, side),
+        "Ar1": tri,
+        "Ar2": octahedron,
+        "V1": normalize(REGULAR_TETRAHEDRON, side),
+        "V2": octahedron,
     }
-    for name, (pts, _) in cases.items():
+    for name, pts in cases.items():
         v = measure_samples(pts, name, 300, rng)
         assert v.max() == pytest.approx(support(name, side)[1], rel=1e-12), name
     assert support("A1") == (0.0, np.pi)

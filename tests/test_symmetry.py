@@ -82,15 +82,18 @@ def test_asymmetric_shape_scores_low() -> None:
         assert degree_of_symmetry(normalize(_asymmetric(seed))) < 6.0
 
 
-def test_half_symmetric_shape() -> None:
-    """A box twice as long in +x as in -x is asymmetric along x-bearing directions only."""
-    pts = _cube_surface(30_000, 4)
-    pts[:, 0] = np.where(pts[:, 0] > 0, 3.0 * pts[:, 0], pts[:, 0])
+def test_closed_hemisphere_is_symmetric_only_across_its_base() -> None:
+    """Half sphere (x > 0) closed by its disc: only the 4 directions with no x part count."""
+    rng = np.random.default_rng(4)
+    s = _sphere(40_000, 4)
+    r = np.sqrt(rng.uniform(0, 1, 10_000))
+    t = rng.uniform(0, 2 * np.pi, 10_000)
+    disc = np.column_stack([np.zeros_like(t), r * np.cos(t), r * np.sin(t)])
+    pts = np.vstack([s[s[:, 0] > 0], disc])
     det = degree_of_symmetry(pts, n_rotations=1, return_details=True)
-    # in the frame of the CoG: the directions with no x component stay symmetric
     no_x = np.abs(CRITICAL_DIRECTIONS[:, 0]) < 1e-12
-    assert not det.symmetric[0, ~no_x].any()
-    assert 0 < det.degree < 13
+    np.testing.assert_array_equal(det.symmetric[0], no_x)
+    assert det.degree == 4.0
 
 
 def test_invariance_under_translation_and_scale() -> None:

@@ -230,8 +230,13 @@ def _prepare(
 
 
 def _chunks(
-    p: NDArray[np.float64], descriptor: str, population: int, rng: np.random.Generator, radius: float
+    p: NDArray[np.float64],
+    descriptor: str,
+    population: int,
+    rng: np.random.Generator,
+    radius: float,
 ) -> Iterator[NDArray[np.float64]]:
+    """Yield the measures of ``population`` random tuples, ``_CHUNK`` at a time."""
     k = POINTS_PER_TUPLE[descriptor]
     zero = _ZERO_LENGTH * max(radius, np.finfo(np.float64).tiny)
     for start in range(0, population, _CHUNK):

@@ -29,7 +29,7 @@ from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_cla
 #: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
 #: distance, area and volume; Sinusoid for angle and torsion; Fourier for all ten.
 CURVE_MODELS: dict[str, tuple[str, ...]] = {
-    d: (("sin", "fourier") if d[0] in "AT" else ("gauss", "fourier")) for d in DESCRIPTORS
+    d: (("sin", "fourier") if d.rstrip("12") in ("A", "T") else ("gauss", "fourier")) for d in DESCRIPTORS
 }
 
 #: The two feature vectors of Table 4.3 and the curve model each takes per descriptor.

@@ -61,12 +61,22 @@ FTOL = 1e-6
 XTOL = 1e-6
 GTOL = 1e-8
 MAX_NFEV = 400
+#: Residual evaluations allowed for all start points of one fit together (time budget).
+TOTAL_NFEV = 1000
+#: Stall test (a windowed TolFun): stop when the cost fell by less than STALL_RTOL (relative)
+#: over the last STALL_WINDOW iterations.  Counts as converged ("stalled").
+STALL_WINDOW = 50
+STALL_RTOL = 1e-3
 
-# Rank cut-off of the inner linear solves (relative to the largest singular value);
-# the same default as ``numpy.linalg.lstsq`` (eps * max(m, n)).
 _EPS = float(np.finfo(np.float64).eps)
-# Relative singular-value cut-off for the poly55 design matrix (column-equilibrated).
+#: Relative singular-value cut-off of the inner linear solves of the curve fits; None means
+#: numpy.linalg.lstsq's default eps * max(m, n), i.e. no regularization (as MATLAB).
+INNER_RCOND: float | None = None
+#: Relative singular-value cut-off for the poly55 design matrix (column-equilibrated).
 POLY_RCOND = 1e-10
+#: A fit whose largest |amplitude| exceeds this multiple of max |y| is flagged in its message
+#: (cancelling near-collinear components, the classic gauss8 / sin8 pathology).
+CANCEL_RATIO = 100.0
 
 
 # --------------------------------------------------------------------------------------------
@@ -231,9 +241,7 @@ def _curve_order(model: str, n_coeffs: int) -> int:
     raise ValueError(f"unknown curve model {model!r}; expected one of {CURVE_MODELS}")
 
 
-def evaluate(
-    model: str, coefficients: ArrayLike | FitResult, x: ArrayLike
-) -> NDArray[np.float64]:
+def evaluate(model: str, coefficients: ArrayLike | FitResult, x: ArrayLike) -> NDArray[np.float64]:
     """Evaluate an Appendix A model at ``x`` with coefficients in MATLAB's order.
 
     gauss: ``sum a_i exp(-((x - b_i)/c_i)^2)``; sin: ``sum a_i sin(b_i x + c_i)``;
@@ -281,7 +289,7 @@ def evaluate_poly(coefficients: ArrayLike, x: ArrayLike, y: ArrayLike) -> NDArra
     The degree is inferred from the number of coefficients ((d+1)(d+2)/2; 21 for poly55).
     """
     p = np.asarray(coefficients, dtype=np.float64).reshape(-1)
-    d = int(round((math.sqrt(8 * p.size + 1) - 3) / 2))
+    d = round((math.sqrt(8 * p.size + 1) - 3) / 2)
     if (d + 1) * (d + 2) // 2 != p.size or d < 1:
         raise ValueError(f"{p.size} is not a triangular number of polynomial coefficients")
     xv = np.asarray(x, dtype=np.float64)
@@ -295,7 +303,7 @@ def goodness_of_fit(y: ArrayLike, y_hat: ArrayLike) -> tuple[float, float]:
     """``(r2, rmse)`` with ``r2 = 1 - SSE/SST`` and ``rmse = sqrt(SSE/n)`` (MATLAB's gof).
 
     When ``SST == 0`` (constant data) R² is undefined; we return 1 if the fit reproduces the
-    data (``SSE <= 1e-20 + 1e-12 * sum(y^2)``) and 0 otherwise.
+    data to a relative RMS error of 1e-3 (``SSE <= 1e-6 * sum(y^2)``) and 0 otherwise.
     """
     yv = np.asarray(y, dtype=np.float64).reshape(-1)
     fv = np.asarray(y_hat, dtype=np.float64).reshape(-1)
@@ -308,7 +316,7 @@ def goodness_of_fit(y: ArrayLike, y_hat: ArrayLike) -> tuple[float, float]:
     rmse = math.sqrt(sse / yv.size)
     if sst > 0.0:
         return 1.0 - sse / sst, rmse
-    return (1.0 if sse <= 1e-20 + 1e-12 * float(yv @ yv) else 0.0), rmse
+    return (1.0 if sse <= 1e-300 + 1e-6 * float(yv @ yv) else 0.0), rmse
 
 
 # --------------------------------------------------------------------------------------------
@@ -373,6 +381,9 @@ def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
 # Variable projection core
 # --------------------------------------------------------------------------------------------
 BasisFn = Callable[[NDArray[np.float64]], NDArray[np.float64]]
+#: Derivative of the basis: ``(G, cols)`` with ``G[:, k, q] = dPhi[:, cols[k, q]] / dtheta_k``
+#: (shape (m, K, q)); every other column of ``dPhi/dtheta_k`` is zero.
+DBasisFn = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.intp]]]
 
 
 class _VarPro:
@@ -381,22 +392,26 @@ class _VarPro:
     ``lin(theta) = Phi(theta)^+ v`` is the minimum-norm linear least-squares solution (SVD with
     numpy.lstsq's default cut-off), so rank-deficient bases (collinear components) are handled.
     The Jacobian is the full Golub-Pereyra form
-    ``J_k = P_perp D_k lin - (Phi^+)^T D_k^T f`` with ``D_k = dPhi/dtheta_k``.
+    ``J_k = P_perp D_k lin - (Phi^+)^T D_k^T f`` with ``D_k = dPhi/dtheta_k``, evaluated with
+    the sparsity of ``D_k`` (each nonlinear parameter moves only a few columns).
     """
 
-    def __init__(self, v: NDArray[np.float64], basis: BasisFn, dbasis: BasisFn) -> None:
+    def __init__(self, v: NDArray[np.float64], basis: BasisFn, dbasis: DBasisFn) -> None:
         self.v = v
         self.basis = basis
         self.dbasis = dbasis
+        self.n_solves = 0
         self._key: bytes | None = None
 
     def _solve(self, theta: NDArray[np.float64]) -> None:
         key = theta.tobytes()
         if key == self._key:
             return
+        self.n_solves += 1
         phi = self.basis(theta)
         u_, s, vt = np.linalg.svd(phi, full_matrices=False)
-        tol = (s[0] if s.size else 0.0) * max(phi.shape) * _EPS
+        rcond = max(phi.shape) * _EPS if INNER_RCOND is None else INNER_RCOND
+        tol = (s[0] if s.size else 0.0) * rcond
         r = int(np.count_nonzero(s > tol)) if s.size and s[0] > 0.0 else 0
         ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
         lin = vr @ ((ur.T @ self.v) / sr)
@@ -411,12 +426,12 @@ class _VarPro:
 
     def jac(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
         self._solve(theta)
-        d = self.dbasis(theta)  # (K, m, p)
-        da = d @ self.lin  # (K, m)
-        jac = da.T - self.ur @ (self.ur.T @ da.T)
-        dtf = d.transpose(0, 2, 1) @ self.f  # (K, p)
-        pinv_t = (self.ur / self.sr) @ self.vr.T  # (m, p)
-        jac -= pinv_t @ dtf.T
+        g, cols = self.dbasis(theta)  # (m, K, q), (K, q)
+        da = np.einsum("mkq,kq->mk", g, self.lin[cols])  # D_k lin, (m, K)
+        jac = da - self.ur @ (self.ur.T @ da)
+        gtf = np.einsum("mkq,m->kq", g, self.f)  # D_k^T f, nonzero entries only
+        pinv_t = (self.ur / self.sr) @ self.vr.T  # (Phi^+)^T, (m, p)
+        jac -= np.einsum("mkq,kq->mk", pinv_t[:, cols], gtf)
         return jac
 
     def linear(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, int]:
@@ -437,6 +452,7 @@ class _Attempt:
 
 
 _LSQ_STATUS = {
+    -2: f"stalled (cost fell < {STALL_RTOL:g} over {STALL_WINDOW} iterations)",
     -1: "improper input",
     0: "max_nfev reached",
     1: "gtol satisfied",
@@ -444,6 +460,24 @@ _LSQ_STATUS = {
     3: "xtol satisfied",
     4: "ftol and xtol satisfied",
 }
+
+
+class _StallMonitor:
+    """``least_squares`` callback: stop (status -2) when the cost has stalled.
+
+    Stalled means the cost fell by at most ``STALL_RTOL`` (relative) over the last
+    ``STALL_WINDOW`` iterations, a windowed form of MATLAB's TolFun that ends the slow crawl
+    along the valleys that near-collinear component pairs create.
+    """
+
+    def __init__(self) -> None:
+        self.history: list[float] = []
+
+    def __call__(self, intermediate_result: Any) -> None:
+        h = self.history
+        h.append(float(intermediate_result.cost))
+        if len(h) > STALL_WINDOW and h[-STALL_WINDOW - 1] - h[-1] <= STALL_RTOL * h[-1]:
+            raise StopIteration
 
 
 def _clip_inside(theta: NDArray, lb: NDArray, ub: NDArray) -> NDArray:
@@ -457,21 +491,29 @@ def _run_starts(
     starts: Sequence[tuple[str, NDArray[np.float64]]],
     lb: NDArray[np.float64],
     ub: NDArray[np.float64],
-    max_nfev: int,
 ) -> tuple[_Attempt | None, int, list[str]]:
     """Optimize from each start in turn until one converges with finite values.
 
-    Returns the accepted attempt (the first converged one, else the finite attempt of lowest
-    cost, else None), the number of starts tried and a log line per start.
+    Each attempt may use ``MAX_NFEV`` residual evaluations and all attempts together
+    ``TOTAL_NFEV``; an attempt that raises, goes non-finite or exhausts its evaluations moves on
+    to the next start.  Returns the finite attempt of lowest cost (normally the converged one
+    that ended the search; an earlier unconverged attempt is kept only if it is better), the
+    number of starts tried and one log line per start.
     """
     from scipy.optimize import least_squares
 
     best: _Attempt | None = None
     log: list[str] = []
     tried = 0
+    remaining = TOTAL_NFEV
     for label, start in starts:
+        if remaining <= 0:
+            break
         tried += 1
+        budget = min(MAX_NFEV, remaining)
         theta0 = _clip_inside(np.asarray(start, dtype=np.float64), lb, ub)
+        monitor = _StallMonitor()
+        solves_before = problem.n_solves
         try:
             with np.errstate(all="ignore"):
                 res = least_squares(
@@ -483,31 +525,41 @@ def _run_starts(
                     ftol=FTOL,
                     xtol=XTOL,
                     gtol=GTOL,
-                    max_nfev=max_nfev,
+                    max_nfev=budget,
                     x_scale="jac",
+                    callback=monitor if STALL_WINDOW > 0 else None,
                 )
                 theta = np.asarray(res.x, dtype=np.float64)
                 lin, cost, rank = problem.linear(theta)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError) as exc:
+            remaining -= max(problem.n_solves - solves_before, 1)
             log.append(f"start {tried} ({label}): raised {type(exc).__name__}: {exc}")
             continue
+        remaining -= int(res.nfev)
         finite = bool(np.isfinite(theta).all() and np.isfinite(lin).all() and math.isfinite(cost))
-        converged = finite and res.status > 0
         why = _LSQ_STATUS.get(int(res.status), f"status {res.status}")
         if not finite:
             log.append(f"start {tried} ({label}): non-finite result ({why})")
             continue
         log.append(f"start {tried} ({label}): {why} after {res.nfev} evaluations")
-        attempt = _Attempt(theta, lin, cost, converged, rank, problem.n_lin, f"{label}: {why}")
-        if converged:
-            return attempt, tried, log
+        converged = res.status > 0 or res.status == -2
+        attempt = _Attempt(
+            theta, lin, cost, converged, rank, problem.n_lin, f"start {tried} ({label})"
+        )
         if best is None or attempt.cost < best.cost:
             best = attempt
+        if converged:
+            break
     return best, tried, log
 
 
-def _fail_message(log: list[str]) -> str:
-    return "all start points failed: " + "; ".join(log)
+def _failed(model: str, order: int, tried: int, message: str) -> FitResult:
+    """A failed fit: NaN coefficients, R² and RMSE, with the reason in the message."""
+    names = coefficient_names(model, order)
+    nan = float("nan")
+    return FitResult(
+        model, order, names, np.full(len(names), nan), nan, nan, "failed", tried, message
+    )
 
 
 def _finish(
@@ -520,33 +572,27 @@ def _finish(
     to_coefficients: Callable[[_Attempt], NDArray[np.float64]],
 ) -> FitResult:
     names = coefficient_names(model, order)
-    nan = float("nan")
     if attempt is None:
-        return FitResult(
-            model, order, names, np.full(len(names), nan), nan, nan, "failed", tried,
-            _fail_message(log),
-        )
+        return _failed(model, order, tried, "all start points failed: " + "; ".join(log))
     coeffs = to_coefficients(attempt)
     if not np.isfinite(coeffs).all():
-        return FitResult(
-            model, order, names, np.full(len(names), nan), nan, nan, "failed", tried,
-            "non-finite coefficients after conversion; " + "; ".join(log),
-        )
+        return _failed(model, order, tried, "non-finite coefficients; " + "; ".join(log))
     with np.errstate(all="ignore"):
         r2, rmse = goodness_of_fit(data.y, evaluate(model, coeffs, data.x))
     if not math.isfinite(r2):
-        return FitResult(
-            model, order, names, np.full(len(names), nan), nan, nan, "failed", tried,
-            "non-finite goodness of fit; " + "; ".join(log),
-        )
+        return _failed(model, order, tried, "non-finite goodness of fit; " + "; ".join(log))
     status = "ok" if attempt.converged else "not_converged"
     notes = []
     if attempt.converged:
-        notes.append(f"converged from start {tried} ({attempt.info})")
+        notes.append(f"converged from {attempt.info}")
     else:
-        notes.append(f"no start converged within {MAX_NFEV} evaluations; best attempt kept")
+        notes.append(f"not converged; best finite attempt kept: {attempt.info}")
     if attempt.rank < attempt.n_lin:
         notes.append(f"rank-deficient basis: rank {attempt.rank} of {attempt.n_lin}")
+    if model in ("gauss", "sin"):
+        ratio = float(np.abs(coeffs[0::3]).max()) / max(float(np.abs(data.y).max()), 1e-300)
+        if ratio > CANCEL_RATIO:
+            notes.append(f"cancelling components: max |a| = {ratio:.3g} x max |y|")
     if data.m < len(names):
         notes.append(f"underdetermined: {data.m} points for {len(names)} coefficients")
     if tried > 1:
@@ -557,23 +603,21 @@ def _finish(
 # --------------------------------------------------------------------------------------------
 # gauss8 (Appendix A.1)
 # --------------------------------------------------------------------------------------------
-def _gauss_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, BasisFn]:
+def _gauss_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
     uc = u[:, None]
-    eye = np.eye(n)
+    cols = np.concatenate([np.arange(n), np.arange(n)])[:, None]
 
     def basis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
         z = (uc - theta[:n]) / theta[n:]
         return np.exp(-(z * z))
 
-    def dbasis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
+    def dbasis(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
         c = theta[n:]
         z = (uc - theta[:n]) / c
         e = np.exp(-(z * z))
         db = e * (2.0 * z / c)  # d/db_j of column j
         dc = db * z  # d/dc_j of column j: e * 2 z^2 / c
-        # (2n, m, n): parameter k touches column k mod n only
-        out = np.concatenate([db.T[:, :, None] * eye[:, None, :], dc.T[:, :, None] * eye[:, None, :]])
-        return out
+        return np.concatenate([db, dc], axis=1)[:, :, None], cols
 
     return basis, dbasis
 
@@ -685,7 +729,7 @@ def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
         ("even centres, width = 2 spacing", _even_start(data, n, 2.0)),
         ("even centres, width = spacing/2", _even_start(data, n, 0.5)),
     ]
-    attempt, tried, log = _run_starts(problem, starts, lb, ub, MAX_NFEV)
+    attempt, tried, log = _run_starts(problem, starts, lb, ub)
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         b = at.theta[:n] * data.xrange
@@ -700,10 +744,10 @@ def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
 # --------------------------------------------------------------------------------------------
 # sin8 (Appendix A.2)
 # --------------------------------------------------------------------------------------------
-def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, BasisFn]:
+def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
     uc = u[:, None]
     m = u.size
-    rows = np.arange(n)
+    cols = np.stack([2 * np.arange(n), 2 * np.arange(n) + 1], axis=1)
 
     def basis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
         arg = uc * theta
@@ -712,12 +756,12 @@ def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, BasisFn]:
         out[:, 1::2] = np.cos(arg)
         return out
 
-    def dbasis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
+    def dbasis(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
         arg = uc * theta
-        out = np.zeros((n, m, 2 * n))
-        out[rows, :, 2 * rows] = (uc * np.cos(arg)).T
-        out[rows, :, 2 * rows + 1] = (-uc * np.sin(arg)).T
-        return out
+        out = np.empty((m, n, 2))
+        out[:, :, 0] = uc * np.cos(arg)  # d sin(b_j u) / db_j
+        out[:, :, 1] = -uc * np.sin(arg)  # d cos(b_j u) / db_j
+        return out, cols
 
     return basis, dbasis
 
@@ -785,7 +829,7 @@ def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
         ("half-integer cycles", np.minimum(math.pi * cycles / span, 0.99 * nyquist)),
         ("integer cycles", np.minimum(2.0 * math.pi * cycles / span, 0.99 * nyquist)),
     ]
-    attempt, tried, log = _run_starts(problem, starts, lb, ub, MAX_NFEV)
+    attempt, tried, log = _run_starts(problem, starts, lb, ub)
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         alpha, beta = at.lin[0::2] * data.yscale, at.lin[1::2] * data.yscale
@@ -801,10 +845,11 @@ def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
 # --------------------------------------------------------------------------------------------
 # fourier8 (Appendix A.3)
 # --------------------------------------------------------------------------------------------
-def _fourier_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, BasisFn]:
+def _fourier_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
     uc = u[:, None]
     m = u.size
     k = np.arange(1, n + 1)
+    cols = np.arange(1, 2 * n + 1)[None, :]
 
     def basis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
         arg = uc * (k * theta[0])
@@ -814,13 +859,13 @@ def _fourier_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, BasisFn]:
         out[:, 2::2] = np.sin(arg)
         return out
 
-    def dbasis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
+    def dbasis(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
         arg = uc * (k * theta[0])
         ku = uc * k
-        out = np.zeros((1, m, 2 * n + 1))
-        out[0, :, 1::2] = -ku * np.sin(arg)
-        out[0, :, 2::2] = ku * np.cos(arg)
-        return out
+        out = np.empty((m, 1, 2 * n))
+        out[:, 0, 0::2] = -ku * np.sin(arg)  # d cos(i w u) / dw
+        out[:, 0, 1::2] = ku * np.cos(arg)  # d sin(i w u) / dw
+        return out, cols
 
     return basis, dbasis
 
@@ -844,13 +889,11 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     basis, dbasis = _fourier_basis(data.u, n)
     problem = _VarPro(data.v, basis, dbasis)
 
-    ug, vg = data.uniform()
+    _, vg = data.uniform()
     spec = np.abs(np.fft.rfft(vg - vg.mean()))
     k_peak = int(np.argmax(spec))
     w_peak = 2.0 * math.pi * max(0.5, k_peak) / span
-    candidates = [
-        float(np.clip(w_peak / k, lb[0], ub[0])) for k in range(1, n + 1)
-    ]
+    candidates = [float(np.clip(w_peak / k, lb[0], ub[0])) for k in range(1, n + 1)]
     costs = []
     for w in candidates:
         try:
@@ -860,7 +903,7 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
             costs.append(math.inf)
     ranked = sorted(range(n), key=lambda i: (not math.isfinite(costs[i]), costs[i], i))
     starts = [(f"w_peak/{i + 1}", np.array([candidates[i]])) for i in ranked]
-    attempt, tried, log = _run_starts(problem, starts, lb, ub, MAX_NFEV)
+    attempt, tried, log = _run_starts(problem, starts, lb, ub)
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         w = float(at.theta[0]) / data.xrange
@@ -912,14 +955,10 @@ def fit_poly_surface(points: ArrayLike, degree: int = 5) -> FitResult:
     design = _poly_design(x, y, d)
     norms = np.sqrt(np.einsum("ij,ij->j", design, design))
     safe = np.where(norms > 0.0, norms, 1.0)
-    nan = float("nan")
     try:
         sol, _, rank, _ = np.linalg.lstsq(design / safe, z, rcond=POLY_RCOND)
     except np.linalg.LinAlgError as exc:
-        return FitResult(
-            "poly", d, names, np.full(len(names), nan), nan, nan, "failed", 1,
-            f"least squares failed: {exc}", None,
-        )
+        return _failed("poly", d, 1, f"least squares failed: {exc}")
     coeffs = np.where(norms > 0.0, sol / safe, 0.0)
     r2, rmse = goodness_of_fit(z, design @ coeffs)
     p = len(names)

@@ -19,6 +19,7 @@ whether a cloud went through a file.
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import re
 from collections.abc import Iterable, Sequence
@@ -34,22 +35,22 @@ from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.mesh import Mesh
 
 __all__ = [
-    "UNIT_FACTORS",
     "DEFAULT_EXTENSIONS",
-    "PointCloud",
+    "UNIT_FACTORS",
     "DatasetEntry",
-    "write_ply_points",
-    "read_ply_points",
-    "write_ply_mesh",
-    "read_ply_mesh",
+    "PointCloud",
     "load_geometry",
+    "object_id_from_path",
+    "read_ply_mesh",
+    "read_ply_points",
+    "scan_dataset",
     "validate_mesh",
     "validate_points",
-    "object_id_from_path",
-    "scan_dataset",
+    "write_ply_mesh",
+    "write_ply_points",
 ]
 
-#: Length of one input unit in metres (Section 3.5: "all objects are transformed into the meter scale").
+#: Length of one input unit in metres (Section 3.5: objects "are transformed into the meter scale").
 UNIT_FACTORS: dict[str, float] = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 
 #: File extensions :func:`scan_dataset` looks for by default.
@@ -70,7 +71,7 @@ class PointCloud:
 
 @dataclass(frozen=True)
 class DatasetEntry:
-    """One object file of a user dataset: its id, class label, file and split ("train"/"test"/"all")."""
+    """One object file of a user dataset: id, class label, file, split (train/test/all)."""
 
     object_id: str
     class_name: str
@@ -79,7 +80,7 @@ class DatasetEntry:
 
 
 class _Unsupported(Exception):
-    """A valid file variant our numpy readers do not handle; :func:`load_geometry` falls back to open3d."""
+    """A valid file variant our numpy readers skip; :func:`load_geometry` falls back to open3d."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -146,7 +147,9 @@ def _ply_header(data: bytes, source: str) -> tuple[str, list[_PlyElement], int]:
     return fmt, elements, body
 
 
-def _read_ply(path: str | os.PathLike[str], want_faces: bool) -> tuple[NDArray[np.float64], NDArray[np.int64] | None]:
+def _read_ply(
+    path: str | os.PathLike[str], want_faces: bool
+) -> tuple[NDArray[np.float64], NDArray[np.int64] | None]:
     """Read vertices (and triangle faces if ``want_faces``) of a binary PLY with numpy only.
 
     Returns ``(vertices, faces)``; ``faces`` is None when the file has no face element.
@@ -169,7 +172,11 @@ def _read_ply(path: str | os.PathLike[str], want_faces: bool) -> tuple[NDArray[n
         for prop in element.properties:
             if prop[0] == "scalar":
                 fields.append((prop[2], order + prop[1]))
-            elif element.name == "face" and list_field is None and prop[3] in ("vertex_indices", "vertex_index"):
+            elif (
+                element.name == "face"
+                and list_field is None
+                and prop[3] in ("vertex_indices", "vertex_index")
+            ):
                 # Fast path: assume every face is a triangle, then check the counts.
                 fields.append(("__n", order + prop[1]))
                 fields.append((prop[3], order + prop[2], (3,)))
@@ -178,10 +185,17 @@ def _read_ply(path: str | os.PathLike[str], want_faces: bool) -> tuple[NDArray[n
                 raise _Unsupported(f"list property in element {element.name!r}")
         dtype = np.dtype(fields)
         available = (len(data) - offset) // dtype.itemsize if dtype.itemsize else 0
-        label = "vertices" if element.name == "vertex" else "faces" if element.name == "face" else element.name
+        label = (
+            "vertices"
+            if element.name == "vertex"
+            else "faces"
+            if element.name == "face"
+            else element.name
+        )
         if available < element.count:
             raise BadInputError(
-                source, f"truncated: header declares {element.count} {label}, file holds {available}"
+                source,
+                f"truncated: header declares {element.count} {label}, file holds {available}",
             )
         table = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
         offset += element.count * dtype.itemsize
@@ -192,7 +206,9 @@ def _read_ply(path: str | os.PathLike[str], want_faces: bool) -> tuple[NDArray[n
             vertices = np.column_stack([table["x"], table["y"], table["z"]]).astype(np.float64)
         elif element.name == "face" and want_faces:
             if list_field is None:
-                raise BadInputError(source, "cannot parse as PLY: face element lacks vertex_indices")
+                raise BadInputError(
+                    source, "cannot parse as PLY: face element lacks vertex_indices"
+                )
             if element.count and not np.all(table["__n"] == 3):
                 raise _Unsupported("non-triangle faces")
             faces = table[list_field].astype(np.int64).reshape(-1, 3)
@@ -218,7 +234,7 @@ def _ply_header_text(n_vertices: int, n_faces: int | None) -> bytes:
 
 
 def write_ply_points(path: str | os.PathLike[str], points: NDArray[np.floating]) -> None:
-    """Write a cloud as binary little-endian PLY with ``double`` x, y, z (exact round trip), atomically."""
+    """Write a cloud as binary little-endian PLY, ``double`` x y z (exact round trip); atomic."""
     pts = np.ascontiguousarray(np.asarray(points, dtype="<f8").reshape(-1, 3))
     with atomic_write(path, "wb") as handle:
         handle.write(_ply_header_text(len(pts), None))
@@ -230,12 +246,14 @@ def read_ply_points(path: str | os.PathLike[str]) -> NDArray[np.float64]:
     try:
         vertices, _ = _read_ply(path, want_faces=False)
     except _Unsupported as exc:
-        raise BadInputError(str(path), f"read_ply_points reads binary PLY only ({exc}); use load_geometry") from None
+        raise BadInputError(
+            str(path), f"read_ply_points reads binary PLY only ({exc}); use load_geometry"
+        ) from None
     return vertices
 
 
 def write_ply_mesh(path: str | os.PathLike[str], mesh: Mesh) -> None:
-    """Write a triangle mesh as binary little-endian PLY (double vertices, int32 indices), atomically."""
+    """Write a triangle mesh as binary little-endian PLY (double vertices, int32 faces); atomic."""
     vertices = np.ascontiguousarray(np.asarray(mesh.vertices, dtype="<f8").reshape(-1, 3))
     faces = np.asarray(mesh.faces).reshape(-1, 3)
     if len(faces) and (faces.min() < 0 or faces.max() > np.iinfo(np.int32).max):
@@ -250,11 +268,13 @@ def write_ply_mesh(path: str | os.PathLike[str], mesh: Mesh) -> None:
 
 
 def read_ply_mesh(path: str | os.PathLike[str]) -> Mesh:
-    """Read a binary triangle-mesh PLY (numpy only); a PLY without faces gives a mesh with no faces."""
+    """Read a binary triangle-mesh PLY (numpy only); a PLY without faces gives a face-less mesh."""
     try:
         vertices, faces = _read_ply(path, want_faces=True)
     except _Unsupported as exc:
-        raise BadInputError(str(path), f"read_ply_mesh reads binary triangle PLY only ({exc}); use load_geometry") from None
+        raise BadInputError(
+            str(path), f"read_ply_mesh reads binary triangle PLY only ({exc}); use load_geometry"
+        ) from None
     return Mesh(vertices, np.zeros((0, 3), np.int64) if faces is None else faces)
 
 
@@ -291,7 +311,7 @@ def _text_lines(data: bytes, source: str, fmt: str) -> list[str]:
 
 
 def _read_off(path: str | os.PathLike[str]) -> Mesh:
-    """Parse an OFF mesh, including ModelNet's quirk of counts glued to the keyword ("OFF490 518 0").
+    """Parse OFF, with ModelNet's quirk of counts glued to the keyword ("OFF490 518 0").
 
     Vertex lines may carry extra columns (colours), which are ignored; polygons with more than
     three corners are fan-triangulated. The common all-triangle case is parsed in one numpy call.
@@ -311,7 +331,9 @@ def _read_off(path: str | os.PathLike[str]) -> Mesh:
         counts = [int(w) for w in counts_text.split()]
         n_vertices, n_faces = counts[0], counts[1]
     except (ValueError, IndexError):
-        raise BadInputError(source, f"cannot parse as OFF: bad counts line {counts_text!r}") from None
+        raise BadInputError(
+            source, f"cannot parse as OFF: bad counts line {counts_text!r}"
+        ) from None
     if n_vertices < 0 or n_faces < 0:
         raise BadInputError(source, "cannot parse as OFF: negative counts")
     if len(rest) < n_vertices + n_faces:
@@ -337,7 +359,7 @@ def _read_off(path: str | os.PathLike[str]) -> Mesh:
 
 
 def _fan_triangulate(face_lines: Sequence[str]) -> NDArray[np.int64]:
-    """Triangulate OFF polygon lines ``k i0 i1 ... [colour]`` as fans (slow path, mixed polygons)."""
+    """Fan-triangulate OFF polygon lines ``k i0 i1 ... [colour]`` (slow path, mixed polygons)."""
     triangles: list[NDArray[np.int64]] = []
     for line in face_lines:
         words = np.array(line.split()[: int(line.split()[0]) + 1], dtype=np.int64)
@@ -348,8 +370,11 @@ def _fan_triangulate(face_lines: Sequence[str]) -> NDArray[np.int64]:
     return np.concatenate(triangles) if triangles else np.zeros((0, 3), np.int64)
 
 
-_PCD_TYPES = {("F", 4): "f4", ("F", 8): "f8", ("I", 1): "i1", ("I", 2): "i2", ("I", 4): "i4",
-              ("I", 8): "i8", ("U", 1): "u1", ("U", 2): "u2", ("U", 4): "u4", ("U", 8): "u8"}  # fmt: skip
+#: PCD (TYPE, SIZE) -> numpy dtype code; F is float, I signed and U unsigned integer.
+_PCD_TYPES = {
+    **{("F", size): f"f{size}" for size in (4, 8)},
+    **{(kind, size): f"{kind.lower()}{size}" for kind in "IU" for size in (1, 2, 4, 8)},
+}
 
 
 def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
@@ -384,8 +409,10 @@ def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
         sizes = [int(s) for s in header.get("SIZE", ["4"] * len(fields))]
         types = header.get("TYPE", ["F"] * len(fields))
         counts = [int(c) for c in header.get("COUNT", ["1"] * len(fields))]
-        n_points = int(header["POINTS"][0]) if "POINTS" in header else int(header["WIDTH"][0]) * int(
-            header.get("HEIGHT", ["1"])[0]
+        n_points = (
+            int(header["POINTS"][0])
+            if "POINTS" in header
+            else int(header["WIDTH"][0]) * int(header.get("HEIGHT", ["1"])[0])
         )
         mode = header["DATA"][0].lower()
         if not (len(sizes) == len(types) == len(counts) == len(fields)):
@@ -406,7 +433,9 @@ def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
             raise BadInputError(source, "cannot parse as PCD: unknown SIZE/TYPE") from None
         available = (len(data) - pos) // dtype.itemsize
         if available < n_points:
-            raise BadInputError(source, f"truncated: header declares {n_points} points, file holds {available}")
+            raise BadInputError(
+                source, f"truncated: header declares {n_points} points, file holds {available}"
+            )
         table = np.frombuffer(data, dtype=dtype, count=n_points, offset=pos)
         points = np.column_stack([table[a][:, 0] for a in "xyz"]).astype(np.float64)
     elif mode == "ascii":
@@ -414,7 +443,9 @@ def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
         usecols = [int(columns[fields.index(a)]) for a in "xyz"]
         lines = _text_lines(data[pos:], source, "PCD")
         if len(lines) < n_points:
-            raise BadInputError(source, f"truncated: header declares {n_points} points, file holds {len(lines)}")
+            raise BadInputError(
+                source, f"truncated: header declares {n_points} points, file holds {len(lines)}"
+            )
         try:
             table = np.array(" ".join(lines[:n_points]).split(), dtype=np.float64)
             points = table.reshape(n_points, -1)[:, usecols]
@@ -441,13 +472,17 @@ def _read_xyz(path: str | os.PathLike[str]) -> NDArray[np.float64]:
 def _read_npy(path: str | os.PathLike[str]) -> NDArray[np.float64]:
     """Read an ``.npy`` array of shape (n, 3) or (n, >=3) (first three columns are x, y, z)."""
     source = str(path)
-    _read_bytes(path)  # existence / emptiness checks with our messages
+    data = _read_bytes(path)
+    if not data.startswith(b"\x93NUMPY"):
+        raise BadInputError(source, "cannot parse as NPY: missing the NumPy file signature")
     try:
-        array = np.load(path, allow_pickle=False)
+        array = np.load(io.BytesIO(data), allow_pickle=False)
     except (ValueError, OSError, EOFError) as exc:
         raise BadInputError(source, f"cannot parse as NPY: {exc}") from None
     if array.ndim != 2 or array.shape[1] < 3:
-        raise BadInputError(source, f"NPY array has shape {array.shape}, expected (n, 3) or (n, >=3)")
+        raise BadInputError(
+            source, f"NPY array has shape {array.shape}, expected (n, 3) or (n, >=3)"
+        )
     try:
         return np.asarray(array[:, :3], dtype=np.float64)
     except (TypeError, ValueError):
@@ -455,7 +490,7 @@ def _read_npy(path: str | os.PathLike[str]) -> NDArray[np.float64]:
 
 
 def _open3d_mesh(path: str | os.PathLike[str], fmt: str) -> Mesh:
-    """Read a mesh with open3d; open3d returns empty geometry on garbage, which we turn into an error."""
+    """Read a mesh with open3d, which returns empty geometry on garbage: we raise instead."""
     import open3d as o3d
 
     _read_bytes(path)
@@ -502,10 +537,14 @@ def _load_raw(path: Path) -> Mesh | PointCloud:
         return PointCloud(_read_xyz(path))
     if ext == ".npy":
         return PointCloud(_read_npy(path))
-    raise BadInputError(str(path), f"unsupported file extension {ext!r}; supported: {', '.join(DEFAULT_EXTENSIONS)}")
+    raise BadInputError(
+        str(path), f"unsupported file extension {ext!r}; supported: {', '.join(DEFAULT_EXTENSIONS)}"
+    )
 
 
-def load_geometry(path: str | os.PathLike[str], units: str = "m", validate: bool = True) -> Mesh | PointCloud:
+def load_geometry(
+    path: str | os.PathLike[str], units: str = "m", validate: bool = True
+) -> Mesh | PointCloud:
     """Load a mesh (.off .ply .obj .stl) or a cloud (.ply without faces, .pcd .xyz .npy) in metres.
 
     Section 3.5: objects from every resource are scaled to metres; ``units`` is the unit the file
@@ -551,7 +590,9 @@ def _check_coordinates(coords: NDArray[np.float64], source: str, what: str) -> N
         raise BadInputError(source, f"empty: no {what}")
     finite = np.isfinite(coords).all(axis=1)
     if not finite.all():
-        raise BadInputError(source, f"{int((~finite).sum())} {what} have NaN or infinite coordinates")
+        raise BadInputError(
+            source, f"{int((~finite).sum())} {what} have NaN or infinite coordinates"
+        )
 
 
 def validate_mesh(mesh: Mesh, source: str) -> None:
@@ -567,7 +608,9 @@ def validate_mesh(mesh: Mesh, source: str) -> None:
         raise BadInputError(source, "mesh has no faces")
     if faces.min() < 0 or faces.max() >= len(vertices):
         raise BadInputError(
-            source, f"face indices out of range: [{int(faces.min())}, {int(faces.max())}] for {len(vertices)} vertices"
+            source,
+            f"face indices out of range: [{int(faces.min())}, {int(faces.max())}] "
+            f"for {len(vertices)} vertices",
         )
     area = mesh.area()
     diagonal = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
@@ -624,7 +667,9 @@ def object_id_from_path(relative_path: str | os.PathLike[str]) -> str:
 
 
 def _visible(entries: Iterable[os.DirEntry[str]]) -> list[os.DirEntry[str]]:
-    return sorted((e for e in entries if not e.name.startswith(".")), key=lambda e: os.fsencode(e.name))
+    return sorted(
+        (e for e in entries if not e.name.startswith(".")), key=lambda e: os.fsencode(e.name)
+    )
 
 
 def scan_dataset(
@@ -646,7 +691,14 @@ def scan_dataset(
 
     def add(entry: os.DirEntry[str], class_name: str, split: str, relative: str) -> None:
         if entry.is_file() and os.path.splitext(entry.name)[1].lower() in wanted:
-            found.append((os.fsencode(relative), DatasetEntry(object_id_from_path(relative), class_name, Path(entry.path), split)))
+            found.append(
+                (
+                    os.fsencode(relative),
+                    DatasetEntry(
+                        object_id_from_path(relative), class_name, Path(entry.path), split
+                    ),
+                )
+            )
 
     with os.scandir(base) as classes:
         for class_dir in _visible(classes):
@@ -657,11 +709,18 @@ def scan_dataset(
                     if item.is_dir() and item.name.lower() in _SPLITS:
                         with os.scandir(item.path) as files:
                             for f in _visible(files):
-                                add(f, class_dir.name, item.name.lower(), f"{class_dir.name}/{item.name}/{f.name}")
+                                add(
+                                    f,
+                                    class_dir.name,
+                                    item.name.lower(),
+                                    f"{class_dir.name}/{item.name}/{f.name}",
+                                )
                     else:
                         add(item, class_dir.name, "all", f"{class_dir.name}/{item.name}")
     if not found:
-        raise ConfigError("dataset.root", f"no files with extensions {sorted(wanted)} under {str(base)!r}")
+        raise ConfigError(
+            "dataset.root", f"no files with extensions {sorted(wanted)} under {str(base)!r}"
+        )
     found.sort(key=lambda pair: pair[0])
     entries = [entry for _, entry in found]
     seen: dict[str, Path] = {}
@@ -669,7 +728,8 @@ def scan_dataset(
         if entry.object_id in seen:
             raise ConfigError(
                 "dataset.root",
-                f"files {str(seen[entry.object_id])!r} and {str(entry.path)!r} map to the same object id "
+                f"files {str(seen[entry.object_id])!r} and {str(entry.path)!r} map to the same "
+                f"object id "
                 f"{entry.object_id!r}; rename one",
             )
         seen[entry.object_id] = entry.path

@@ -22,28 +22,28 @@ from numpy.typing import ArrayLike, NDArray
 from cloudsig.mesh import Mesh
 
 __all__ = [
-    "rotation_matrix",
-    "rotation_from_z",
-    "random_rotation",
     "box",
     "boxes",
-    "frustum",
-    "cylinder",
-    "cone",
-    "cylinder_between",
-    "sphere",
-    "ellipsoid",
-    "superellipsoid",
-    "icosphere",
     "capsule",
-    "torus",
-    "revolve",
-    "extrude",
-    "triangulate_polygon",
-    "rounded_rectangle",
+    "cone",
+    "cylinder",
+    "cylinder_between",
     "ellipse_outline",
-    "tube",
+    "ellipsoid",
+    "extrude",
+    "frustum",
+    "icosphere",
+    "random_rotation",
+    "revolve",
+    "rotation_from_z",
+    "rotation_matrix",
+    "rounded_rectangle",
     "signed_volume",
+    "sphere",
+    "superellipsoid",
+    "torus",
+    "triangulate_polygon",
+    "tube",
 ]
 
 _EPS = 1e-12
@@ -138,7 +138,9 @@ def box(size: ArrayLike, center: ArrayLike = (0.0, 0.0, 0.0)) -> Mesh:
 # --------------------------------------------------------------------------------------------
 def _compact(vertices: NDArray[np.float64], faces: NDArray[np.int64]) -> Mesh:
     """Drop faces with a repeated index and the vertices no face uses, then re-index."""
-    keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
+    keep = (
+        (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
+    )
     faces = faces[keep]
     used, inverse = np.unique(faces.ravel(), return_inverse=True)
     return Mesh(vertices[used], inverse.reshape(-1, 3))
@@ -159,7 +161,9 @@ def _ring_faces(n_rings: int, segments: int, closed_rings: bool = False) -> NDAr
     b = ii * segments + j1
     c = i1 * segments + j1
     d = i1 * segments + jj
-    return np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)], axis=-1).reshape(-1, 3)
+    return np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)], axis=-1).reshape(
+        -1, 3
+    )
 
 
 def revolve(
@@ -268,7 +272,9 @@ def ellipsoid(
 ) -> Mesh:
     """Axis-aligned ellipsoid with semi-axes ``radii`` (a, b, c), centred at ``center``."""
     unit = sphere(1.0, segments, rings)
-    return Mesh(unit.vertices * np.asarray(radii, dtype=float) + np.asarray(center, float), unit.faces)
+    return Mesh(
+        unit.vertices * np.asarray(radii, dtype=float) + np.asarray(center, float), unit.faces
+    )
 
 
 def superellipsoid(
@@ -510,12 +516,17 @@ def extrude(
     return Mesh(verts, faces)
 
 
-def rounded_rectangle(width: float, height: float, radius: float, corner_segments: int = 6) -> NDArray[np.float64]:
+def rounded_rectangle(
+    width: float, height: float, radius: float, corner_segments: int = 6
+) -> NDArray[np.float64]:
     """Counter-clockwise outline (n, 2) of a ``width`` x ``height`` rectangle with round corners."""
     r = min(radius, 0.5 * min(width, height) * 0.999)
     cx = np.array([1, -1, -1, 1]) * (width / 2 - r)
     cy = np.array([1, 1, -1, -1]) * (height / 2 - r)
-    t = np.linspace(0.0, np.pi / 2, corner_segments + 1)[None, :] + (np.pi / 2) * np.arange(4)[:, None]
+    t = (
+        np.linspace(0.0, np.pi / 2, corner_segments + 1)[None, :]
+        + (np.pi / 2) * np.arange(4)[:, None]
+    )
     pts = np.stack([cx[:, None] + r * np.cos(t), cy[:, None] + r * np.sin(t)], -1)
     return pts.reshape(-1, 2)
 

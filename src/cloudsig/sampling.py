@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from cloudsig.errors import BadInputError
 from cloudsig.mesh import Mesh
 
-__all__ = ["SAMPLING_METHODS", "sample_surface", "resample_points"]
+__all__ = ["SAMPLING_METHODS", "resample_points", "sample_surface"]
 
 SAMPLING_METHODS = ("uniform", "poisson")
 
@@ -25,9 +25,7 @@ POISSON_OVERSAMPLING = 5
 _ALPHA = 8.0
 
 
-def _uniform(
-    mesh: Mesh, n_points: int, rng: np.random.Generator
-) -> NDArray[np.float64]:
+def _uniform(mesh: Mesh, n_points: int, rng: np.random.Generator) -> NDArray[np.float64]:
     """Area-weighted face choice + uniform barycentric coordinates (the square-root trick)."""
     areas = mesh.triangle_areas()
     total = float(areas.sum())
@@ -35,7 +33,9 @@ def _uniform(
         raise BadInputError("mesh", "cannot sample a surface of zero area")
     cdf = np.cumsum(areas)
     # Inverse-CDF face choice: exact area weighting without rng.choice's normalization check.
-    face = np.minimum(np.searchsorted(cdf, rng.random(n_points) * cdf[-1], side="right"), len(areas) - 1)
+    face = np.minimum(
+        np.searchsorted(cdf, rng.random(n_points) * cdf[-1], side="right"), len(areas) - 1
+    )
     r1, r2 = rng.random((2, n_points))
     s = np.sqrt(r1)
     a, b, c = (mesh.vertices[mesh.faces[face, k]] for k in range(3))
@@ -97,7 +97,9 @@ def sample_surface(
     thinned by weighted sample elimination (Yuksel 2015). Both are determined by ``rng``.
     """
     if method not in SAMPLING_METHODS:
-        raise ValueError(f"unknown sampling method {method!r}; allowed: {', '.join(SAMPLING_METHODS)}")
+        raise ValueError(
+            f"unknown sampling method {method!r}; allowed: {', '.join(SAMPLING_METHODS)}"
+        )
     if n_points < 0:
         raise ValueError("n_points must be non-negative")
     if len(mesh.faces) == 0:

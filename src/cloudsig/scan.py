@@ -27,17 +27,17 @@ from cloudsig.mesh import Mesh
 from cloudsig.sampling import resample_points, sample_surface
 
 __all__ = [
+    "ICP_METHODS",
     "ScanView",
-    "quaternion_to_rotation",
-    "rotation_to_quaternion",
-    "local_to_global",
     "global_to_local",
+    "local_to_global",
     "look_at_rotation",
+    "quaternion_to_rotation",
+    "register_views",
+    "rotation_to_quaternion",
+    "scan_object",
     "scan_poses",
     "simulate_scan",
-    "ICP_METHODS",
-    "register_views",
-    "scan_object",
 ]
 
 
@@ -60,7 +60,7 @@ class ScanView:
 
 
 def quaternion_to_rotation(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation matrix (3, 3) of the quaternion ``q = (qx, qy, qz, w)`` (Tango's order, Section 3.4).
+    """Rotation matrix (3, 3) of the quaternion ``q = (qx, qy, qz, w)`` (Tango order, Section 3.4).
 
     ``q`` is normalized first; Hamilton convention, so ``R @ p`` rotates a column vector ``p``
     and ``q`` and ``-q`` give the same matrix. This is the transpose of the 3x3 block printed in
@@ -81,7 +81,7 @@ def quaternion_to_rotation(q: ArrayLike) -> NDArray[np.float64]:
 
 
 def rotation_to_quaternion(rotation: ArrayLike) -> NDArray[np.float64]:
-    """Unit quaternion ``(qx, qy, qz, w)`` with ``w >= 0`` of a proper rotation matrix (Shepperd's method)."""
+    """Unit quaternion ``(qx, qy, qz, w)``, ``w >= 0``, of a rotation matrix (Shepperd's method)."""
     m = np.asarray(rotation, dtype=np.float64).reshape(3, 3)
     trace = np.trace(m)
     # Pick the largest of 4w^2, 4x^2, 4y^2, 4z^2 for numerical stability.
@@ -104,20 +104,30 @@ def rotation_to_quaternion(rotation: ArrayLike) -> NDArray[np.float64]:
     return -qa if qa[3] < 0 else qa
 
 
-def local_to_global(points_local: ArrayLike, position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
-    """Map device-frame points to the global frame: ``p_g = R(Q) p + P`` (Section 3.4, corrected)."""
+def local_to_global(
+    points_local: ArrayLike, position: ArrayLike, quaternion: ArrayLike
+) -> NDArray[np.float64]:
+    """Device-frame points to the global frame: ``p_g = R(Q) p + P`` (Section 3.4, corrected)."""
     pts = np.asarray(points_local, dtype=np.float64).reshape(-1, 3)
-    return pts @ quaternion_to_rotation(quaternion).T + np.asarray(position, dtype=np.float64).reshape(3)
+    return pts @ quaternion_to_rotation(quaternion).T + np.asarray(
+        position, dtype=np.float64
+    ).reshape(3)
 
 
-def global_to_local(points_global: ArrayLike, position: ArrayLike, quaternion: ArrayLike) -> NDArray[np.float64]:
+def global_to_local(
+    points_global: ArrayLike, position: ArrayLike, quaternion: ArrayLike
+) -> NDArray[np.float64]:
     """Inverse of :func:`local_to_global`: ``p = R(Q)^T (p_g - P)``."""
     pts = np.asarray(points_global, dtype=np.float64).reshape(-1, 3)
-    return (pts - np.asarray(position, dtype=np.float64).reshape(3)) @ quaternion_to_rotation(quaternion)
+    return (pts - np.asarray(position, dtype=np.float64).reshape(3)) @ quaternion_to_rotation(
+        quaternion
+    )
 
 
-def look_at_rotation(eye: ArrayLike, target: ArrayLike, up: ArrayLike = (0.0, 0.0, 1.0)) -> NDArray[np.float64]:
-    """Device orientation (columns: device x, y, z in global coordinates) with z gazing from ``eye`` to ``target``.
+def look_at_rotation(
+    eye: ArrayLike, target: ArrayLike, up: ArrayLike = (0.0, 0.0, 1.0)
+) -> NDArray[np.float64]:
+    """Device orientation (columns: device x, y, z axes) with z gazing from ``eye`` at ``target``.
 
     Section 3.4: the local z-axis is the line of gaze. Device x is horizontal (perpendicular to
     ``up`` and the gaze); when gazing along ``up`` the global x-axis is used instead.
@@ -138,7 +148,7 @@ def look_at_rotation(eye: ArrayLike, target: ArrayLike, up: ArrayLike = (0.0, 0.
 def scan_poses(
     center: ArrayLike, radius: float, n_horizontal: int = 8, n_vertical: int = 4
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """True device poses ``(P, R)`` of the scanning procedure of Section 3.3, all gazing at ``center``.
+    """True device poses ``(P, R)`` of the scanning procedure of Section 3.3, gazing at ``center``.
 
     First a 360 degree horizontal ring of ``n_horizontal`` views at the object's height (global
     z is up), then a 360 degree vertical ring of ``n_vertical`` views in a vertical plane at
@@ -155,18 +165,28 @@ def scan_poses(
     plane = np.pi / max(n_horizontal, 1)
     for k in range(n_vertical):
         e = 2.0 * np.pi * (k + 0.5) / n_vertical
-        eye = c + radius * np.array([np.cos(e) * np.cos(plane), np.cos(e) * np.sin(plane), np.sin(e)])
+        eye = c + radius * np.array(
+            [np.cos(e) * np.cos(plane), np.cos(e) * np.sin(plane), np.sin(e)]
+        )
         poses.append((eye, look_at_rotation(eye, c)))
     return poses
 
 
+def _axis_angle_matrix(rotvec: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation matrix of a rotation vector (Rodrigues' formula)."""
+    angle = float(np.linalg.norm(rotvec))
+    if angle == 0.0:
+        return np.eye(3)
+    kx, ky, kz = rotvec / angle
+    k = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
+    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
+
+
 def _small_rotation(rng: np.random.Generator, sigma_rad: float) -> NDArray[np.float64]:
-    """Rotation about a uniformly random axis by an angle drawn from N(0, sigma) (Rodrigues)."""
+    """Rotation about a uniformly random axis by an angle drawn from N(0, sigma)."""
     axis = rng.normal(size=3)
-    axis /= np.linalg.norm(axis)
     angle = rng.normal(0.0, sigma_rad)
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    return _axis_angle_matrix(angle * axis / np.linalg.norm(axis))
 
 
 # --------------------------------------------------------------------------------------------
@@ -228,7 +248,90 @@ def simulate_scan(
     return views
 
 
-ICP_METHODS = ("point_to_point", "point_to_plane")
+ICP_METHODS = ("point_to_plane", "point_to_point")
+#: Neighbours used to estimate the model's normals for point-to-plane ICP.
+_NORMAL_NEIGHBOURS = 20
+#: Scale of the Cauchy weights of point-to-plane ICP, as a fraction of the correspondence distance.
+_CAUCHY_FRACTION = 1.0 / 3.0
+
+
+def _voxel_downsample(points: NDArray[np.float64], voxel: float) -> NDArray[np.float64]:
+    """Centroid of the points in each occupied cube of side ``voxel`` (deterministic)."""
+    if voxel <= 0 or len(points) == 0:
+        return points
+    keys = np.floor((points - points.min(axis=0)) / voxel).astype(np.int64)
+    _, inverse, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    sums = np.column_stack(
+        [np.bincount(inverse, weights=points[:, k], minlength=len(counts)) for k in range(3)]
+    )
+    return sums / counts[:, None]
+
+
+def _estimate_normals(points: NDArray[np.float64], tree: Any) -> NDArray[np.float64]:
+    """Unoriented unit normals: the least-variance axis of each point's nearest neighbours (PCA)."""
+    k = min(_NORMAL_NEIGHBOURS, len(points))
+    _, idx = tree.query(points, k=k)
+    neighbours = points[idx.reshape(len(points), k)]
+    centred = neighbours - neighbours.mean(axis=1, keepdims=True)
+    covariance = np.einsum("nki,nkj->nij", centred, centred)
+    _, vectors = np.linalg.eigh(covariance)
+    return vectors[:, :, 0]
+
+
+def _icp_point_to_plane(
+    source: NDArray[np.float64],
+    target: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    tree: Any,
+    max_distance: float,
+    iterations: int,
+    transform: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Point-to-plane ICP (Chen and Medioni 1992), linearized; numpy only, bitwise reproducible.
+
+    Each step pairs every source point with its nearest target point within ``max_distance`` and
+    solves the weighted normal equations of ``sum w ((R p + t - q) . n)^2`` for a small rotation
+    (about the target's centroid, scaled by its RMS radius so rotation and translation are
+    commensurate) and a translation. Cauchy weights ``w = 1 / (1 + (r / s)^2)``,
+    ``s = max_distance / 3``, damp pairs from the part of the view the target does not cover.
+    Directions the surface does not constrain (sliding along a plane, turning about an axis of
+    revolution) have near-zero singular values; the pseudo-inverse drops them (``rcond = 1e-4``).
+    Stops after ``iterations`` steps, when the step is negligible, or when the correspondences
+    repeat those of one or two steps before (converged, or a 2-cycle between two pairings).
+    Sums use ``einsum`` (fixed order), unlike open3d's threaded reductions, whose last bits vary
+    from run to run.
+    """
+    centre = target.mean(axis=0)
+    scale = float(np.sqrt(np.mean(np.sum((target - centre) ** 2, axis=1)))) or 1.0
+    rotation, translation = transform[:3, :3].copy(), transform[:3, 3].copy()
+    previous: list[NDArray[np.int64]] = []
+    for _ in range(iterations):
+        moved = source @ rotation.T + translation
+        distance, idx = tree.query(moved, distance_upper_bound=max_distance)
+        ok = np.isfinite(distance)
+        if ok.sum() < 6:
+            break
+        pairs = np.where(ok, idx, -1)
+        if any(np.array_equal(pairs, old) for old in previous):
+            break  # same correspondences as one or two steps ago: converged or cycling
+        previous = [pairs, *previous[:1]]
+        p, q, n = moved[ok], target[idx[ok]], normals[idx[ok]]
+        a = np.hstack([np.cross((p - centre) / scale, n), n])
+        b = np.einsum("ij,ij->i", q - p, n)
+        w = 1.0 / (1.0 + (b / (_CAUCHY_FRACTION * max_distance)) ** 2)
+        ata = np.einsum("ki,k,kj->ij", a, w, a)
+        atb = np.einsum("ki,k,k->i", a, w, b)
+        step = np.linalg.lstsq(ata, atb, rcond=1e-4)[0]
+        delta = _axis_angle_matrix(step[:3] / scale)
+        # p' = centre + delta (p - centre) + t, composed onto the current transform.
+        rotation = delta @ rotation
+        translation = delta @ (translation - centre) + centre + step[3:]
+        if np.linalg.norm(step) < 1e-6 * max_distance:
+            break
+    result = np.eye(4)
+    result[:3, :3], result[:3, 3] = rotation, translation
+    return result
 
 
 def register_views(
@@ -236,59 +339,86 @@ def register_views(
     voxel_size: float | None = None,
     icp_max_distance: float | None = None,
     icp_iterations: int = 50,
-    icp_method: str = "point_to_point",
+    icp_method: str = "point_to_plane",
     n_points: int | None = None,
     rng: np.random.Generator | None = None,
 ) -> NDArray[np.float64]:
     """Pose registration of Section 3.3: merge views into one global cloud (metres, (n, 3)).
 
     Each view is taken to the global frame with its recorded pose (Section 3.4), then refined by
-    ICP (open3d; point-to-point by default, or point-to-plane with normals from the 20 nearest
-    neighbours) against the model merged so far, in scan order: the horizontal ring builds the
-    side cloud and the vertical passes are registered onto it. ICP runs on copies
-    voxel-down-sampled at ``voxel_size`` (default: 1/100 of the bounding-box diagonal ``D`` of
-    all views), coarse to fine: correspondences up to ``icp_max_distance`` (default ``0.03 D``,
-    about twice the default drift of :func:`simulate_scan`), then up to a third of it, which
-    keeps the part of a view not yet in the model from dragging the view sideways. The
-    full-resolution view is moved by the found transform and appended. With ``n_points`` the
-    merged cloud is brought to that size by :func:`resample_points` with ``rng``.
+    ICP against the model merged so far, in scan order: the horizontal ring builds the side
+    cloud and the vertical passes are registered onto it. The model is the union of the views
+    registered so far, each voxel-down-sampled on its own at ``voxel_size`` (default: 1/100 of
+    the bounding-box diagonal ``D`` of all views), with normals estimated once per view from that
+    view alone. ICP aligns the down-sampled view coarse to fine: ``icp_iterations`` steps with
+    correspondences up to ``icp_max_distance`` (default ``0.05 D``, about twice the default drift
+    of :func:`simulate_scan`), then as many up to a third of it. The full-resolution view is
+    moved by the found transform and appended to the result.
+
+    ``icp_method``: "point_to_plane" (default; our numpy implementation, normals by PCA of 20
+    neighbours) lets the not yet modelled part of a view slide along the surface, where
+    point-to-point ICP drags the view sideways on partial overlaps; "point_to_point" uses open3d's
+    ``registration_icp``. Both are bitwise reproducible (open3d's point-to-plane is not: its
+    threaded sums vary in the last bit). With ``n_points`` the merged cloud is brought to that size
+    by :func:`resample_points` with ``rng``.
     """
-    import open3d as o3d
+    from scipy.spatial import cKDTree
 
     if not views:
         raise ValueError("no views to register")
     if icp_method not in ICP_METHODS:
         raise ValueError(f"unknown icp_method {icp_method!r}; allowed: {', '.join(ICP_METHODS)}")
-    reg = o3d.pipelines.registration
     clouds = [local_to_global(v.points_local, v.position, v.quaternion) for v in views]
     everything = np.concatenate(clouds)
     diagonal = float(np.linalg.norm(everything.max(axis=0) - everything.min(axis=0)))
     voxel = voxel_size if voxel_size is not None else diagonal / 100.0
-    max_distance = icp_max_distance if icp_max_distance is not None else 0.03 * diagonal
-    plane = icp_method == "point_to_plane"
-    estimation = reg.TransformationEstimationPointToPlane() if plane else reg.TransformationEstimationPointToPoint()
-    criteria = reg.ICPConvergenceCriteria(max_iteration=icp_iterations)
+    max_distance = icp_max_distance if icp_max_distance is not None else 0.05 * diagonal
+    schedule = (max_distance, max_distance / 3.0)
 
-    def downsampled(points: NDArray[np.float64], normals: bool = False) -> Any:
-        pcd = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
-        if voxel > 0:
-            pcd = pcd.voxel_down_sample(voxel)
-        if normals:
-            pcd.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(20))
-        return pcd
+    plane = icp_method == "point_to_plane"
+
+    def patch(
+        points: NDArray[np.float64],
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """A view's down-sampled points and (point-to-plane) their normals, from that view alone."""
+        small = _voxel_downsample(points, voxel)
+        if not plane or len(small) < 3:
+            return small, np.zeros_like(small) if plane else None
+        return small, _estimate_normals(small, cKDTree(small))
 
     merged = [clouds[0]]
+    first_points, first_normals = patch(clouds[0])
+    model_points, model_normals = [first_points], [first_normals]
     for cloud in clouds[1:]:
-        if len(cloud) >= 3:
-            model = downsampled(np.concatenate(merged), normals=plane)
-            source = downsampled(cloud)
-            transform = np.eye(4)
-            if len(model.points) >= 3 and len(source.points) >= 3:
-                for distance in (max_distance, max_distance / 3.0):
-                    result = reg.registration_icp(source, model, distance, transform, estimation, criteria)
+        source = _voxel_downsample(cloud, voxel)
+        target = np.concatenate(model_points)
+        transform = np.eye(4)
+        if len(target) >= 3 and len(source) >= 3:
+            if plane:
+                tree = cKDTree(target)
+                normals = np.concatenate(model_normals)  # type: ignore[arg-type]
+                for distance in schedule:
+                    transform = _icp_point_to_plane(
+                        source, target, normals, tree, distance, icp_iterations, transform
+                    )
+            else:
+                import open3d as o3d
+
+                reg = o3d.pipelines.registration
+                pcd_source = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(source))
+                pcd_target = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(target))
+                criteria = reg.ICPConvergenceCriteria(max_iteration=icp_iterations)
+                estimation = reg.TransformationEstimationPointToPoint()
+                for distance in schedule:
+                    result = reg.registration_icp(
+                        pcd_source, pcd_target, distance, transform, estimation, criteria
+                    )
                     transform = np.asarray(result.transformation)
-            cloud = cloud @ transform[:3, :3].T + transform[:3, 3]
-        merged.append(cloud)
+        moved = cloud @ transform[:3, :3].T + transform[:3, 3]
+        merged.append(moved)
+        view_points, view_normals = patch(moved)
+        model_points.append(view_points)
+        model_normals.append(view_normals)
     points = np.concatenate(merged)
     if n_points is not None:
         if rng is None:
@@ -297,12 +427,22 @@ def register_views(
     return points
 
 
-_SIMULATE_KEYS = frozenset(inspect.signature(simulate_scan).parameters) - {"mesh", "rng", "n_points"}
-_REGISTER_KEYS = frozenset(inspect.signature(register_views).parameters) - {"views", "n_points", "rng"}
+_SIMULATE_KEYS = frozenset(inspect.signature(simulate_scan).parameters) - {
+    "mesh",
+    "rng",
+    "n_points",
+}
+_REGISTER_KEYS = frozenset(inspect.signature(register_views).parameters) - {
+    "views",
+    "n_points",
+    "rng",
+}
 
 
-def scan_object(mesh: Mesh, rng: np.random.Generator, n_points: int, **params: Any) -> NDArray[np.float64]:
-    """Scan ``mesh`` as a handheld device would and return exactly ``n_points`` points (Sections 3.3-3.6).
+def scan_object(
+    mesh: Mesh, rng: np.random.Generator, n_points: int, **params: Any
+) -> NDArray[np.float64]:
+    """Scan ``mesh`` like a handheld device and return exactly ``n_points`` points (Sec. 3.3-3.6).
 
     ``params`` are passed to :func:`simulate_scan` or :func:`register_views` by name; an unknown
     name raises :class:`TypeError`.
@@ -310,6 +450,8 @@ def scan_object(mesh: Mesh, rng: np.random.Generator, n_points: int, **params: A
     unknown = set(params) - _SIMULATE_KEYS - _REGISTER_KEYS
     if unknown:
         raise TypeError(f"unknown scan parameters: {', '.join(sorted(unknown))}")
-    views = simulate_scan(mesh, rng, n_points=n_points, **{k: v for k, v in params.items() if k in _SIMULATE_KEYS})
+    views = simulate_scan(
+        mesh, rng, n_points=n_points, **{k: v for k, v in params.items() if k in _SIMULATE_KEYS}
+    )
     registration = {k: v for k, v in params.items() if k in _REGISTER_KEYS}
     return register_views(views, n_points=n_points, rng=rng, **registration)

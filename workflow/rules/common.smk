@@ -24,6 +24,34 @@ GROUPS = [
     "polynomial",
 ]
 CODE = code_version()
+SYNTHETIC = config["dataset"]["kind"] == "synthetic"
+
+
+def _synthetic_plan():
+    """The embedded dataset's objects, known when the Snakefile is parsed (no checkpoint)."""
+    from cloudsig.generator import dataset_plan
+
+    dataset = config["dataset"]
+    plan = dataset_plan(
+        config["seed"],
+        scan_fraction=dataset["scan_fraction"],
+        classes=dataset["classes"],
+        instances_per_class=dataset["max_per_class"],
+    )
+    return {
+        spec.object_id: {
+            "object_id": spec.object_id,
+            "class": spec.class_name,
+            "source": spec.source,
+            "seed": spec.seed,
+            "split": "all",
+            "path": f"results/dataset/meshes/{spec.object_id}.ply",
+        }
+        for spec in plan
+    }
+
+
+PLAN = _synthetic_plan() if SYNTHETIC else None
 
 
 wildcard_constraints:
@@ -44,7 +72,10 @@ def _read_manifest(path, mtime):
 
 
 def manifest():
-    """The validated object table; resolving it waits for the manifest checkpoint."""
+    """The object table: the generator's plan, or (folder datasets) the validated manifest,
+    which waits for the manifest checkpoint."""
+    if SYNTHETIC:
+        return PLAN
     path = checkpoints.manifest.get().output.manifest
     return _read_manifest(path, Path(path).stat().st_mtime_ns)
 
@@ -57,12 +88,15 @@ def manifest_row(wildcards):
     return manifest()[wildcards.object]
 
 
+def mesh_outputs():
+    return [row["path"] for row in PLAN.values()] if SYNTHETIC else []
+
+
 def cloud_inputs(wildcards):
-    """The manifest, plus the user's own file for folder datasets (so an edit re-runs it)."""
-    inputs = {"manifest": checkpoints.manifest.get().output.manifest}
-    if config["dataset"]["kind"] == "folder":
-        inputs["raw"] = manifest_row(wildcards)["path"]
-    return inputs
+    """The object's raw mesh or cloud (and, for folder datasets, the validated manifest)."""
+    if SYNTHETIC:
+        return {"raw": manifest_row(wildcards)["path"]}
+    return {"manifest": checkpoints.manifest.get().output.manifest, "raw": manifest_row(wildcards)["path"]}
 
 
 def feature_jsons(wildcards):

@@ -1,25 +1,51 @@
 # Phase 1a (Chapter 3): the validated object table, the embedded meshes, the contact sheet.
 
 
-checkpoint manifest:
-    output:
-        manifest="results/dataset/manifest.tsv",
-        excluded="results/dataset/excluded.tsv",
-        meshes=directory("results/dataset/meshes"),
-    params:
-        dataset=config["dataset"],
-        seed=config["seed"],
-        provenance=provenance("manifest"),
-    log:
-        log_path("dataset", "manifest"),
-    benchmark:
-        "results/benchmarks/rules/manifest.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=30,
-    script:
-        "../scripts/manifest.py"
+# The embedded dataset's objects are known at parse time: one job writes all meshes (cheap,
+# one process). A folder dataset is validated first by a checkpoint, which the per-object DAG
+# is then built from (bad objects fail or are excluded there).
+if SYNTHETIC:
+
+    rule manifest:
+        output:
+            manifest="results/dataset/manifest.tsv",
+            excluded="results/dataset/excluded.tsv",
+            meshes=mesh_outputs(),
+        params:
+            dataset=config["dataset"],
+            seed=config["seed"],
+            provenance=provenance("manifest"),
+        log:
+            log_path("dataset", "manifest"),
+        benchmark:
+            "results/benchmarks/rules/manifest.tsv"
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=30,
+        script:
+            "../scripts/manifest.py"
+
+else:
+
+    checkpoint manifest:
+        output:
+            manifest="results/dataset/manifest.tsv",
+            excluded="results/dataset/excluded.tsv",
+        params:
+            dataset=config["dataset"],
+            seed=config["seed"],
+            provenance=provenance("manifest"),
+        log:
+            log_path("dataset", "manifest"),
+        benchmark:
+            "results/benchmarks/rules/manifest.tsv"
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=30,
+        script:
+            "../scripts/manifest.py"
 
 
 rule contact_sheet:

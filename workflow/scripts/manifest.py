@@ -9,10 +9,12 @@ def main(snakemake):
     from cloudsig.dataset import EXCLUDED_COLUMNS, MANIFEST_COLUMNS, folder_manifest, synthetic_manifest, write_table
 
     dataset = snakemake.params.dataset
-    mesh_dir = Path(snakemake.output.meshes)
-    mesh_dir.mkdir(parents=True, exist_ok=True)
     if dataset["kind"] == "synthetic":
+        mesh_dir = Path(snakemake.output.manifest).parent / "meshes"
         rows, excluded = synthetic_manifest(dataset, snakemake.params.seed, mesh_dir), []
+        missing = sorted(set(snakemake.output.meshes) - {row["path"] for row in rows})
+        if missing:
+            raise RuntimeError(f"generator plan differs from the workflow's: {missing[:3]}")
     else:
         rows, excluded = folder_manifest(dataset, snakemake.params.seed)
     for row in excluded:

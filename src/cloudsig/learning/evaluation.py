@@ -1,0 +1,446 @@
+"""Evaluation of the learning models: folds, Weka's metrics, one model's run (Section 5.2).
+
+The dissertation measures every model with 10-fold cross-validation over the 300 objects
+(Section 5.2) and reports accuracy, the number of correctly / incorrectly classified objects,
+Weka's "Weighted Avg. ROC Area" (Figures 5.2, 5.7, 5.9), and for the tree its #Leaves, #Nodes
+and building time (Table 5.1). :func:`run_model` computes all of these for one model, and also
+supports a hold-out protocol (the dataset's own train/test split, as ModelNet results use).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from scipy.stats import rankdata
+from sklearn.model_selection import StratifiedKFold
+from sklearn.tree import DecisionTreeClassifier
+from threadpoolctl import threadpool_limits
+
+from cloudsig.errors import CloudsigError, ConfigError
+from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.models import (
+    MODEL_NAMES,
+    attribute_columns,
+    build_model,
+    encode_features,
+    j48_collapsed_structure,
+    mlp_hidden_units,
+    resolve_hyperparameters,
+    weka_cv_fold_ids,
+)
+
+__all__ = [
+    "DEFAULT_EVALUATION",
+    "Folds",
+    "j48_tree_size",
+    "make_folds",
+    "per_class_roc_auc",
+    "run_model",
+    "weighted_roc_auc",
+]
+
+Folds = list[list[tuple[NDArray[np.int64], NDArray[np.int64]]]]
+
+#: Evaluation defaults: the dissertation's 10-fold CV (Weka's default seed is 1).
+DEFAULT_EVALUATION: dict[str, Any] = {
+    "protocol": "cv",
+    "folds": 10,
+    "repeats": 1,
+    "seed": 1,
+    "stratification": "weka",
+    "min_class_policy": "error",
+}
+
+
+# --------------------------------------------------------------------------------------
+# folds
+# --------------------------------------------------------------------------------------
+def make_folds(
+    y: Sequence[Any],
+    n_folds: int = 10,
+    repeats: int = 1,
+    seed: int = 1,
+    stratification: str = "weka",
+    min_class_policy: str = "error",
+) -> Folds:
+    """Stratified cross-validation folds, the same for every model (Section 5.2).
+
+    A function of ``y`` and ``seed`` only. Repeat ``r`` uses seed ``seed + r`` (as Weka's
+    Experimenter uses the run number).
+
+    Parameters
+    ----------
+    y : sequence
+        Class labels, in the matrix's row order.
+    n_folds, repeats, seed : int
+        Number of folds, of repetitions, and the seed.
+    stratification : {"weka", "sklearn"}
+        ``"weka"`` (default): Weka's own randomize-stratify-deal procedure with Java's
+        generator (:func:`cloudsig.learning.models.weka_cv_fold_ids`); works when a class has
+        fewer members than folds (it is then absent from some test folds) and gives Weka's
+        folds for the same row order and seed. ``"sklearn"``: ``StratifiedKFold(shuffle=True,
+        random_state=seed + r)``, which needs every class to have ``n_folds`` members.
+    min_class_policy : {"error", "reduce"}
+        For ``"sklearn"`` only, when the smallest class has fewer than ``n_folds`` members:
+        raise, or reduce the folds to that count.
+
+    Returns
+    -------
+    list of list of (train_idx, test_idx)
+        ``folds[r][f]``; index arrays sorted.
+
+    Raises
+    ------
+    ValueError
+        A class is too small for the folds (naming it and its count), or bad arguments.
+    """
+    y_arr = np.asarray(list(y)).astype(str)
+    n = len(y_arr)
+    if int(n_folds) < 2 or int(repeats) < 1:
+        raise ValueError("n_folds must be >= 2 and repeats >= 1")
+    if n < n_folds:
+        raise ValueError(f"cannot make {n_folds} folds from {n} objects")
+    out: Folds = []
+    if stratification == "weka":
+        for r in range(int(repeats)):
+            fold = weka_cv_fold_ids(y_arr.tolist(), int(n_folds), int(seed) + r)
+            out.append(
+                [(np.flatnonzero(fold != f), np.flatnonzero(fold == f)) for f in range(n_folds)]
+            )
+        return out
+    if stratification != "sklearn":
+        raise ValueError("stratification must be 'weka' or 'sklearn'")
+    classes, counts = np.unique(y_arr, return_counts=True)
+    k = int(n_folds)
+    if counts.min() < k:
+        smallest = str(classes[int(np.argmin(counts))])
+        if min_class_policy == "error":
+            raise ValueError(
+                f"class '{smallest}' has only {int(counts.min())} objects, fewer than the "
+                f"{k} folds; use stratification='weka' or min_class_policy='reduce'"
+            )
+        if min_class_policy != "reduce":
+            raise ValueError("min_class_policy must be 'error' or 'reduce'")
+        k = int(counts.min())
+        if k < 2:
+            raise ValueError(f"class '{smallest}' has a single object: no stratified folds")
+    for r in range(int(repeats)):
+        skf = StratifiedKFold(n_splits=k, shuffle=True, random_state=int(seed) + r)
+        out.append([(np.sort(tr), np.sort(te)) for tr, te in skf.split(np.zeros(n), y_arr)])
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# ROC area
+# --------------------------------------------------------------------------------------
+def _auc_one_vs_rest(positive: NDArray[np.bool_], score: NDArray[np.floating]) -> float:
+    """Area under the ROC curve by the Mann-Whitney statistic (ties count one half)."""
+    n_pos = int(positive.sum())
+    n_neg = positive.size - n_pos
+    ranks = rankdata(score, method="average")
+    return float((ranks[positive].sum() - n_pos * (n_pos + 1) / 2.0) / (n_pos * n_neg))
+
+
+def per_class_roc_auc(
+    y_true: Sequence[Any], proba: NDArray[np.floating], classes: Sequence[Any]
+) -> dict[str, float]:
+    """One-vs-rest ROC area of each class present in ``y_true`` (Weka's per-class "ROC Area").
+
+    ``proba[:, j]`` is the score of ``classes[j]``. Classes absent from ``y_true`` (or a class
+    that is all of ``y_true``) have no ROC area and are left out.
+    """
+    y = np.asarray(list(y_true)).astype(str)
+    p = np.asarray(proba, dtype=np.float64)
+    if p.shape != (len(y), len(classes)):
+        raise ValueError(f"proba has shape {p.shape}, expected {(len(y), len(classes))}")
+    out: dict[str, float] = {}
+    for j, c in enumerate(classes):
+        pos = y == str(c)
+        if 0 < pos.sum() < len(y):
+            out[str(c)] = _auc_one_vs_rest(pos, p[:, j])
+    return out
+
+
+def weighted_roc_auc(
+    y_true: Sequence[Any], proba: NDArray[np.floating], classes: Sequence[Any]
+) -> float:
+    """Weka's "Weighted Avg. ROC Area" (Sections 5.2.1 and 5.2.2, "Evaluation").
+
+    Per class, the one-vs-rest area under the ROC curve of the pooled out-of-fold scores
+    (Mann-Whitney: ties count half), averaged with the true class counts as weights; classes
+    absent from ``y_true`` are skipped. Equals ``roc_auc_score(y, proba, multi_class="ovr",
+    average="weighted")``.
+    """
+    per = per_class_roc_auc(y_true, proba, classes)
+    if not per:
+        return float("nan")
+    y = np.asarray(list(y_true)).astype(str)
+    weights = np.array([(y == c).sum() for c in per], dtype=np.float64)
+    return float(np.dot(weights, list(per.values())) / weights.sum())
+
+
+# --------------------------------------------------------------------------------------
+# J48 tree size
+# --------------------------------------------------------------------------------------
+def j48_tree_size(tree: DecisionTreeClassifier) -> tuple[int, int]:
+    """Number of leaves and of nodes of a fitted tree after J48's collapse (Table 5.1).
+
+    Applies Weka's collapse rule (a subtree whose training errors are not fewer than its
+    root's own errors becomes a leaf) without changing the tree; on a
+    :class:`~cloudsig.learning.models.J48Tree` (already collapsed) it is the tree's own size.
+    Splits are binary, so ``n_nodes = 2 * n_leaves - 1``.
+    """
+    if not hasattr(tree, "tree_"):
+        raise TypeError("j48_tree_size needs a fitted scikit-learn decision tree")
+    kept, leaves = j48_collapsed_structure(tree.tree_)
+    return len(leaves), len(kept)
+
+
+# --------------------------------------------------------------------------------------
+# one model's run
+# --------------------------------------------------------------------------------------
+def _resolve_evaluation(evaluation: Mapping[str, Any] | None) -> dict[str, Any]:
+    ev = dict(DEFAULT_EVALUATION)
+    for key, val in (evaluation or {}).items():
+        if key not in ev:
+            raise ConfigError(f"evaluation.{key}", f"unknown; use {list(ev)}")
+        ev[key] = val
+    if ev["protocol"] not in ("cv", "holdout"):
+        raise ConfigError("evaluation.protocol", "must be 'cv' or 'holdout'")
+    for key in ("folds", "repeats", "seed"):
+        if isinstance(ev[key], bool) or not isinstance(ev[key], (int, np.integer)):
+            raise ConfigError(f"evaluation.{key}", "must be an integer")
+    return ev
+
+
+def _proba_full(model: Any, X: NDArray, classes: NDArray) -> NDArray[np.float64]:
+    """Class probabilities in the column order of ``classes`` (zeros for unseen classes)."""
+    p = np.asarray(model.predict_proba(X), dtype=np.float64)
+    out = np.zeros((X.shape[0], len(classes)), dtype=np.float64)
+    out[:, np.searchsorted(classes, np.asarray(model.classes_).astype(str))] = p
+    return out
+
+
+def _per_class(cm: NDArray[np.int64], classes: NDArray) -> dict[str, dict[str, float]]:
+    tp = np.diag(cm).astype(np.float64)
+    pred_tot = cm.sum(axis=0).astype(np.float64)
+    true_tot = cm.sum(axis=1).astype(np.float64)
+    prec = np.divide(tp, pred_tot, out=np.zeros_like(tp), where=pred_tot > 0)
+    rec = np.divide(tp, true_tot, out=np.zeros_like(tp), where=true_tot > 0)
+    f1 = np.divide(2 * prec * rec, prec + rec, out=np.zeros_like(tp), where=(prec + rec) > 0)
+    return {
+        str(c): {
+            "precision": float(prec[i]),
+            "recall": float(rec[i]),
+            "f1": float(f1[i]),
+            "support": int(true_tot[i]),
+        }
+        for i, c in enumerate(classes)
+    }
+
+
+def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> dict[str, Any]:
+    info: dict[str, Any] = {}
+    if name == "tree":
+        info["n_leaves"], info["n_nodes"] = j48_tree_size(model)
+    if isinstance(model, AdaBoostM1):
+        info["n_models"] = int(model.n_models_)
+        info["boosting_resampling"] = bool(model.resampling_)
+    if "mlp" in name.split("_"):
+        info["mlp_hidden_units"] = mlp_hidden_units(hp["mlp"]["hidden"], n_attr, n_cls)
+    if name.startswith("stacking_"):
+        info["stacking_cv_folds"] = int(model.cv.get_n_splits())
+    return info
+
+
+def run_model(
+    df: pd.DataFrame,
+    model_name: str,
+    hyper: Mapping[str, Any] | None = None,
+    evaluation: Mapping[str, Any] | None = None,
+    columns: Sequence[str] | None = None,
+    n_threads: int = 1,
+    dtype: type = np.float32,
+    return_model: bool = False,
+) -> tuple[dict[str, Any], pd.DataFrame] | tuple[dict[str, Any], pd.DataFrame, Any]:
+    """Evaluate one model of Section 5.2 on a feature matrix, as Weka's Explorer reports it.
+
+    Parameters
+    ----------
+    df : DataFrame
+        Feature matrix: ``object_id``, ``label``, ``split`` and the attribute columns.
+    model_name : str
+        One of :data:`cloudsig.learning.models.MODEL_NAMES`.
+    hyper : mapping or None
+        Hyperparameters (see ``DEFAULT_HYPERPARAMETERS``).
+    evaluation : mapping or None
+        ``protocol`` (``"cv"``: k-fold CV over all rows, the dissertation's; ``"holdout"``: fit
+        on ``split == "train"``, test on ``split == "test"``), ``folds``, ``repeats``, ``seed``,
+        ``stratification`` and ``min_class_policy`` (see :func:`make_folds`).
+    columns : sequence of str or None
+        Attributes to use (default: all, :func:`attribute_columns`); the impact analyses
+        (Section 5.3) pass subsets.
+    n_threads : int
+        BLAS/OpenMP threads while fitting and predicting (threadpoolctl); estimators use
+        ``n_jobs=1``.
+    dtype : numpy dtype
+        Feature dtype (float32 by default: trees use it internally; it speeds the MLP).
+    return_model : bool
+        Also return the model fitted on all rows (cv) or on the train rows (holdout).
+
+    Returns
+    -------
+    metrics : dict
+        JSON-ready: ``accuracy`` (mean over repeats), ``accuracy_std``,
+        ``accuracy_per_repeat``, ``n_correct``/``n_incorrect`` (summed over repeats, as the
+        confusion matrix), ``weighted_roc_auc`` (+ ``_std``, ``_per_repeat``), ``per_class``
+        (precision, recall, f1, support, roc_auc), ``confusion_matrix`` (``labels``,
+        ``matrix``: rows true, columns predicted), ``build_time_s`` (fit on all data, Weka's
+        "time taken to build model"), ``cv_time_s``, and where they apply ``n_leaves``,
+        ``n_nodes`` (J48 counts of the tree fitted on all data), ``n_models`` (boosting),
+        ``mlp_hidden_units``, ``stacking_cv_folds``.
+    predictions : DataFrame
+        One row per object and repeat: ``object_id``, ``repeat``, ``fold``, ``true``,
+        ``predicted`` and ``proba.<class>`` for each class.
+    """
+    if model_name not in MODEL_NAMES:
+        raise ConfigError("learning.models", f"unknown model '{model_name}'")
+    ev = _resolve_evaluation(evaluation)
+    hp = resolve_hyperparameters(hyper)
+    for col in ("object_id", "label"):
+        if col not in df.columns:
+            raise CloudsigError(f"feature matrix lacks column '{col}'")
+    cols = list(columns) if columns is not None else attribute_columns(df)
+    if not cols:
+        raise CloudsigError("no attribute columns to learn from")
+    seed = int(ev["seed"])
+
+    X_all = encode_features(df, cols, dtype=dtype)
+    y_all = df["label"].astype(str).to_numpy()
+    splits: Folds
+    if ev["protocol"] == "holdout":
+        if "split" not in df.columns:
+            raise CloudsigError("holdout protocol needs a 'split' column")
+        split = df["split"].astype(str).to_numpy()
+        fit_rows = np.flatnonzero(split == "train")
+        test_rows = np.flatnonzero(split == "test")
+        if len(fit_rows) == 0 or len(test_rows) == 0:
+            raise CloudsigError(
+                f"holdout protocol needs train and test rows; found {len(fit_rows)} train "
+                f"and {len(test_rows)} test"
+            )
+        splits = [[(fit_rows, test_rows)]]
+    else:
+        fit_rows = np.arange(len(df))
+        test_rows = fit_rows
+        splits = make_folds(
+            y_all,
+            int(ev["folds"]),
+            int(ev["repeats"]),
+            seed,
+            stratification=ev["stratification"],
+            min_class_policy=ev["min_class_policy"],
+        )
+    classes = np.unique(y_all[fit_rows])
+    n_attr, n_cls = len(cols), len(classes)
+
+    def _build(s: int) -> Any:
+        return build_model(model_name, hp, n_attr, n_cls, s)
+
+    fold_models_n: list[int] = []
+    with threadpool_limits(limits=int(n_threads)):
+        t0 = time.perf_counter()
+        full_model = _build(seed).fit(X_all[fit_rows], y_all[fit_rows])
+        build_time = time.perf_counter() - t0
+        records = []
+        t1 = time.perf_counter()
+        if ev["protocol"] == "holdout":
+            tr, te = splits[0][0]
+            proba = _proba_full(full_model, X_all[te], classes)
+            records.append((0, np.zeros(len(te), dtype=np.int64), te, proba))
+        else:
+            for r, rep in enumerate(splits):
+                for f, (tr, te) in enumerate(rep):
+                    m = _build(seed + r).fit(X_all[tr], y_all[tr])
+                    if isinstance(m, AdaBoostM1):
+                        fold_models_n.append(int(m.n_models_))
+                    proba = _proba_full(m, X_all[te], classes)
+                    records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
+        cv_time = time.perf_counter() - t1
+
+    # assemble predictions
+    frames = []
+    object_ids = df["object_id"].astype(str).to_numpy()
+    for r, fold_ids, te, proba in records:
+        pred = classes[np.argmax(proba, axis=1)]
+        frame = pd.DataFrame(
+            {
+                "object_id": object_ids[te],
+                "repeat": np.full(len(te), r, dtype=np.int64),
+                "fold": fold_ids,
+                "true": y_all[te],
+                "predicted": pred,
+            }
+        )
+        probs = pd.DataFrame(proba, columns=[f"proba.{c}" for c in classes])
+        frames.append(pd.concat([frame, probs], axis=1))
+    predictions = pd.concat(frames, ignore_index=True)
+    predictions = predictions.sort_values(["repeat", "fold"], kind="stable").reset_index(drop=True)
+
+    # metrics
+    proba_cols = [f"proba.{c}" for c in classes]
+    n_rep = int(predictions["repeat"].max()) + 1
+    accs, aucs = [], []
+    per_class_auc: dict[str, list[float]] = {}
+    label_order = list(classes) + sorted(set(predictions["true"]) - set(classes))
+    index = {c: i for i, c in enumerate(label_order)}
+    cm = np.zeros((len(label_order), len(label_order)), dtype=np.int64)
+    for r in range(n_rep):
+        sub = predictions[predictions["repeat"] == r]
+        t = sub["true"].to_numpy()
+        p = sub["predicted"].to_numpy()
+        accs.append(float(np.mean(t == p)))
+        P = sub[proba_cols].to_numpy()
+        aucs.append(weighted_roc_auc(t, P, classes))
+        for c, a in per_class_roc_auc(t, P, classes).items():
+            per_class_auc.setdefault(c, []).append(a)
+        np.add.at(cm, ([index[v] for v in t], [index[v] for v in p]), 1)
+    per_class = _per_class(cm, np.asarray(label_order))
+    for c, vals in per_class.items():
+        vals["roc_auc"] = float(np.mean(per_class_auc[c])) if c in per_class_auc else None
+    n_correct = int(np.trace(cm))
+    metrics: dict[str, Any] = {
+        "model": model_name,
+        "protocol": ev["protocol"],
+        "folds": int(ev["folds"]) if ev["protocol"] == "cv" else None,
+        "folds_used": len(splits[0]),
+        "repeats": n_rep,
+        "seed": seed,
+        "n_objects": int(len(test_rows)),
+        "n_attributes": n_attr,
+        "n_classes": n_cls,
+        "accuracy": float(np.mean(accs)),
+        "accuracy_std": float(np.std(accs, ddof=1)) if n_rep > 1 else 0.0,
+        "accuracy_per_repeat": accs,
+        "n_correct": n_correct,
+        "n_incorrect": int(cm.sum()) - n_correct,
+        "weighted_roc_auc": float(np.mean(aucs)),
+        "weighted_roc_auc_std": float(np.std(aucs, ddof=1)) if n_rep > 1 else 0.0,
+        "weighted_roc_auc_per_repeat": aucs,
+        "build_time_s": float(build_time),
+        "cv_time_s": float(cv_time) if ev["protocol"] == "cv" else 0.0,
+        "n_threads": int(n_threads),
+        "per_class": per_class,
+        "confusion_matrix": {"labels": [str(c) for c in label_order], "matrix": cm.tolist()},
+    }
+    metrics.update(_model_details(model_name, full_model, n_attr, n_cls, hp))
+    if fold_models_n:
+        metrics["n_models_per_fold"] = fold_models_n
+    if return_model:
+        return metrics, predictions, full_model
+    return metrics, predictions

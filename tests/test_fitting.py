@@ -1,0 +1,323 @@
+"""Tests of cloudsig.fitting: the Appendix A approximation functions (gauss8, sin8, fourier8,
+poly55) fitted MATLAB's way (variable projection, MATLAB start points, canonical order)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from cloudsig import fitting
+from cloudsig.fitting import (
+    FitResult,
+    coefficient_names,
+    evaluate,
+    evaluate_poly,
+    fit_fourier,
+    fit_gauss,
+    fit_poly_surface,
+    fit_sin,
+)
+
+X01 = np.linspace(0.0, 1.0, 64)
+X0PI = np.linspace(0.0, math.pi, 64)
+
+
+def _box_d1_histogram(seed: int = 7, n: int = 20000) -> tuple[np.ndarray, np.ndarray]:
+    """D1 (distance to the centroid) of a surface sample of a 1 x 0.6 x 0.4 box, 64 bins."""
+    rng = np.random.default_rng(seed)
+    dims = np.array([1.0, 0.6, 0.4])
+    areas = np.array([dims[1] * dims[2], dims[0] * dims[2], dims[0] * dims[1]])
+    axis = rng.choice(3, size=n, p=areas / areas.sum())
+    pts = (rng.random((n, 3)) - 0.5) * dims
+    pts[np.arange(n), axis] = rng.choice([-0.5, 0.5], size=n) * dims[axis]
+    d1 = np.linalg.norm(pts - pts.mean(axis=0), axis=1)
+    counts, edges = np.histogram(d1, bins=64, range=(0.0, math.sqrt(3) / 2))
+    return 0.5 * (edges[:-1] + edges[1:]), counts / counts.sum()
+
+
+def _gauss_mixture(a, b, c, x=X01):
+    return sum(ai * np.exp(-(((x - bi) / ci) ** 2)) for ai, bi, ci in zip(a, b, c))
+
+
+# ---------------------------------------------------------------------------- names, evaluate
+def test_coefficient_names_match_matlab():
+    assert coefficient_names("gauss")[:6] == ("a1", "b1", "c1", "a2", "b2", "c2")
+    assert len(coefficient_names("gauss")) == 24
+    assert len(coefficient_names("sin")) == 24
+    fourier = coefficient_names("fourier")
+    assert len(fourier) == 18 and fourier[:3] == ("a0", "a1", "b1") and fourier[-1] == "w"
+    matlab_poly55 = (
+        "p00 p10 p01 p20 p11 p02 p30 p21 p12 p03 p40 p31 p22 p13 p04 p50 p41 p32 p23 p14 p05"
+    )
+    assert coefficient_names("poly") == tuple(matlab_poly55.split(" "))
+    assert coefficient_names("gauss", 2) == ("a1", "b1", "c1", "a2", "b2", "c2")
+    with pytest.raises(ValueError):
+        coefficient_names("spline")
+    with pytest.raises(ValueError):
+        coefficient_names("gauss", 0)
+
+
+def test_evaluate_formulas():
+    x = np.array([0.0, 0.3, 1.1])
+    g = evaluate("gauss", [2.0, 0.5, 0.2, 1.0, 1.0, 0.5], x)
+    np.testing.assert_allclose(
+        g, 2 * np.exp(-(((x - 0.5) / 0.2) ** 2)) + np.exp(-(((x - 1) / 0.5) ** 2))
+    )
+    s = evaluate("sin", [2.0, 3.0, 0.5], x)
+    np.testing.assert_allclose(s, 2 * np.sin(3 * x + 0.5))
+    f = evaluate("fourier", [1.0, 0.5, -0.2, 0.1, 0.3, 2.0], x)
+    np.testing.assert_allclose(
+        f, 1 + 0.5 * np.cos(2 * x) - 0.2 * np.sin(2 * x) + 0.1 * np.cos(4 * x) + 0.3 * np.sin(4 * x)
+    )
+    p = np.zeros(21)
+    p[coefficient_names("poly").index("p21")] = 2.0
+    np.testing.assert_allclose(evaluate_poly(p, x, x + 1), 2 * x**2 * (x + 1))
+    pts = np.stack([x, x + 1, np.zeros_like(x)], axis=1)
+    np.testing.assert_allclose(evaluate("poly", p, pts), 2 * x**2 * (x + 1))
+
+
+# ---------------------------------------------------------------------------- gauss
+def test_gauss_recovers_three_components_and_gauss8_fits():
+    a, b, c = (0.10, 0.05, 0.08), (0.2, 0.5, 0.8), (0.05, 0.10, 0.07)
+    y = _gauss_mixture(a, b, c)
+    res = fit_gauss(X01, y, order=3)
+    assert res.status == "ok" and res.model == "gauss" and res.order == 3
+    got = res.coefficients.reshape(3, 3)
+    np.testing.assert_allclose(got[:, 0], a, rtol=1e-4)
+    np.testing.assert_allclose(got[:, 1], b, atol=1e-5)
+    np.testing.assert_allclose(got[:, 2], c, rtol=1e-4)
+    assert res.r2 > 1 - 1e-9
+    res8 = fit_gauss(X01, y)
+    assert res8.coefficients.size == 24 and res8.r2 > 0.999
+
+
+def test_gauss_recovers_overlapping_pair_in_descriptor_units():
+    x = np.linspace(0.0, math.sqrt(3), 64)
+    a, b, c = (0.04, 0.025), (0.6, 1.0), (0.25, 0.3)
+    y = _gauss_mixture(a, b, c, x)
+    res = fit_gauss(x, y, order=2)
+    got = res.coefficients.reshape(2, 3)
+    np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-3, atol=1e-5)
+
+
+def test_gauss_canonical_order():
+    y = _gauss_mixture((0.05, 0.1), (0.8, 0.3), (0.1, 0.05))  # given out of order
+    res = fit_gauss(X01, y, order=2)
+    b = res.coefficients[1::3]
+    assert np.all(np.diff(b) >= 0)
+    assert np.all(res.coefficients[2::3] > 0)
+
+
+# ---------------------------------------------------------------------------- sin
+def test_sin_recovers_two_sinusoids_with_canonical_form():
+    y = 0.05 * np.sin(6.0 * X0PI + 0.3) + 0.02 * np.sin(15.0 * X0PI - 1.0)
+    res = fit_sin(X0PI, y, order=2)
+    assert res.status == "ok"
+    got = res.coefficients.reshape(2, 3)
+    np.testing.assert_allclose(got[:, 0], [0.05, 0.02], rtol=1e-5)
+    np.testing.assert_allclose(got[:, 1], [6.0, 15.0], rtol=1e-6)
+    np.testing.assert_allclose(got[:, 2], [0.3, -1.0], atol=1e-5)
+
+
+def test_sin_negative_amplitude_becomes_phase_shift():
+    y = -0.04 * np.sin(4.0 * X0PI + 2.5)  # = 0.04 sin(4x + 2.5 - pi)
+    res = fit_sin(X0PI, y, order=1)
+    a, b, c = res.coefficients
+    assert a > 0 and -math.pi < c <= math.pi
+    np.testing.assert_allclose([a, b, c], [0.04, 4.0, 2.5 - math.pi], rtol=1e-6, atol=1e-7)
+
+
+def test_sin8_canonical_order():
+    y = np.exp(-(((X0PI - 1.2) / 0.5) ** 2)) / 20
+    res = fit_sin(X0PI, y)
+    a, b, c = res.coefficients[0::3], res.coefficients[1::3], res.coefficients[2::3]
+    assert np.all(a >= 0) and np.all(b >= 0) and np.all(np.diff(b) >= 0)
+    assert np.all((c > -math.pi) & (c <= math.pi))
+    assert res.r2 > 0.99
+
+
+# ---------------------------------------------------------------------------- fourier
+def test_fourier_recovers_known_series():
+    w = 2.0
+    coeffs = np.array([0.02, 0.01, -0.005, 0.004, 0.003, -0.002, 0.001, w])
+    y = evaluate("fourier", coeffs, X0PI)
+    res = fit_fourier(X0PI, y, order=3)
+    assert res.status == "ok" and res.coefficients[-1] > 0
+    np.testing.assert_allclose(res.coefficients, coeffs, rtol=1e-6, atol=1e-9)
+    res8 = fit_fourier(X0PI, y, order=8)
+    assert res8.coefficients.size == 18 and res8.r2 > 1 - 1e-9
+    np.testing.assert_allclose(evaluate("fourier", res8, X0PI), y, atol=1e-9)
+
+
+def test_fourier_w_positive_on_symmetric_support():
+    x = np.linspace(-math.pi, math.pi, 64)
+    y = 0.02 + 0.01 * np.cos(1.5 * x) + 0.004 * np.sin(3.0 * x)
+    res = fit_fourier(x, y)
+    assert res.coefficients[-1] > 0 and res.r2 > 1 - 1e-8
+
+
+def test_nonuniform_x_is_accepted():
+    x = np.sort(np.random.default_rng(3).uniform(0, math.pi, 64))
+    y = 0.03 * np.sin(5.0 * x + 0.2) + 0.03
+    assert fit_fourier(x, y).r2 > 0.999
+    assert fit_sin(x, y, order=3).r2 > 0.999
+
+
+# ---------------------------------------------------------------------------- poly55
+def test_poly55_recovers_exact_polynomial_in_matlab_order():
+    rng = np.random.default_rng(11)
+    xy = rng.uniform(-0.5, 0.5, size=(500, 2))
+    p = rng.normal(size=21)
+    z = evaluate_poly(p, xy[:, 0], xy[:, 1])
+    # independent check of the MATLAB order: p_ij multiplies x^i y^j
+    manual = sum(
+        p[k] * xy[:, 0] ** int(name[1]) * xy[:, 1] ** int(name[2])
+        for k, name in enumerate(coefficient_names("poly"))
+    )
+    np.testing.assert_allclose(z, manual, rtol=1e-12, atol=1e-12)
+    res = fit_poly_surface(np.column_stack([xy, z]))
+    assert res.status == "ok" and res.rank == 21 and res.message == ""
+    np.testing.assert_allclose(res.coefficients, p, atol=1e-8)
+    assert res.r2 > 1 - 1e-12
+
+
+def test_poly55_rank_deficient_points_on_a_line():
+    t = np.linspace(-0.5, 0.5, 200)
+    pts = np.column_stack([t, 0.5 * t + 0.1, np.sin(3 * t)])
+    res = fit_poly_surface(pts)
+    assert res.status == "ok" and res.rank is not None and res.rank < 21
+    assert res.message.startswith("rank-deficient: rank ")
+    assert np.isfinite(res.coefficients).all() and np.isfinite(res.r2)
+
+
+def test_poly55_vertical_plane_and_few_points():
+    rng = np.random.default_rng(5)
+    pts = np.column_stack([np.zeros(300), rng.uniform(-0.5, 0.5, (300, 2))])  # plane x = 0
+    res = fit_poly_surface(pts)
+    assert res.rank < 21 and np.isfinite(res.coefficients).all()
+    few = fit_poly_surface(rng.uniform(-0.5, 0.5, (10, 3)))
+    assert few.rank <= 10 and np.isfinite(few.coefficients).all()
+    with pytest.raises(ValueError):
+        fit_poly_surface(rng.uniform(size=(10, 2)))
+
+
+# ---------------------------------------------------------------------------- robustness
+@pytest.mark.parametrize("fitter", [fit_gauss, fit_sin, fit_fourier])
+def test_spike_histogram_gives_finite_result(fitter):
+    y = np.zeros(64)
+    y[40] = 1.0  # a delta: D1 of a sphere
+    res = fitter(X01, y)
+    assert res.status in ("ok", "not_converged")
+    assert np.isfinite(res.coefficients).all() and 0.0 <= res.r2 <= 1.0
+
+
+@pytest.mark.parametrize("fitter", [fit_gauss, fit_sin, fit_fourier])
+def test_constant_zero_y(fitter):
+    res = fitter(X01, np.zeros(64))
+    assert res.status == "ok" and res.r2 == 1.0 and res.rmse == 0.0
+    assert np.isfinite(res.coefficients).all()
+    assert np.all(evaluate(res.model, res, X01) == 0.0)
+
+
+def test_constant_nonzero_y_r2_convention():
+    res = fit_fourier(X01, np.full(64, 1 / 64))
+    assert res.r2 == 1.0  # SST = 0 and SSE ~ 0
+
+
+def test_failed_fit_has_nan_coefficients_and_none_in_dict(monkeypatch):
+    import scipy.optimize
+
+    def boom(*args, **kwargs):
+        raise np.linalg.LinAlgError("synthetic failure")
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", boom)
+    res = fit_gauss(X01, _gauss_mixture((0.1,), (0.5,), (0.1,)))
+    assert res.status == "failed" and res.n_starts == 4
+    assert np.isnan(res.coefficients).all() and math.isnan(res.r2)
+    assert "synthetic failure" in res.message
+    d = res.to_dict()
+    assert d["coefficients"] == [None] * 24 and d["r2"] is None and d["rmse"] is None
+    json.dumps(d)
+    back = FitResult.from_dict(json.loads(json.dumps(d)))
+    assert back == res and np.isnan(back.coefficients).all()
+
+
+def test_not_converged_keeps_best_coefficients(monkeypatch):
+    monkeypatch.setattr(fitting, "MAX_NFEV", 2)
+    monkeypatch.setattr(fitting, "STALL_WINDOW", 0)
+    x, y = _box_d1_histogram()
+    res = fit_gauss(x, y)
+    assert res.status == "not_converged" and res.n_starts == 4
+    assert np.isfinite(res.coefficients).all() and np.isfinite(res.r2)
+
+
+def test_to_dict_roundtrip_and_json():
+    x, y = _box_d1_histogram()
+    res = fit_fourier(x, y)
+    d = json.loads(json.dumps(res.to_dict()))
+    assert d["coefficient_names"] == list(coefficient_names("fourier"))
+    back = FitResult.from_dict(d)
+    assert back == res
+    np.testing.assert_array_equal(back.coefficients, res.coefficients)
+    assert res.as_mapping()["w"] == res.coefficients[-1]
+    with pytest.raises(ValueError):
+        res.coefficients[0] = 1.0  # read-only
+
+
+def test_deterministic():
+    x, y = _box_d1_histogram()
+    for fitter in (fit_gauss, fit_sin, fit_fourier):
+        r1, r2 = fitter(x, y), fitter(x, y)
+        np.testing.assert_array_equal(r1.coefficients, r2.coefficients)
+        assert r1 == r2
+
+
+def test_input_validation():
+    with pytest.raises(ValueError):
+        fit_gauss(X01, X01[:-1])
+    with pytest.raises(ValueError):
+        fit_sin([0.0, 1.0], [0.0, 1.0])
+    with pytest.raises(ValueError):
+        fit_fourier(X01, np.where(X01 > 0.5, np.nan, 0.0))
+    with pytest.raises(ValueError):
+        fit_gauss(np.ones(10), np.arange(10.0))
+    with pytest.raises(ValueError):
+        fit_gauss(X01[:, None], X01[:, None])
+    with pytest.raises(ValueError):
+        fit_gauss(X01, X01, order=0)
+
+
+@pytest.mark.parametrize("model", ["gauss", "sin", "fourier"])
+def test_realistic_d1_histogram_fits_well(model):
+    x, y = _box_d1_histogram()
+    res = {"gauss": fit_gauss, "sin": fit_sin, "fourier": fit_fourier}[model](x, y)
+    assert res.status in ("ok", "not_converged")
+    assert res.r2 > 0.95
+    r2, rmse = fitting.goodness_of_fit(y, evaluate(model, res, x))
+    assert r2 == pytest.approx(res.r2) and rmse == pytest.approx(res.rmse)
+
+
+# ---------------------------------------------------------------------------- internals
+@pytest.mark.parametrize(
+    "make, theta",
+    [
+        (lambda u: fitting._gauss_basis(u, 4), np.array([0.2, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])),
+        (lambda u: fitting._sin_basis(u, 3), np.array([3.0, 7.0, 12.0])),
+        (lambda u: fitting._fourier_basis(u, 4), np.array([3.3])),
+    ],
+)
+def test_variable_projection_jacobian_matches_finite_differences(make, theta):
+    u = np.linspace(0.0, 1.0, 40)
+    v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
+    problem = fitting._VarPro(v, *make(u))
+    jac = problem.jac(theta)
+    h = 1e-6
+    num = np.empty_like(jac)
+    for k in range(theta.size):
+        e = np.zeros_like(theta)
+        e[k] = h
+        num[:, k] = (problem.fun(theta + e) - problem.fun(theta - e)) / (2 * h)
+    np.testing.assert_allclose(jac, num, rtol=1e-5, atol=1e-6 * np.abs(num).max())
