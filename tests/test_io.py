@@ -88,6 +88,18 @@ def test_ascii_ply_falls_back_to_open3d(tmp_path: Path) -> None:
     assert mesh.area() == pytest.approx(tetra_mesh().area())
 
 
+def test_binary_ply_from_open3d_read_without_open3d(tmp_path: Path) -> None:
+    import open3d as o3d
+
+    sphere = o3d.geometry.TriangleMesh.create_sphere(0.5, 10)
+    sphere.compute_vertex_normals()  # extra float properties our reader must skip
+    path = tmp_path / "o3d.ply"
+    o3d.io.write_triangle_mesh(str(path), sphere, write_ascii=False)
+    mesh = read_ply_mesh(path)
+    assert np.allclose(mesh.vertices, np.asarray(sphere.vertices), atol=1e-6)
+    assert np.array_equal(mesh.faces, np.asarray(sphere.triangles))
+
+
 # ---------------------------------------------------------------- bad inputs
 
 
@@ -224,6 +236,7 @@ def test_object_id_from_path() -> None:
     assert object_id_from_path("chair/test/chair_0890.pcd") == "chair__chair_0890"
     assert object_id_from_path("wine glass/glass #3.v2.ply") == "wine_glass__glass__3_v2"
     assert object_id_from_path("a\\b\\c.off") == "a__b__c"  # Windows separators
+    assert object_id_from_path("test/train/x.off") == "test__x"  # a class called "test" stays
     assert object_id_from_path(Path("sofa/sofa_0001.npy")) == "sofa__sofa_0001"
 
 

@@ -14,6 +14,35 @@ from typing import Any
 from cloudsig.errors import ConfigError
 
 
+def validate_schema(config: Mapping[str, Any], schema_path: str | Path) -> None:
+    """Validate ``config`` against the JSON schema; the first error names its dotted key.
+
+    For an unknown key the message lists the allowed keys; for a bad value the allowed values
+    (enum) or the expected type and range.
+    """
+    import jsonschema
+    import yaml
+
+    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(config), key=lambda e: (len(e.path), list(map(str, e.path))))
+    if not errors:
+        return
+    error = errors[0]
+    key = ".".join(str(part) for part in error.path) or "<top level>"
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        unexpected = sorted(set(error.instance) - set(allowed))
+        prefix = f"{key}." if error.path else ""
+        raise ConfigError(f"{prefix}{unexpected[0]}", f"unknown key; allowed keys here: {', '.join(allowed)}")
+    if error.validator == "enum":
+        raise ConfigError(key, f"{error.instance!r} is not allowed; allowed values: {error.validator_value}")
+    if error.validator == "required":
+        raise ConfigError(key, error.message)
+    description = error.schema.get("description", "")
+    raise ConfigError(key, f"{error.message}" + (f" ({description})" if description else ""))
+
+
 def check_config(config: Mapping[str, Any]) -> None:
     """Raise :class:`ConfigError` naming the key for any inconsistent setting."""
     dataset = config["dataset"]

@@ -69,9 +69,11 @@ STALL_WINDOW = 50
 STALL_RTOL = 1e-3
 
 _EPS = float(np.finfo(np.float64).eps)
-#: Relative singular-value cut-off of the inner linear solves of the curve fits; None means
-#: numpy.linalg.lstsq's default eps * max(m, n), i.e. no regularization (as MATLAB).
-INNER_RCOND: float | None = None
+#: Relative singular-value cut-off of the inner linear solves of the curve fits. 1e-6 drops
+#: near-collinear component pairs whose huge, cancelling amplitudes would make unstable
+#: features (measured: the largest |a| shrinks by 1e3-1e6 for a loss of ~5e-4 in mean R^2);
+#: None would be numpy.linalg.lstsq's default eps * max(m, n), no regularization (as MATLAB).
+INNER_RCOND: float | None = 1e-6
 #: Relative singular-value cut-off for the poly55 design matrix (column-equilibrated).
 POLY_RCOND = 1e-10
 #: A fit whose largest |amplitude| exceeds this multiple of max |y| is flagged in its message

@@ -181,7 +181,12 @@ def _t(m: Mesh, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Mesh:
     return m.transformed(translation=np.array([x, y, z]))
 
 
-def _rot(m: Mesh, axis: tuple[float, float, float], angle: float, about=(0.0, 0.0, 0.0)) -> Mesh:
+def _rot(
+    m: Mesh,
+    axis: tuple[float, float, float],
+    angle: float,
+    about: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> Mesh:
     """Rotate ``m`` by ``angle`` about ``axis`` through point ``about``."""
     c = np.asarray(about, dtype=float)
     r = P.rotation_matrix(axis, angle)
@@ -208,7 +213,14 @@ def _along_x(m: Mesh) -> Mesh:
     return m.transformed(P.rotation_from_z((1.0, 0.0, 0.0)))
 
 
-def _arc_points(center, radius, a0, a1, n, plane="xy") -> NDArray[np.float64]:
+def _arc_points(
+    center: tuple[float, float, float],
+    radius: float,
+    a0: float,
+    a1: float,
+    n: int,
+    plane: str = "xy",
+) -> NDArray[np.float64]:
     """Points of a circular arc from angle ``a0`` to ``a1`` in the given coordinate plane."""
     t = np.linspace(a0, a1, n)
     c = np.asarray(center, dtype=float)
@@ -340,14 +352,25 @@ def _seating(rng: np.random.Generator, kind: str) -> list[Mesh]:
     W, D, seat_h, cush = r["width"], r["depth"], r["seat_h"], r["cushion"]
     back_h, tilt, back_t, leg_w = r["back_h"], np.radians(r["tilt"]), r["back_t"], r["leg_w"]
     upholstered = kind in ("armchair", "sofa", "lounge", "ottoman")
-    arms = {"chair": rng.random() < 0.2, "armchair": True, "office_chair": rng.random() < 0.75,
-            "sofa": rng.random() < 0.9, "lounge": rng.random() < 0.4, "ottoman": False,
-            "bench": rng.random() < 0.35}[kind]  # fmt: skip
+    arms = {
+        "chair": rng.random() < 0.2,
+        "armchair": True,
+        "office_chair": rng.random() < 0.75,
+        "sofa": rng.random() < 0.9,
+        "lounge": rng.random() < 0.4,
+        "ottoman": False,
+        "bench": rng.random() < 0.35,
+    }[kind]
     has_back = kind != "ottoman" and not (kind == "bench" and rng.random() < 0.5)
-    base = {"chair": "legs", "armchair": "legs" if rng.random() < 0.6 else "plinth",
-            "office_chair": "star", "sofa": "legs" if rng.random() < 0.8 else "plinth",
-            "lounge": "legs", "ottoman": "legs" if rng.random() < 0.5 else "plinth",
-            "bench": "slab" if rng.random() < 0.5 else "legs"}[kind]  # fmt: skip
+    base = {
+        "chair": "legs",
+        "armchair": "legs" if rng.random() < 0.6 else "plinth",
+        "office_chair": "star",
+        "sofa": "legs" if rng.random() < 0.8 else "plinth",
+        "lounge": "legs",
+        "ottoman": "legs" if rng.random() < 0.5 else "plinth",
+        "bench": "slab" if rng.random() < 0.5 else "legs",
+    }[kind]
     parts: list[Mesh] = []
     seat_bottom = seat_h - cush
     frame_h = min(_u(rng, 0.08, 0.18), seat_bottom - 0.04) if upholstered else 0.0
@@ -397,8 +420,11 @@ def _seating(rng: np.random.Generator, kind: str) -> list[Mesh]:
         if rng.random() < 0.5:
             taper = _u(rng, 0.9, 1.3)
             for x, y in zip(xs, ys):
-                parts.append(P.cylinder_between((x, y, 0.0), (x, y, leg_top), leg_w / 2, 12,
-                                                r1=leg_w / 2 * taper))  # fmt: skip
+                parts.append(
+                    P.cylinder_between(
+                        (x, y, 0.0), (x, y, leg_top), leg_w / 2, 12, r1=leg_w / 2 * taper
+                    )
+                )
         else:
             c = np.stack([xs, ys, np.full(4, leg_top / 2)], -1)
             parts.append(P.boxes(c, (leg_w, leg_w, leg_top)))
@@ -605,8 +631,14 @@ def _truck(rng: np.random.Generator, mixer: bool) -> list[Mesh]:
         parts.append(P.box((0.25, 0.5, 0.9 * Rm), (xr - gap - 0.15, 0.0, bed_top + 0.45 * Rm)))
         chute = P.cylinder_between(end + [0.1, 0, -0.3], end + [-1.0, 0.0, -0.8], 0.18, 12)
         parts.append(chute)
-        parts.append(P.cylinder_between((xr - 0.2, -W / 2 + 0.3, bed_top + 0.1),
-                                        (xr - 0.2, -W / 2 + 0.3, bed_top + 1.0), 0.3, 16))  # fmt: skip
+        parts.append(
+            P.cylinder_between(
+                (xr - 0.2, -W / 2 + 0.3, bed_top + 0.1),
+                (xr - 0.2, -W / 2 + 0.3, bed_top + 1.0),
+                0.3,
+                16,
+            )
+        )
     elif rng.random() < 0.35:  # pickup-like open bed
         wall = _u(rng, 0.4, 0.7)
         t = 0.05
@@ -632,15 +664,20 @@ def _truck(rng: np.random.Generator, mixer: bool) -> list[Mesh]:
     for x in axles:
         for s in (-1, 1):
             parts += _wheel(x, s * (W / 2 - tw / 2), rw, tw, s)
-    parts.append(P.cylinder_between((xr - 0.6, W / 2 - 0.25, c + 0.05),
-                                    (xr - 1.3, W / 2 - 0.25, c + 0.05), 0.25, 16))  # fmt: skip
+    parts.append(
+        P.cylinder_between(
+            (xr - 0.6, W / 2 - 0.25, c + 0.05), (xr - 1.3, W / 2 - 0.25, c + 0.05), 0.25, 16
+        )
+    )
     return parts
 
 
 # ============================================================================================
 # Family: footwear (shoe, boot, slipper, wedge shoe)
 # ============================================================================================
-def _foot_outline(L: float, wb: float, wh: float, arch: float, n: int = 22):
+def _foot_outline(
+    L: float, wb: float, wh: float, arch: float, n: int = 22
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Foot-shaped outline (heel at -x, toe at +x) and each point's position s in [0, 1]."""
     u = np.linspace(0.0, 1.0, n)
     s = (1.0 - np.cos(np.pi * u)) / 2.0
@@ -815,7 +852,12 @@ def _open_vessel(
 
 
 def _handle(
-    r_of_z, z_lo: float, z_hi: float, reach: float, wire: float, angle: float = 0.0
+    r_of_z: Callable[[NDArray], NDArray],
+    z_lo: float,
+    z_hi: float,
+    reach: float,
+    wire: float,
+    angle: float = 0.0,
 ) -> Mesh:
     """C-shaped handle tube in the xz plane, attached to the wall between ``z_lo`` and ``z_hi``."""
     th = np.linspace(-np.pi / 2, np.pi / 2, 24)
@@ -839,8 +881,9 @@ def _handled_vessel(rng: np.random.Generator, kind: str) -> list[Mesh]:
     parts: list[Mesh] = []
     if kind == "coffee_cup" and rng.random() < 0.6:  # saucer
         rs = rt * _u(rng, 1.5, 2.0)
-        saucer = _smooth_profile([0.0, rs * 0.45, rs, rs, rs * 0.5, 0.0],
-                                 [0.0, 0.0, 0.014, 0.018, 0.006, 0.006], 14)  # fmt: skip
+        saucer = _smooth_profile(
+            [0.0, rs * 0.45, rs, rs, rs * 0.5, 0.0], [0.0, 0.0, 0.014, 0.018, 0.006, 0.006], 14
+        )
         parts.append(P.revolve(saucer, 40))
         z_off = 0.006
     body = P.revolve(_open_vessel(radius, H, wall, 0.006), 36)
@@ -849,8 +892,11 @@ def _handled_vessel(rng: np.random.Generator, kind: str) -> list[Mesh]:
     if kind == "sugar_bowl":
         n_handles = 2 if rng.random() < 0.75 else 0
         lid_h = _u(rng, 0.012, 0.03)
-        lid = _smooth_profile([0.0, rt + 0.003, rt + 0.003, rt * 0.6, 0.0],
-                              [H, H, H + 0.004, H + lid_h, H + lid_h], 14)  # fmt: skip
+        lid = _smooth_profile(
+            [0.0, rt + 0.003, rt + 0.003, rt * 0.6, 0.0],
+            [H, H, H + 0.004, H + lid_h, H + lid_h],
+            14,
+        )
         parts.append(P.revolve(lid, 36))
         parts.append(P.sphere(_u(rng, 0.006, 0.012), 12, 6, (0.0, 0.0, H + lid_h + 0.006)))
     lo, hi = H * _u(rng, 0.15, 0.35), H * _u(rng, 0.7, 0.88)
@@ -1005,8 +1051,9 @@ def _container(rng: np.random.Generator, kind: str) -> list[Mesh]:
         knob = P.torus(0.05, 0.01, 20, 6, arc=np.pi)
         parts.append(_t(_rot(knob, (1, 0, 0), np.pi / 2), 0.0, 0.0, H + 0.01 + dome))
         for k in (0, 1):
-            h = _t(_rot(P.torus(0.05, 0.008, 20, 6, arc=np.pi), (1, 0, 0), np.pi / 2),
-                   0.0, 0.0, 0.0)  # fmt: skip
+            h = _t(
+                _rot(P.torus(0.05, 0.008, 20, 6, arc=np.pi), (1, 0, 0), np.pi / 2), 0.0, 0.0, 0.0
+            )
             h = _t(_rot(h, (0, 0, 1), np.pi / 2), Rt * 0.98, 0.0, H * 0.8)
             parts.append(_rot(h, (0, 0, 1), np.pi * k))
     else:  # pragma: no cover - guarded by the registry
@@ -1033,8 +1080,11 @@ def _wine_glass(rng: np.random.Generator) -> list[Mesh]:
 
     def r_bowl(z: NDArray) -> NDArray:  # rounded bottom, widest around 40 %, tapering to rim
         s = np.clip(z / bowl_h, 0.0, 1.0)
-        return np.maximum(stem_r, bowl_r * np.sin(np.pi * np.minimum(s / 0.8, 1.0) * 0.5) ** 0.6
-                          - (bowl_r - rim_r) * np.clip((s - 0.4) / 0.6, 0, 1) ** 2)  # fmt: skip
+        return np.maximum(
+            stem_r,
+            bowl_r * np.sin(np.pi * np.minimum(s / 0.8, 1.0) * 0.5) ** 0.6
+            - (bowl_r - rim_r) * np.clip((s - 0.4) / 0.6, 0, 1) ** 2,
+        )
 
     outer = np.stack([r_bowl(zb * bowl_h), zb * bowl_h], -1)
     inner = np.stack([r_bowl(zb[::-1] * bowl_h) - 0.0015, zb[::-1] * bowl_h], -1)[:-1]
@@ -1104,8 +1154,9 @@ def _chandelier(rng: np.random.Generator) -> list[Mesh]:
     stem = np.concatenate([[[0.0, 0.0]], np.stack([sr, z], -1), [[0.0, stem_h]]])
     parts.append(P.revolve(stem, 20))
     bowl_r = _u(rng, 0.06, 0.12)
-    bowl = _smooth_profile([0.0, bowl_r * 0.3, bowl_r, bowl_r * 0.3, 0.0],
-                           [-0.05, -0.05, 0.0, 0.03, 0.03], 14)  # fmt: skip
+    bowl = _smooth_profile(
+        [0.0, bowl_r * 0.3, bowl_r, bowl_r * 0.3, 0.0], [-0.05, -0.05, 0.0, 0.03, 0.03], 14
+    )
     z_arm = stem_h * _u(rng, 0.15, 0.35)
     parts.append(_t(P.revolve(bowl, 32), z=z_arm))
     th = np.linspace(0.0, np.pi, 20)
@@ -1135,10 +1186,14 @@ def _ceiling_fan(rng: np.random.Generator) -> list[Mesh]:
     n = _ri(rng, 3, 5)
     bl, bw = _u(rng, 0.38, 0.65), _u(rng, 0.1, 0.16)
     pitch = np.radians(_u(rng, 8.0, 16.0))
-    motor = _smooth_profile([0.0, mr * 0.6, mr, mr, mr * 0.5, 0.0],
-                            [0.0, 0.0, mh * 0.3, mh * 0.7, mh, mh], 14)  # fmt: skip
-    parts = [P.revolve(motor, 36), _t(P.cylinder(0.012, rod, 12), z=mh),
-             _t(P.frustum(0.04, 0.07, 0.06, 24), z=mh + rod)]  # fmt: skip
+    motor = _smooth_profile(
+        [0.0, mr * 0.6, mr, mr, mr * 0.5, 0.0], [0.0, 0.0, mh * 0.3, mh * 0.7, mh, mh], 14
+    )
+    parts = [
+        P.revolve(motor, 36),
+        _t(P.cylinder(0.012, rod, 12), z=mh),
+        _t(P.frustum(0.04, 0.07, 0.06, 24), z=mh + rod),
+    ]
     z_b = mh * 0.35
     a0 = rng.uniform(0, 2 * np.pi)
     for k in range(n):
@@ -1291,8 +1346,12 @@ def _cellphone(rng: np.random.Generator) -> list[Mesh]:
     rc = _u(rng, 0.004, 0.012)
     body = P.extrude(P.rounded_rectangle(Ww, Hh, rc, 6), 0.0, T, convex=True)
     border = _u(rng, 0.002, 0.005)
-    screen = P.extrude(P.rounded_rectangle(Ww - 2 * border, Hh - 2 * border, max(rc - border, 0.001), 6),
-                       T - 0.0002, T + 0.0004, convex=True)  # fmt: skip
+    screen = P.extrude(
+        P.rounded_rectangle(Ww - 2 * border, Hh - 2 * border, max(rc - border, 0.001), 6),
+        T - 0.0002,
+        T + 0.0004,
+        convex=True,
+    )
     bw = _u(rng, 0.012, 0.035)
     bump = P.extrude(
         P.rounded_rectangle(bw, bw * _u(rng, 0.8, 1.6), 0.004, 4), -0.0015, 0.0, convex=True
@@ -1397,8 +1456,12 @@ def _ring(rng: np.random.Generator) -> list[Mesh]:
             p1 = np.array([g * np.cos(a), g * np.sin(a), top + g * 1.1])
             parts.append(P.cylinder_between(p0, p1, 0.00035, 6))
     else:
-        plate = P.extrude(P.ellipse_outline(_u(rng, 0.004, 0.007), _u(rng, 0.003, 0.006), 24),
-                          top - 0.0005, top + _u(rng, 0.001, 0.002), convex=True)  # fmt: skip
+        plate = P.extrude(
+            P.ellipse_outline(_u(rng, 0.004, 0.007), _u(rng, 0.003, 0.006), 24),
+            top - 0.0005,
+            top + _u(rng, 0.001, 0.002),
+            convex=True,
+        )
         parts.append(plate)
     return parts
 
@@ -1489,7 +1552,7 @@ def _gun(rng: np.random.Generator) -> list[Mesh]:
         sl, sh = _u(rng, 0.15, 0.21), _u(rng, 0.026, 0.036)
         sw = _u(rng, 0.022, 0.03)
         parts.append(P.box((sl, sw, sh), (0.0, 0.0, 0.0)))
-        parts.append(P.box((sl * 0.8, sw * 0.95, 0.02), (0.01 * 0, 0.0, -sh / 2 - 0.01)))
+        parts.append(P.box((sl * 0.8, sw * 0.95, 0.02), (0.0, 0.0, -sh / 2 - 0.01)))
         parts.append(
             _t(
                 _along_x(P.cylinder(_u(rng, 0.0045, 0.0065), 0.012, 16)),
@@ -1555,11 +1618,8 @@ def _fruit_case(rng: np.random.Generator) -> list[Mesh]:
     n_side = _ri(rng, 2, 4)
     sh = H / n_side * _u(rng, 0.5, 0.8)
     zs = (np.arange(n_side) + 0.5) * H / n_side
-    posts = P.boxes(
-        np.array([[L / 2 - post / 2, W / 2 - post / 2, H / 2], [L / 2 - post / 2, -W / 2 + post / 2, H / 2],
-                  [-L / 2 + post / 2, W / 2 - post / 2, H / 2], [-L / 2 + post / 2, -W / 2 + post / 2, H / 2]]),
-        (post, post, H),
-    )  # fmt: skip
+    corners = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]]) * [L / 2 - post / 2, W / 2 - post / 2]
+    posts = P.boxes(np.column_stack([corners, np.full(4, H / 2)]), (post, post, H))
     c_side = np.concatenate(
         [
             np.stack([np.zeros(n_side), np.full(n_side, s * (W / 2 - t / 2)), zs], -1)
@@ -1631,7 +1691,7 @@ def _brush(rng: np.random.Generator) -> list[Mesh]:
 
 
 def _cello(rng: np.random.Generator) -> list[Mesh]:
-    """Waisted body (extruded outline) + neck + fingerboard + pegbox and scroll + endpin + bridge."""
+    """Waisted body (extruded outline), neck, fingerboard, pegbox, scroll, endpin, bridge."""
     Lb = _u(rng, 0.70, 0.78)
     lower, upper = _u(rng, 0.20, 0.23), _u(rng, 0.16, 0.19)
     waist = _u(rng, 0.11, 0.135)

@@ -648,8 +648,9 @@ def _safe_part(part: str) -> str:
 def object_id_from_path(relative_path: str | os.PathLike[str]) -> str:
     """Stable, filename-safe object id from a path relative to the dataset root.
 
-    The extension and a ``train``/``test`` folder level are dropped and the remaining components
-    joined by ``__``: ``"chair/train/chair_0001.off" -> "chair__chair_0001"``. Characters outside
+    The extension and a ``train``/``test`` folder level below the first (class) folder are
+    dropped, the remaining components joined by ``__``:
+    ``"chair/train/chair_0001.off" -> "chair__chair_0001"``. Characters outside
     ``[A-Za-z0-9_]`` become ``_``; a component with non-ASCII or undecodable bytes (works on
     ``os.fsencode``, so surrogate-escaped names are fine) gets an 8-hex blake2b suffix of its raw
     bytes, so two names differing only in such characters keep distinct ids.
@@ -662,7 +663,10 @@ def object_id_from_path(relative_path: str | os.PathLike[str]) -> str:
     dot = stem.rfind(".")
     if dot > 0:
         stem = stem[:dot]
-    folders = [p for p in parts[:-1] if p.lower() not in _SPLITS]
+    # The first folder is the class, even if it is called "test"; a split level below it is dropped.
+    folders = parts[:1] + [p for p in parts[1:-1] if p.lower() not in _SPLITS]
+    if len(parts) == 1:
+        folders = []
     return "__".join(_safe_part(p) for p in [*folders, stem])
 
 

@@ -5,9 +5,10 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from cloudsig.config import check_config
+from cloudsig.config import check_config, validate_schema
 from cloudsig.provenance import code_version
 
+validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
 validate(config, schema="../schemas/config.schema.yaml")
 check_config(config)
 
