@@ -159,7 +159,7 @@ def test_full_dataset_meshes_are_valid(full_dataset) -> None:
         f = mesh.faces
         assert not ((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])).any()
         assert mesh.triangle_areas().min() > 0
-        assert 50 <= len(mesh.faces) <= 20_000
+        assert 24 <= len(mesh.faces) <= 20_000  # box-only assemblies are low-poly but exact
 
 
 def test_all_size_classes_populated(full_dataset) -> None:

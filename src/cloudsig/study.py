@@ -157,56 +157,55 @@ def impact_columns(columns: Sequence[str], analysis: str, group: str) -> list[st
     return list(sets[group])
 
 
-def impact_run(
+def impact_analysis(
     matrix_path: str | Path,
     best_path: str | Path,
     vector: str,
     analysis: str,
-    group: str,
+    groups: Sequence[str],
     hyperparameters: Mapping[str, Any],
     evaluation: Mapping[str, Any],
     seed: int,
     threads: int,
-    output_path: str | Path,
+    table_path: str | Path,
+    details_path: str | Path,
 ) -> None:
-    """5.3.2 / 5.3.3: the vector's best model on a subset of the attributes."""
+    """5.3.2 / 5.3.3: the vector's best model on each group's attribute subset, one row per group,
+    with the change in accuracy and ROC area against the full vector's best run."""
+    import pandas as pd
+
     from cloudsig.learning.evaluation import run_model
     from cloudsig.learning.models import attribute_columns
 
-    model = best_model_of(best_path, vector)["model"]
+    best = best_model_of(best_path, vector)
     frame = read_matrix(matrix_path)
-    kept = impact_columns(attribute_columns(frame), analysis, group)
-    metrics, _ = run_model(frame, model, hyperparameters, _evaluation(evaluation, seed), columns=kept, n_threads=threads)
-    _write_json(
-        output_path,
-        {**metrics, "model": model, "vector": vector, "analysis": analysis, "group": group,
-         "n_attributes": len(kept), "code": code_version()},
-    )
-
-
-def impact_table(best_path: str | Path, run_paths: Sequence[str | Path], vector: str, table_path: str | Path) -> None:
-    """One impact analysis as a table: accuracy and ROC area per group and the change against the full vector."""
-    import pandas as pd
-
-    full = best_model_of(best_path, vector)
-    rows = []
-    for path in run_paths:
-        metrics = json.loads(Path(path).read_text(encoding="utf-8"))
+    columns = attribute_columns(frame)
+    rows, details = [], {}
+    for group in groups:
+        kept = impact_columns(columns, analysis, group)
+        metrics, _ = run_model(
+            frame, best["model"], hyperparameters, _evaluation(evaluation, seed), columns=kept, n_threads=threads
+        )
+        details[group] = metrics
         rows.append(
             {
                 "vector": vector,
-                "model": metrics["model"],
-                "analysis": metrics["analysis"],
-                "group": metrics["group"],
-                "n_attributes": metrics["n_attributes"],
+                "model": best["model"],
+                "analysis": analysis,
+                "group": group,
+                "n_attributes": len(kept),
                 "accuracy": metrics["accuracy"],
+                "accuracy_std": metrics.get("accuracy_std"),
                 "weighted_roc_auc": metrics["weighted_roc_auc"],
-                "accuracy_change": metrics["accuracy"] - full["accuracy"],
-                "roc_change": metrics["weighted_roc_auc"] - full["weighted_roc_auc"],
-                "full_accuracy": full["accuracy"],
-                "full_weighted_roc_auc": full["weighted_roc_auc"],
+                "weighted_roc_auc_std": metrics.get("weighted_roc_auc_std"),
+                "accuracy_change": metrics["accuracy"] - best["accuracy"],
+                "roc_change": metrics["weighted_roc_auc"] - best["weighted_roc_auc"],
+                "full_accuracy": best["accuracy"],
+                "full_weighted_roc_auc": best["weighted_roc_auc"],
             }
         )
+    _write_json(details_path, {"vector": vector, "analysis": analysis, "model": best["model"],
+                               "groups": details, "code": code_version()})
     atomic_write_text(table_path, pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"))
 
 

@@ -37,45 +37,30 @@ rule attribute_selection:
         "../scripts/attribute_selection.py"
 
 
-rule impact_run:
+rule impact_analysis:
     input:
         matrix="results/matrices/{vector}.parquet",
         best="results/impact/best_models.json",
     output:
-        metrics="results/impact/{vector}/{analysis}/{group}.json",
+        table="results/impact/{vector}/{analysis}.csv",
+        details="results/impact/{vector}/{analysis}.json",
     wildcard_constraints:
         analysis="subtraction|singleton",
     params:
+        groups=GROUPS,
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
         seed=config["seed"],
     log:
-        log_path("impact", "{vector}.{analysis}.{group}"),
+        log_path("impact", "{vector}.{analysis}"),
     benchmark:
-        "results/benchmarks/rules/impact_run/{vector}.{analysis}.{group}.tsv"
+        "results/benchmarks/rules/impact_analysis/{vector}.{analysis}.tsv"
     threads: config["learning"]["threads"]
     resources:
         mem_mb=3000,
-        runtime=30,
+        runtime=60,
     script:
-        "../scripts/impact_run.py"
-
-
-rule impact_table:
-    input:
-        full="results/impact/best_models.json",
-        runs=expand("results/impact/{{vector}}/{{analysis}}/{group}.json", group=GROUPS),
-    output:
-        table="results/impact/{vector}/{analysis}.csv",
-    wildcard_constraints:
-        analysis="subtraction|singleton",
-    log:
-        log_path("impact", "{vector}.{analysis}.table"),
-    resources:
-        mem_mb=500,
-        runtime=5,
-    script:
-        "../scripts/impact_table.py"
+        "../scripts/impact_analysis.py"
 
 
 rule final_model:

@@ -1,22 +1,23 @@
-"""Rule impact_run: the best classifier without one group (5.3.2) or with it alone (5.3.3)."""
+"""Rule impact_analysis: the best classifier without each group (5.3.2) or with it alone (5.3.3)."""
 
 from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.study import impact_run
+    from cloudsig.study import impact_analysis
 
-    impact_run(
+    impact_analysis(
         matrix_path=snakemake.input.matrix,
         best_path=snakemake.input.best,
         vector=snakemake.wildcards.vector,
         analysis=snakemake.wildcards.analysis,
-        group=snakemake.wildcards.group,
+        groups=snakemake.params.groups,
         hyperparameters=snakemake.params.hyperparameters,
         evaluation=snakemake.params.evaluation,
         seed=snakemake.params.seed,
         threads=snakemake.threads,
-        output_path=snakemake.output.metrics,
+        table_path=snakemake.output.table,
+        details_path=snakemake.output.details,
     )
 
 

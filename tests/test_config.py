@@ -1,0 +1,74 @@
+"""Bad configurations fail before any job runs, naming the key and what is allowed."""
+
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+
+import pytest
+
+from cloudsig.config import check_config, validate_schema
+from cloudsig.errors import ConfigError
+
+SCHEMA = "workflow/schemas/config.schema.yaml"
+
+
+@pytest.fixture()
+def config(default_config):
+    return copy.deepcopy(default_config)
+
+
+def test_default_config_is_valid(repo_root, config):
+    validate_schema(config, repo_root / SCHEMA)
+    check_config(config)
+
+
+@pytest.mark.parametrize(
+    ("edit", "key", "says"),
+    [
+        (lambda c: c["dataset"].update(bogus=1), "dataset.bogus", "allowed keys here"),
+        (lambda c: c.update(extra_section={}), "extra_section", "allowed keys here"),
+        (lambda c: c["cloud"].update(n_points="many"), "cloud.n_points", "not of type 'integer'"),
+        (lambda c: c["cloud"].update(n_points=3), "cloud.n_points", "less than the minimum"),
+        (lambda c: c["normalization"].update(align="rotate"), "normalization.align", "allowed values: ['none', 'pca']"),
+        (lambda c: c["dataset"].update(units="inch"), "dataset.units", "allowed values: ['m', 'cm', 'mm']"),
+        (lambda c: c["descriptors"]["A2"].update(bins=2), "descriptors.A2.bins", "minimum"),
+        (lambda c: c["learning"].update(models=["svm"]), "learning.models.0", "allowed values"),
+        (lambda c: c["evaluation"].update(protocol="loo"), "evaluation.protocol", "allowed values"),
+    ],
+)
+def test_schema_errors_name_the_key(repo_root, config, edit, key, says):
+    edit(config)
+    with pytest.raises(ConfigError) as error:
+        validate_schema(config, repo_root / SCHEMA)
+    assert error.value.key == key
+    assert says in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("edit", "key"),
+    [
+        (lambda c: c["dataset"].update(kind="folder", root="/no/such/folder"), "dataset.root"),
+        (lambda c: c["dataset"].update(kind="folder", root=None), "dataset.root"),
+        (lambda c: c["dataset"].update(classes=["unicorn"]), "dataset.classes"),
+        (lambda c: c["size_classes"].update(thresholds_cm3=[1000, 200, 3000, 4000]), "size_classes.thresholds_cm3"),
+        (lambda c: c["evaluation"].update(protocol="holdout"), "evaluation.protocol"),
+    ],
+)
+def test_cross_field_errors_name_the_key(config, edit, key):
+    edit(config)
+    with pytest.raises(ConfigError) as error:
+        check_config(config)
+    assert error.value.key == key
+
+
+def test_snakemake_refuses_a_bad_overlay_before_any_job(repo_root, tmp_path):
+    overlay = tmp_path / "bad.yaml"
+    overlay.write_text("dataset:\n  units: inch\n")
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--configfile", str(overlay)],
+        cwd=repo_root, capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode != 0
+    assert "config key 'dataset.units'" in result.stdout + result.stderr

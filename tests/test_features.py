@@ -1,0 +1,111 @@
+"""The per-object pipeline (Figure 4.1), its descriptor cache and the feature matrices."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features import CURVE_MODELS, VECTORS, extract_features
+from cloudsig.matrices import attribute_names, build_matrix, write_arff, write_parquet
+
+
+def test_curve_models_follow_the_dissertation():
+    # Gaussian for distance, area, volume; Sinusoid for angle and torsion; Fourier for all (4.3.5).
+    assert {d for d, m in CURVE_MODELS.items() if m[0] == "sin"} == {"A1", "A2", "T1", "T2"}
+    assert {d for d, m in CURVE_MODELS.items() if m[0] == "gauss"} == {"D1", "D2", "Ar1", "Ar2", "V1", "V2"}
+    assert all(m[1] == "fourier" for m in CURVE_MODELS.values())
+
+
+def test_document_contents(chair_points, feature_params):
+    doc = extract_features(chair_points, feature_params, object_seed=11)
+    assert doc["size_class"] in ("small", "medium", "large")
+    assert 0.0 <= doc["symmetry"] <= 13.0
+    assert np.allclose(doc["bounding_box_mm"], np.ptp(chair_points, axis=0) * 1000)
+    for name in DESCRIPTORS:
+        entry = doc["descriptors"][name]
+        assert np.isclose(sum(entry["histogram"]["probabilities"]), 1.0)
+        assert len(entry["histogram"]["edges"]) == 33
+        assert set(entry["fits"]) == set(CURVE_MODELS[name])
+        for fit in entry["fits"].values():
+            assert fit["status"] in ("ok", "not_converged")
+            assert fit["r2"] is not None and fit["r2"] > 0.5
+    assert len(doc["poly_surface"]["coefficients"]) == 21
+
+
+def test_same_seed_same_features_and_seed_matters(chair_points, feature_params):
+    a = extract_features(chair_points, feature_params, object_seed=3)
+    b = extract_features(chair_points, feature_params, object_seed=3)
+    c = extract_features(chair_points, feature_params, object_seed=4)
+    hist = lambda d: d["descriptors"]["D1"]["histogram"]["probabilities"]  # noqa: E731
+    assert hist(a) == hist(b)
+    assert hist(a) != hist(c)
+
+
+def test_partial_recompute_touches_only_the_changed_descriptor(tmp_path, chair_points, feature_params):
+    full = extract_features(chair_points, feature_params, object_seed=5, cache_dir=tmp_path)
+    assert all(full["descriptors"][d]["computed"] for d in DESCRIPTORS)
+    cached = {p.name: p.stat().st_mtime_ns for p in tmp_path.iterdir()}
+
+    changed = copy.deepcopy(feature_params)
+    changed["descriptors"]["A2"]["bins"] = 48
+    partial = extract_features(chair_points, changed, object_seed=5, cache_dir=tmp_path)
+    recomputed = {d for d in DESCRIPTORS if partial["descriptors"][d]["computed"]}
+    assert recomputed == {"A2"}
+    for name, mtime in cached.items():  # no cached descriptor was rewritten
+        assert (tmp_path / name).stat().st_mtime_ns == mtime
+    # The recomputed descriptor equals what a full run with the new parameters gives.
+    fresh = extract_features(chair_points, changed, object_seed=5)
+    assert partial["descriptors"]["A2"]["histogram"] == fresh["descriptors"]["A2"]["histogram"]
+    assert partial["descriptors"]["A2"]["fits"] == fresh["descriptors"]["A2"]["fits"]
+    assert partial["descriptors"]["D1"]["fits"] == full["descriptors"]["D1"]["fits"]
+
+
+def _documents(points, params, n=3):
+    rng = np.random.default_rng(0)
+    docs = []
+    for i in range(n):
+        moved = points * rng.uniform(0.5, 2.0) + rng.normal(size=3)
+        docs.append({"object_id": f"chair_{i:03d}", "label": "chair", "split": "all",
+                     "features": extract_features(moved, params, object_seed=i)})
+    return docs
+
+
+@pytest.mark.parametrize(("vector", "n_attributes"), [("fourier_polynomial", 203), ("gaussian_sinusoid_polynomial", 263)])
+def test_matrix_layout(tmp_path, chair_points, feature_params, vector, n_attributes):
+    docs = _documents(chair_points, feature_params)
+    frame, excluded = build_matrix(docs, vector)
+    assert excluded == []
+    assert frame.shape == (3, 3 + n_attributes)  # object_id, label, split + attributes (Table 4.3)
+    names = attribute_names(docs[0]["features"], vector)
+    assert names[:2] == ["size_class", "symmetry"]
+    assert names[-21:][0] == "poly.p00" and names[-1] == "poly.p05"
+    if vector == "fourier_polynomial":
+        assert "D2.fourier.a3" in names and "V2.fourier.w" in names
+    else:
+        assert "A1.sin.b2" in names and "D1.gauss.c8" in names and "Ar2.gauss.a1" in names
+    assert not frame.drop(columns=["size_class", "object_id", "label", "split"]).isna().any(axis=None)
+    write_parquet(frame, tmp_path / "m.parquet", {"seed": 1})
+    write_arff(frame, tmp_path / "m.arff", relation=vector)
+    text = (tmp_path / "m.arff").read_text()
+    assert "@ATTRIBUTE size_class {very_small,small,medium,large,very_large}" in text
+    assert text.count("\n") > n_attributes
+
+
+def test_failed_fit_is_an_error_or_an_exclusion(chair_points, feature_params):
+    docs = _documents(chair_points, feature_params, n=2)
+    fit = docs[1]["features"]["descriptors"]["T1"]["fits"]["sin"]
+    fit["status"], fit["coefficients"] = "failed", [None] * len(fit["coefficients"])
+    with pytest.raises(ValueError, match="chair_001.*T1.sin"):
+        build_matrix(docs, "gaussian_sinusoid_polynomial", on_bad_object="fail")
+    frame, excluded = build_matrix(docs, "gaussian_sinusoid_polynomial", on_bad_object="skip")
+    assert list(frame["object_id"]) == ["chair_000"] and excluded[0][0] == "chair_001"
+    frame, _ = build_matrix(docs, "fourier_polynomial")  # the other vector does not use sin fits
+    assert len(frame) == 2
+
+
+def test_vectors_cover_all_descriptors():
+    for mapping in VECTORS.values():
+        assert tuple(mapping) == DESCRIPTORS

@@ -1,0 +1,111 @@
+"""The workflow end to end on the small configuration, in a temporary copy of the repository.
+
+One module-scoped run (6 classes x 4 objects, 1 500 points) feeds the checks: the DAG, every
+stage's outputs, "nothing to be done" on a second run, and a partial re-run after one
+descriptor's parameters change.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+pytestmark = pytest.mark.slow
+
+SMALL = "tests/configs/small.yaml"
+
+
+def snakemake(workdir: Path, *args: str, timeout: int = 600) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "snakemake", "-j2", *args, "--configfile", SMALL]
+    result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+    if result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
+    return result
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory, repo_root) -> Path:
+    target = tmp_path_factory.mktemp("workflow")
+    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
+        source = repo_root / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    snakemake(target)
+    return target
+
+
+def test_default_dry_run_lists_300_cloud_jobs(repo_root, tmp_path):
+    for name in ("Snakefile", "config.yaml", "workflow"):
+        source = repo_root / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, tmp_path / name)
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 0, result.stderr
+    counts = {line.split()[0]: int(line.split()[1]) for line in result.stdout.splitlines()
+              if len(line.split()) == 2 and line.split()[1].isdigit()}
+    assert counts["cloud"] == 300 and counts["features"] == 300
+    assert counts["model_run"] == 24
+
+
+def test_stages_produce_their_outputs(workdir):
+    results = workdir / "results"
+    manifest = pd.read_csv(results / "dataset/manifest.tsv", sep="\t")
+    assert len(manifest) == 24 and set(manifest["source"]) <= {"cad", "scan"}
+    assert (manifest["source"] == "scan").sum() == 6
+    assert (results / "dataset/contact_sheet.png").stat().st_size > 10_000
+    assert len(list((results / "clouds").glob("*.ply"))) == 24
+    document = json.loads((results / "features/chair_001.json").read_text())
+    assert document["label"] == "chair" and document["code"]["cloudsig"]
+    assert document["parameters"]["descriptors"]["A2"]["bins"] == 32
+    for vector, n_attributes in (("fourier_polynomial", 203), ("gaussian_sinusoid_polynomial", 263)):
+        frame = pd.read_parquet(results / f"matrices/{vector}.parquet")
+        assert frame.shape == (24, 3 + n_attributes)
+        assert (results / f"matrices/{vector}.arff").read_text().count("@ATTRIBUTE") == n_attributes + 2
+    invariance = pd.read_csv(results / "reports/invariance.csv")
+    assert {"none", "pca"} == set(invariance["align"])
+    summary = pd.read_csv(results / "learning/summary.csv")
+    assert len(summary) == 2 * 4 and summary["accuracy"].between(0, 1).all()
+    best = json.loads((results / "impact/best_models.json").read_text())["best"]
+    for vector in ("fourier_polynomial", "gaussian_sinusoid_polynomial"):
+        rows = summary[summary["vector"] == vector]
+        assert best[vector]["accuracy"] == pytest.approx(rows["accuracy"].max())
+        for analysis in ("subtraction", "singleton"):
+            table = pd.read_csv(results / f"impact/{vector}/{analysis}.csv")
+            assert len(table) == 8
+        assert (results / f"models/{vector}.skops").stat().st_size > 0
+
+
+def test_second_run_has_nothing_to_do(workdir):
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-j2", "--configfile", SMALL],
+        cwd=workdir, capture_output=True, text=True, timeout=300,
+    )
+    assert "Nothing to be done" in result.stdout + result.stderr
+
+
+def test_partial_rerun_after_one_descriptor_change(workdir):
+    overlay = workdir / "tests/configs/a2_bins.yaml"
+    overlay.write_text("descriptors:\n  A2: {sampling_rate: 0.5, bins: 40}\n")
+    cache = workdir / "results/cache/descriptors/chair_001"
+    before = {p.name: p.stat().st_mtime_ns for p in cache.iterdir()}
+    matrix = workdir / "results/matrices/fourier_polynomial.parquet"
+    old_matrix = pd.read_parquet(matrix)
+    command = [sys.executable, "-m", "snakemake", "-j2", "results/matrices/fourier_polynomial.parquet",
+               "--configfile", SMALL, str(overlay)]
+    result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    document = json.loads((workdir / "results/features/chair_001.json").read_text())
+    assert {d for d, e in document["features"]["descriptors"].items() if e["computed"]} == {"A2"}
+    assert all((cache / name).stat().st_mtime_ns == mtime for name, mtime in before.items())
+    new_matrix = pd.read_parquet(matrix)
+    a2 = [c for c in new_matrix.columns if c.startswith("A2.")]
+    others = [c for c in new_matrix.columns if c.startswith(("D1.", "T1.", "V2.", "poly."))]
+    pd.testing.assert_frame_equal(new_matrix[others], old_matrix[others])
+    assert not new_matrix[a2].equals(old_matrix[a2])
