@@ -101,14 +101,17 @@ def folder_manifest(
 
 
 def _filter_entries(entries: Sequence[Any], classes: Iterable[str] | None, max_per_class: int | None) -> list[Any]:
+    """Keep the listed classes and at most ``max_per_class`` objects per (class, split), in the
+    scan's sorted order, so a held-out split keeps its share when a dataset is capped."""
     keep = set(classes) if classes else None
-    counts: dict[str, int] = {}
+    counts: dict[tuple[str, str], int] = {}
     chosen = []
     for entry in entries:
         if keep is not None and entry.class_name not in keep:
             continue
-        counts[entry.class_name] = counts.get(entry.class_name, 0) + 1
-        if max_per_class is None or counts[entry.class_name] <= max_per_class:
+        group = (entry.class_name, entry.split)
+        counts[group] = counts.get(group, 0) + 1
+        if max_per_class is None or counts[group] <= max_per_class:
             chosen.append(entry)
     return chosen
 

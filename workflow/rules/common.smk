@@ -9,6 +9,10 @@ from cloudsig.config import check_config, validate_schema
 from cloudsig.provenance import code_version
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
+if config["dataset"].get("root") and not Path(config["dataset"]["root"]).is_absolute():
+    # A relative dataset root is relative to the repository (the Snakefile's folder), so a run
+    # with --directory elsewhere still finds it.
+    config["dataset"]["root"] = str((Path(workflow.basedir) / config["dataset"]["root"]).resolve())
 validate(config, schema="../schemas/config.schema.yaml")
 check_config(config)
 

@@ -53,7 +53,7 @@ properties:
       max_per_class:
         type: [integer, "null"]
         minimum: 1
-        description: Cap on objects per class (null = all).
+        description: Cap on objects per class and split (null = all).
       scan_fraction:
         type: number
         minimum: 0

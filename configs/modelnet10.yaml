@@ -1,0 +1,19 @@
+# ModelNet10 as 1 024-point clouds (../shared/datasets/modelnet10-pcd1024), official split.
+#   .venv/bin/snakemake -j2 --configfile configs/modelnet10.yaml --directory <workdir>
+# The coordinates are unitless mesh coordinates; `units: m` keeps them as they are, so the
+# size class (by bounding-box volume) is not meaningful in real-world terms here.
+dataset:
+  kind: folder
+  root: ../shared/datasets/modelnet10-pcd1024
+  units: m
+  extensions: [".pcd"]
+  on_bad_object: skip
+  max_per_class: null     # set e.g. 40 for a quicker run (cap per class and split)
+cloud:
+  n_points: 1024
+  resample_point_clouds: false
+evaluation:
+  protocol: holdout
+invariance:
+  n_objects: 10
+  n_trials: 1
