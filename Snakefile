@@ -12,6 +12,9 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/clouds.smk"
@@ -19,6 +22,8 @@ include: "workflow/rules/features.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/impact.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -27,3 +32,9 @@ rule all:
         dataset_targets(),
         feature_targets(),
         learning_targets(),
+        figure_targets(),
+
+
+rule figures:
+    input:
+        figure_targets(),

@@ -8,6 +8,15 @@ import sys
 from collections.abc import Sequence
 
 
+def _printable(text: str) -> str:
+    """``text`` with the undecodable bytes of a file name (surrogate escapes) shown as ``\\xNN``,
+    so it prints on any terminal encoding instead of raising UnicodeEncodeError."""
+    try:
+        return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    except UnicodeEncodeError:
+        return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
 def _predict(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
     from cloudsig.predict import predict_files
@@ -15,16 +24,16 @@ def _predict(args: argparse.Namespace) -> int:
     try:
         results = predict_files(args.model, args.files, top=args.top)
     except CloudsigError as error:
-        print(f"cloudsig predict: {error}", file=sys.stderr)
+        print(_printable(f"cloudsig predict: {error}"), file=sys.stderr)
         return 2
     if args.json:
         print(json.dumps(results, indent=1))
     for result in results:
         if not result["ok"]:
-            print(f"error: {result['error']}", file=sys.stderr)
+            print(_printable(f"error: {result['error']}"), file=sys.stderr)
         elif not args.json:
             ranked = ", ".join(f"{t['class']} {t['probability']:.3f}" for t in result["top"])
-            print(f"{result['file']}: {result['predicted']}  ({ranked})")
+            print(_printable(f"{result['file']}: {result['predicted']}  ({ranked})"))
     return 0 if all(r["ok"] for r in results) else 1
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import io
+import os
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -63,14 +64,15 @@ def folder_manifest(
     With ``on_bad_object: fail`` the first bad file raises :class:`BadInputError` naming it.
     """
     from cloudsig.generator import object_seed
-    from cloudsig.io import PointCloud, load_geometry, scan_dataset, validate_mesh, validate_points
+    from cloudsig.io import DEFAULT_EXTENSIONS, PointCloud, load_geometry, scan_dataset, validate_mesh, validate_points
 
-    entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or ()) or None)
+    entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or DEFAULT_EXTENSIONS))
     entries = _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
     rows: list[dict[str, Any]] = []
     excluded: list[dict[str, str]] = []
     for entry in entries:
         try:
+            _check_utf8_name(entry.path)
             geometry = load_geometry(entry.path, dataset["units"])
             if isinstance(geometry, PointCloud):
                 validate_points(geometry.points, str(entry.path))
@@ -81,7 +83,7 @@ def folder_manifest(
         except BadInputError as error:
             if dataset["on_bad_object"] == "fail":
                 raise
-            excluded.append({"object_id": entry.object_id, "path": str(entry.path), "reason": error.reason})
+            excluded.append({"object_id": entry.object_id, "path": printable_path(entry.path), "reason": error.reason})
             continue
         rows.append(
             {
@@ -98,6 +100,20 @@ def folder_manifest(
     if not rows:
         raise BadInputError(str(dataset["root"]), "no usable object found")
     return rows, excluded
+
+
+def printable_path(path: str | Path) -> str:
+    """``path`` as UTF-8-safe text: undecodable bytes of a file name appear as ``\\xNN``."""
+    return os.fsencode(path).decode("utf-8", errors="backslashreplace")
+
+
+def _check_utf8_name(path: Path) -> None:
+    """Refuse a path that is not valid UTF-8: the manifest, the job parameters and Snakemake's
+    own records are UTF-8 text, so such a file cannot be tracked (rename it)."""
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        raise BadInputError(printable_path(path), "file name is not valid UTF-8; rename the file") from None
 
 
 def _filter_entries(entries: Sequence[Any], classes: Iterable[str] | None, max_per_class: int | None) -> list[Any]:

@@ -67,6 +67,9 @@ DEFAULT_SAMPLING_RATE = 0.5
 #: the same samples whatever the population.
 _CHUNK = 1 << 16
 
+#: Rows of the cloud that :func:`_distinct_at_least` looks at before scanning all of it.
+_DISTINCT_PREFIX = 1024
+
 #: A vector shorter than this fraction of the cloud radius counts as zero-length.
 _ZERO_LENGTH = 1e-12
 #: Two directions whose sine is below this count as collinear (dihedral undefined).
@@ -131,13 +134,22 @@ def sample_tuples(n_points: int, k: int, size: int, rng: np.random.Generator) ->
 
 
 def _distinct_at_least(p: NDArray[np.float64], k: int) -> bool:
-    """Whether the cloud holds at least ``k`` distinct points (k small; O(k n))."""
-    rest = p
-    for _ in range(k):
-        if len(rest) == 0:
-            return False
-        rest = rest[np.any(rest != rest[0], axis=1)]
-    return True
+    """Whether the cloud holds at least ``k`` distinct points (k small; O(k n)).
+
+    A prefix of the cloud is tried first: ``k`` distinct points in it are ``k`` in the cloud,
+    which settles the usual case without copying the whole cloud ``k`` times.
+    """
+
+    def count_at_least(rest: NDArray[np.float64]) -> bool:
+        for _ in range(k):
+            if len(rest) == 0:
+                return False
+            rest = rest[np.any(rest != rest[0], axis=1)]
+        return True
+
+    if len(p) > _DISTINCT_PREFIX and count_at_least(p[:_DISTINCT_PREFIX]):
+        return True
+    return count_at_least(p)
 
 
 def _dot(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -242,7 +254,8 @@ def _chunks(
     for start in range(0, population, _CHUNK):
         m = min(_CHUNK, population - start)
         idx = sample_tuples(len(p), k, m, rng)
-        yield _measure(descriptor, p[idx], zero)
+        # np.take along axis 0 is p[idx] (the same copy), about twice as fast for large clouds.
+        yield _measure(descriptor, np.take(p, idx, axis=0), zero)
 
 
 def measure_samples(

@@ -280,9 +280,16 @@ def evaluate(model: str, coefficients: ArrayLike | FitResult, x: ArrayLike) -> N
 
 
 def _poly_design(x: NDArray[np.float64], y: NDArray[np.float64], degree: int) -> NDArray:
-    xp = x[:, None] ** np.arange(degree + 1)
-    yp = y[:, None] ** np.arange(degree + 1)
-    return np.stack([xp[:, i] * yp[:, j] for i, j in _poly_exponents(degree)], axis=1)
+    # The powers come from one broadcast ``**`` (kept: a per-column np.power may take another
+    # SIMD path and differ in the last ulp); the products are written column by column from
+    # contiguous power rows, which is ~5x faster than stacking strided columns (same values).
+    xp = np.ascontiguousarray((x[:, None] ** np.arange(degree + 1)).T)
+    yp = np.ascontiguousarray((y[:, None] ** np.arange(degree + 1)).T)
+    exponents = _poly_exponents(degree)
+    design = np.empty((x.shape[0], len(exponents)), dtype=np.result_type(xp, yp))
+    for column, (i, j) in enumerate(exponents):
+        np.multiply(xp[i], yp[j], out=design[:, column])
+    return design
 
 
 def evaluate_poly(coefficients: ArrayLike, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:

@@ -618,16 +618,51 @@ def validate_mesh(mesh: Mesh, source: str) -> None:
         raise BadInputError(source, "zero total surface area (all faces degenerate)")
 
 
+#: Points within this fraction of the cloud's extent from one line count as collinear (the
+#: same tolerance as the dihedral's collinearity test in :mod:`cloudsig.distributions`).
+_COLLINEAR_TOLERANCE = 1e-10
+
+
+def _collinear(points: NDArray[np.float64], chunk: int = 1 << 20) -> bool:
+    """True if every point lies on the line through ``points[0]`` and the point farthest from it.
+
+    Chunked, so a multi-million-point cloud needs no full-size temporary arrays.
+    """
+    a = points[0]
+    far, far_d2 = a, 0.0
+    for start in range(0, len(points), chunk):
+        r = points[start : start + chunk] - a
+        d2 = np.einsum("ij,ij->i", r, r)
+        i = int(np.argmax(d2))
+        if d2[i] > far_d2:
+            far, far_d2 = points[start + i], float(d2[i])
+    length = float(np.sqrt(far_d2))
+    if length == 0.0:
+        return True
+    u = (far - a) / length
+    limit = (_COLLINEAR_TOLERANCE * length) ** 2
+    for start in range(0, len(points), chunk):
+        r = points[start : start + chunk] - a
+        perp = r - np.outer(r @ u, u)
+        if np.einsum("ij,ij->i", perp, perp).max() > limit:
+            return False
+    return True
+
+
 def validate_points(points: NDArray[np.floating], source: str) -> None:
     """Raise :class:`BadInputError` if ``points`` is not a usable cloud.
 
     Checks: shape (n, 3), not empty, finite coordinates, at least 4 distinct points (the fewest
-    that span a volume; the V1/V2 descriptors of Chapter 4 need tetrahedra).
+    that span a volume; the V1/V2 descriptors of Chapter 4 need tetrahedra), not all on one
+    line (the torsion descriptors T1/T2 of 4.3.5 are undefined for every tuple of a collinear
+    cloud). Coplanar clouds are valid: their volumes are all zero, a defined result.
     """
     pts = np.asarray(points, dtype=np.float64)
     _check_coordinates(pts, source, "points")
     if not _distinct_at_least(pts, 4):
         raise BadInputError(source, "fewer than 4 distinct points")
+    if _collinear(pts):
+        raise BadInputError(source, "all points are collinear (torsion descriptors T1, T2 undefined)")
 
 
 # --------------------------------------------------------------------------------------------

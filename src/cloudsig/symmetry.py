@@ -106,27 +106,33 @@ def _ray_extensions(
     d2: NDArray[np.float64],
     dirs: NDArray[np.float64],
     rs: float,
-    sign: float,
-) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Largest distance (and its point index) near each ray ``sign * dirs``; -1 where none.
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.float64], NDArray[np.int64]]:
+    """Largest distance (and its point index) near each ray ``dirs`` and each mirror ``-dirs``.
 
+    Returns ``(best_pos, index_pos, best_neg, index_neg)``, best ``-1`` where no point is near.
     Points count when their projection on the ray is positive and their perpendicular
-    distance to it is at most ``rs`` (steps 1-3). Chunked over points to bound memory.
+    distance to it is at most ``rs`` (steps 1-3). Both signs share one projection and one
+    perpendicular test (the mirror's projection is the exact negation). Chunked over points
+    to bound memory.
     """
-    best = np.full(dirs.shape[0], -1.0)
-    index = np.zeros(dirs.shape[0], dtype=np.int64)
-    cols = np.arange(dirs.shape[0])
+    n_dirs = dirs.shape[0]
+    best = {+1: np.full(n_dirs, -1.0), -1: np.full(n_dirs, -1.0)}
+    index = {+1: np.zeros(n_dirs, dtype=np.int64), -1: np.zeros(n_dirs, dtype=np.int64)}
+    cols = np.arange(n_dirs)
+    rs2 = rs * rs
     for start in range(0, len(x), _CHUNK):
         sl = slice(start, start + _CHUNK)
-        proj = sign * (x[sl] @ dirs.T)  # (m, 13 k)
-        near = (proj > 0) & ((d2[sl, None] - proj * proj) <= rs * rs)
-        score = np.where(near, dist[sl, None], -1.0)
-        i = score.argmax(axis=0)
-        s = score[i, cols]
-        better = s > best
-        best[better] = s[better]
-        index[better] = i[better] + start
-    return best, index
+        proj = x[sl] @ dirs.T  # (m, 13 k)
+        tube = (d2[sl, None] - proj * proj) <= rs2
+        dist_col = dist[sl, None]
+        for sign, side in ((+1, proj > 0), (-1, proj < 0)):
+            score = np.where(side & tube, dist_col, -1.0)
+            i = score.argmax(axis=0)
+            s = score[i, cols]
+            better = s > best[sign]
+            best[sign][better] = s[better]
+            index[sign][better] = i[better] + start
+    return best[+1], index[+1], best[-1], index[-1]
 
 
 def symmetry_details(
@@ -170,8 +176,7 @@ def symmetry_details(
     angles = np.deg2rad(rotation_deg) * np.arange(k)
     # Rotating the cloud by R equals rotating the rays by R^T: u_rot = R^T u, i.e. rows U @ R.
     dirs = np.concatenate([CRITICAL_DIRECTIONS @ rotation_matrix(ROTATION_AXIS, a) for a in angles])
-    best_pos, idx_pos = _ray_extensions(x, dist, d2, dirs, rs, +1.0)
-    best_neg, idx_neg = _ray_extensions(x, dist, d2, dirs, rs, -1.0)
+    best_pos, idx_pos, best_neg, idx_neg = _ray_extensions(x, dist, d2, dirs, rs)
     ext_pos = np.maximum(best_pos, 0.0).reshape(k, 13)
     ext_neg = np.maximum(best_neg, 0.0).reshape(k, 13)
     index_pos = np.where(best_pos < 0, -1, idx_pos).reshape(k, 13)

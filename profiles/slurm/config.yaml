@@ -1,0 +1,42 @@
+# SLURM profile: `snakemake --profile profiles/slurm` (snakemake-executor-plugin-slurm 2.8).
+# docs/cluster.md explains every key. Run Snakemake itself on the login node; it submits one
+# SLURM job per rule job, except the per-object jobs (group "per_object": cloud + features of
+# one object), which go 50 objects to a job.
+executor: slurm
+jobs: 100                        # SLURM jobs queued or running at once
+latency-wait: 60                 # shared file systems can be slow to show a job's outputs
+max-status-checks-per-second: 1
+local-cores: 1                   # the checkpoint / localrules that run on the login node
+rerun-incomplete: true
+printshellcmds: true
+show-failed-logs: true
+retries: 1                       # one retry (a node failure, a pre-empted job)
+
+# Per-object jobs: 50 objects (100 jobs: cloud + features) to one SLURM job, run one after
+# another on one core; 300 objects -> 6 SLURM jobs instead of 600.
+group-components:
+  per_object: 50
+
+# Cluster-wide defaults. '' = the cluster's default partition / your default account; set
+# yours here or on the command line (--default-resources slurm_partition=... slurm_account=...
+# replaces this whole block, keep mem_mb and runtime in it).
+default-resources:
+  slurm_partition: "''"
+  slurm_account: "''"
+  mem_mb: 1000
+  runtime: 30
+
+# Per rule, what differs from the rule's own resources (workflow/rules/*.smk, set from the
+# benchmarks on the 2-core reference machine) on a cluster: the per-object rules ask for
+# 1 minute each, so a group of 50 objects asks for 100 minutes, not 50 x 10.
+set-resources:
+  cloud:
+    runtime: 1
+  features:
+    runtime: 1
+  model_run:
+    runtime: 60
+  impact_analysis:
+    runtime: 120
+  final_model:
+    runtime: 60

@@ -1,0 +1,9 @@
+"""Figures, tables and the reproduction summary of the dissertation, from a run's cached results.
+
+Submodules: :mod:`~cloudsig.figures.catalog` (numbering, labels, targets),
+:mod:`~cloudsig.figures.style`, :mod:`~cloudsig.figures.dataset` (Chapter 3),
+:mod:`~cloudsig.figures.objects` and :mod:`~cloudsig.figures.symmetry` (Chapter 4),
+:mod:`~cloudsig.figures.learning` (Chapter 5), :mod:`~cloudsig.figures.tables` and
+:mod:`~cloudsig.figures.summary`. Nothing here imports snakemake; matplotlib is imported inside
+the drawing functions with the Agg backend.
+"""

@@ -1,0 +1,219 @@
+"""The dissertation's tables rebuilt from a run's results, each written as CSV and Markdown.
+
+Table 3.1 (classes and instances), 4.1 (bounding boxes of the example objects), 4.2 (size
+thresholds with an example object per class), 4.3 (feature vector specifications, counted from
+the matrices' real columns) and 5.1 (decision tree specifications).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import Counter
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+from cloudsig.atomic import atomic_write_text
+from cloudsig.figures.catalog import VECTOR_LABELS, describe
+
+__all__ = [
+    "bounding_box_table",
+    "class_table",
+    "decision_tree_table",
+    "feature_vector_table",
+    "size_class_table",
+    "to_markdown",
+    "write_table",
+]
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value).replace("|", "\\|")
+
+
+def to_markdown(frame: Any, title: str = "", note: str = "") -> str:
+    """A GitHub-flavoured Markdown table (no tabulate dependency)."""
+    columns = [str(c) for c in frame.columns]
+    lines = [f"**{title}**", ""] if title else []
+    lines.append("| " + " | ".join(columns) + " |")
+    lines.append("|" + "|".join("---" for _ in columns) + "|")
+    for row in frame.itertuples(index=False):
+        lines.append("| " + " | ".join(_cell(v) for v in row) + " |")
+    if note:
+        lines += ["", note]
+    return "\n".join(lines) + "\n"
+
+
+def to_html(frame: Any, title: str = "", note: str = "") -> str:
+    """A standalone HTML page with the table (for the Snakemake report, which shows HTML inline)."""
+    import html
+
+    head = "".join(f"<th>{html.escape(str(c))}</th>" for c in frame.columns)
+    rows = "".join("<tr>" + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in row) + "</tr>"
+                   for row in frame.itertuples(index=False))
+    return ("<!DOCTYPE html><html><head><meta charset='utf-8'>"
+            f"<title>{html.escape(title)}</title><style>body{{font-family:sans-serif;font-size:13px}}"
+            "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px}"
+            "th{background:#eee}</style></head><body>"
+            f"<h2>{html.escape(title)}</h2><table><tr>{head}</tr>{rows}</table>"
+            f"<p>{html.escape(note)}</p></body></html>\n")
+
+
+def write_table(frame: Any, csv_path: str | os.PathLike[str], md_path: str | os.PathLike[str],
+                title: str = "", note: str = "", html_path: str | os.PathLike[str] | None = None) -> None:
+    """Write ``frame`` to CSV and Markdown (and HTML), each atomically."""
+    atomic_write_text(csv_path, frame.to_csv(index=False, float_format="%.6g"))
+    atomic_write_text(md_path, to_markdown(frame, title, note))
+    if html_path is not None:
+        atomic_write_text(html_path, to_html(frame, title, note))
+
+
+def class_table(classes: Iterable[str], order: Sequence[str] | None = None) -> Any:
+    """Table 3.1: ``#``, ``class``, ``instances`` (manifest classes, in ``order`` where given)."""
+    import pandas as pd
+
+    counts = Counter(str(c) for c in classes)
+    names = [c for c in (order or []) if c in counts] + sorted(c for c in counts if c not in set(order or []))
+    frame = pd.DataFrame({"#": range(1, len(names) + 1), "class": names, "instances": [counts[n] for n in names]})
+    return frame
+
+
+def bounding_box_table(examples: Sequence[Mapping[str, Any]]) -> Any:
+    """Table 4.1: the example objects' bounding boxes (mm), box volume (cm³) and size class.
+
+    ``examples``: dicts with ``object_id``, ``class`` and the per-object ``features`` document.
+    """
+    import pandas as pd
+
+    rows = []
+    for ex in examples:
+        f = ex["features"]
+        length, width, height = (float(v) for v in f["bounding_box_mm"])
+        rows.append({"object": ex["class"], "object_id": ex["object_id"], "length_mm": round(length, 1),
+                     "width_mm": round(width, 1), "height_mm": round(height, 1),
+                     "volume_cm3": float(f["bbox_volume_cm3"]), "size_class": f["size_class"]})
+    return pd.DataFrame(rows, columns=["object", "object_id", "length_mm", "width_mm", "height_mm",
+                                       "volume_cm3", "size_class"])
+
+
+def size_class_table(objects: Sequence[Mapping[str, Any]], thresholds_cm3: Sequence[float],
+                     preferred: Sequence[str] = ()) -> Any:
+    """Table 4.2: the five size classes, their volume bounds (cm³) and an example object.
+
+    ``objects``: dicts with ``object_id``, ``class``, ``size_class``, ``volume_cm3``. The example
+    of a size class is the first of the ``preferred`` object ids (the Chapter 4 examples) that
+    falls in it, else the object (by id) whose volume is closest to the class's geometric centre.
+    """
+    import pandas as pd
+
+    from cloudsig.geometry import SIZE_CLASSES
+
+    bounds = [0.0, *[float(t) for t in thresholds_cm3], math.inf]
+    rows = []
+    for i, name in enumerate(SIZE_CLASSES):
+        members = sorted((o for o in objects if o["size_class"] == name), key=lambda o: o["object_id"])
+        chosen = next((o for pid in preferred for o in members if o["object_id"] == pid), None)
+        if chosen is None and members:
+            lo, hi = max(bounds[i], 1e-3), (bounds[i + 1] if math.isfinite(bounds[i + 1]) else bounds[i] * 100)
+            centre = math.sqrt(lo * hi)
+            chosen = min(members, key=lambda o: abs(math.log(max(o["volume_cm3"], 1e-12) / centre)))
+        rows.append(
+            {
+                "size_class": name.replace("_", " "),
+                "min_volume_cm3": bounds[i],
+                "max_volume_cm3": bounds[i + 1] if math.isfinite(bounds[i + 1]) else None,
+                "n_objects": len(members),
+                "example_object": chosen["class"].replace("_", " ") if chosen else "",
+                "example_object_id": chosen["object_id"] if chosen else "",
+                "example_volume_cm3": float(chosen["volume_cm3"]) if chosen else None,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def feature_vector_table(columns_by_vector: Mapping[str, Sequence[str]],
+                         nominal_by_vector: Mapping[str, Iterable[str]] | None = None) -> Any:
+    """Table 4.3 counted from the matrices' attribute columns.
+
+    Nominal: the non-numeric attributes (size class). Numerical: symmetry, the descriptor
+    coefficients (per descriptor x 10 when all ten have the same count) and the Poly(5,5)
+    coefficients. ``nominal_by_vector`` names each vector's non-numeric columns (from the
+    matrix dtypes); without it ``size_class`` is the nominal attribute.
+    """
+    import pandas as pd
+
+    from cloudsig.learning.impact import attribute_descriptor
+
+    rows = []
+    for vector, columns in columns_by_vector.items():
+        given = set(nominal_by_vector.get(vector, ())) if nominal_by_vector else {"size_class"}
+        nominal = [c for c in columns if c in given]
+        per_descriptor: Counter[str] = Counter()
+        n_sym = n_poly = 0
+        for c in columns:
+            if c in nominal:
+                continue
+            d = attribute_descriptor(c)
+            if d == "symmetry":
+                n_sym += 1
+            elif d == "poly":
+                n_poly += 1
+            elif d != "size_class":
+                per_descriptor[d] += 1
+        counts = sorted(set(per_descriptor.values()))
+        n_desc = sum(per_descriptor.values())
+        desc_text = (f"{counts[0]} × {len(per_descriptor)}" if len(counts) == 1 else
+                     " + ".join(f"{k}:{v}" for k, v in per_descriptor.items()))
+        rows.append(
+            {
+                "feature_vector": describe(VECTOR_LABELS, vector),
+                "nominal_size_class": len(nominal),
+                "numerical_symmetry": n_sym,
+                "numerical_descriptors": desc_text,
+                "numerical_descriptor_total": n_desc,
+                "numerical_poly_surface": n_poly,
+                "length": len(columns),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+#: Table 5.1's rows: label, metrics key, display format.
+TREE_ROWS: tuple[tuple[str, str, str], ...] = (
+    ("Accuracy", "accuracy", "percent"),
+    ("Building Time (s)", "build_time_s", "seconds"),
+    ("#Leaves", "n_leaves", "int"),
+    ("#Nodes", "n_nodes", "int"),
+    ("Average ROC Area", "weighted_roc_auc", "roc"),
+    ("#Correctly Classified", "n_correct", "int"),
+    ("#Incorrectly Classified", "n_incorrect", "int"),
+)
+
+
+def _format(value: Any, kind: str) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if kind == "percent":
+        return f"{100 * float(value):.2f}%"
+    if kind == "seconds":
+        return f"{float(value):.2f}"
+    if kind == "roc":
+        return f"{float(value):.3f}"
+    return f"{int(value)}"
+
+
+def decision_tree_table(tree_runs: Mapping[str, Mapping[str, Any]]) -> Any:
+    """Table 5.1: the decision tree's specifications per vector, from ``runs/{vector}/tree.json``."""
+    import pandas as pd
+
+    rows = []
+    for label, key, kind in TREE_ROWS:
+        row = {"Descriptor": label}
+        for vector, metrics in tree_runs.items():
+            row[describe(VECTOR_LABELS, vector)] = _format(metrics.get(key), kind)
+        rows.append(row)
+    return pd.DataFrame(rows)

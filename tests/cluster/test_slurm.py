@@ -1,0 +1,98 @@
+"""The small end-to-end configuration on a real (one-node, localhost) SLURM cluster.
+
+Runs ``tests/configs/small.yaml`` twice in temporary copies of the repository: once locally
+(``--profile profiles/local``) and once through ``--profile profiles/slurm`` (per-object jobs
+grouped), and checks that both give the same feature matrices and learning summary (timing
+columns aside) and that the work really went through SLURM.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+pytestmark = [pytest.mark.cluster, pytest.mark.slow]
+
+SMALL = "tests/configs/small.yaml"
+VECTORS = ("fourier_polynomial", "gaussian_sinusoid_polynomial")
+TIMING_COLUMNS = ("build_time_s", "cv_time_s")
+
+
+def _copy_repo(repo_root: Path, target: Path) -> Path:
+    target.mkdir(parents=True, exist_ok=True)
+    for name in ("Snakefile", "config.yaml", "workflow", "profiles", "tests/configs"):
+        source = repo_root / name
+        destination = target / name
+        destination.parent.mkdir(parents=True, exist_ok=True)
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, destination)
+    return target
+
+
+def _snakemake(workdir: Path, args: list[str], env: dict[str, str], timeout: int) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "snakemake", *args, "--configfile", SMALL]
+    result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    if result.returncode != 0:
+        raise AssertionError(f"{' '.join(command)} failed:\n{result.stdout[-5000:]}\n{result.stderr[-5000:]}")
+    return result
+
+
+@pytest.fixture(scope="module")
+def runs(slurm_cluster, repo_root, tmp_path_factory):
+    base = tmp_path_factory.mktemp("cluster")
+    local = _copy_repo(repo_root, base / "local")
+    slurm = _copy_repo(repo_root, base / "slurm")
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ.get('PATH', '')}"}
+    _snakemake(local, ["--profile", "profiles/local"], env, timeout=900)
+    slurm_env = {**env, "SLURM_CONF": slurm_cluster["SLURM_CONF"]}
+    result = _snakemake(
+        slurm,
+        [
+            "--profile", "profiles/slurm",
+            # the test cluster: partition "debug", no accounting database (job status from
+            # squeue, which MinJobAge=600 keeps answering), quick status checks
+            "--default-resources", "slurm_partition=debug", "mem_mb=1000", "runtime=30",
+            "--slurm-status-command", "squeue",
+            "--slurm-init-seconds-before-status-checks", "2",
+            "--latency-wait", "10",
+        ],
+        slurm_env,
+        timeout=1500,
+    )
+    return {"local": local, "slurm": slurm, "log": result.stdout + result.stderr, "env": slurm_env}
+
+
+def test_jobs_ran_through_slurm_grouped(runs):
+    log = runs["log"]
+    assert "Job" in log and "has been submitted with SLURM jobid" in log, log[-3000:]
+    # 24 objects (48 per-object jobs) in one group job: far fewer SLURM jobs than rule jobs
+    submitted = log.count("has been submitted with SLURM jobid")
+    assert 10 <= submitted < 48, f"{submitted} SLURM jobs"
+    assert "group_per_object" in " ".join(p.name for p in (runs["slurm"] / ".snakemake/slurm_logs").iterdir())
+
+
+@pytest.mark.parametrize("vector", VECTORS)
+def test_matrices_equal_local_run(runs, vector):
+    local = pd.read_parquet(runs["local"] / f"results/matrices/{vector}.parquet")
+    slurm = pd.read_parquet(runs["slurm"] / f"results/matrices/{vector}.parquet")
+    pd.testing.assert_frame_equal(local, slurm)
+    assert (runs["local"] / f"results/matrices/{vector}.arff").read_bytes() == \
+        (runs["slurm"] / f"results/matrices/{vector}.arff").read_bytes()
+
+
+def test_learning_summary_equals_local_run(runs):
+    local = pd.read_csv(runs["local"] / "results/learning/summary.csv")
+    slurm = pd.read_csv(runs["slurm"] / "results/learning/summary.csv")
+    drop = [c for c in TIMING_COLUMNS if c in local.columns]
+    assert len(local) == 8
+    pd.testing.assert_frame_equal(local.drop(columns=drop), slurm.drop(columns=drop))
+
+
+def test_every_target_built_and_nothing_left(runs):
+    result = _snakemake(runs["slurm"], ["-n", "--profile", "profiles/slurm"], runs["env"], timeout=300)
+    assert "Nothing to be done" in result.stdout + result.stderr

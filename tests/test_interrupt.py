@@ -1,0 +1,159 @@
+"""Interrupted and resumed runs (issue 7, part 2).
+
+The small configuration is run in temporary copies of the repository. One copy runs the cloud
+stage once; it is cloned (with ``.snakemake/``, mtimes preserved) into an uninterrupted
+reference and into two runs that are killed part-way through the feature stage, once by
+SIGINT (Ctrl-C: the whole process group) and once by SIGKILL of the process group. Then
+``snakemake -j2 --rerun-incomplete`` finishes each (after SIGKILL, which leaves Snakemake's
+directory lock behind, preceded by Snakemake's ``--unlock``), and the feature matrices must be
+byte-identical to the reference's, while the feature JSONs that had finished before the kill
+keep their mtimes (they are not recomputed).
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.slow
+
+SMALL = "tests/configs/small.yaml"
+MATRICES = [
+    "results/matrices/fourier_polynomial.parquet",
+    "results/matrices/gaussian_sinusoid_polynomial.parquet",
+]
+N_OBJECTS = 24  # 6 classes x 4 objects in tests/configs/small.yaml
+
+
+def snakemake(workdir: Path, *args: str, timeout: int = 900) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "snakemake", "-j2", *args, "--configfile", SMALL]
+    result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+    assert result.returncode == 0, f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
+    return result
+
+
+def incomplete_outputs(workdir: Path) -> set[str]:
+    """Outputs Snakemake has marked incomplete (its markers are base64-encoded output paths)."""
+    folder = workdir / ".snakemake/incomplete"
+    found = set()
+    for path in folder.rglob("*") if folder.exists() else []:
+        if path.is_file() and path.name != "migration_underway":
+            parts = [p.lstrip("@") for p in path.relative_to(folder).parts]
+            try:
+                found.add(base64.urlsafe_b64decode("".join(parts)).decode())
+            except ValueError:
+                continue
+    return found
+
+
+def feature_jsons(workdir: Path) -> dict[str, int]:
+    return {p.name: p.stat().st_mtime_ns for p in sorted((workdir / "results/features").glob("*.json"))}
+
+
+@pytest.fixture(scope="module")
+def clouds(repo_root, tmp_path_factory) -> Path:
+    """A copy of the repository whose cloud stage is done (the features stage not started)."""
+    target = tmp_path_factory.mktemp("interrupt") / "clouds"
+    target.mkdir()
+    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
+        source = repo_root / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    snakemake(target, *MATRICES, "--until", "cloud")
+    assert len(list((target / "results/clouds").glob("*.ply"))) == N_OBJECTS
+    assert not (target / "results/features").exists()
+    return target
+
+
+def clone(source: Path, name: str) -> Path:
+    target = source.parent / name
+    shutil.copytree(source, target, symlinks=True)  # copy2: mtimes preserved
+    return target
+
+
+@pytest.fixture(scope="module")
+def reference(clouds) -> Path:
+    workdir = clone(clouds, "reference")
+    snakemake(workdir, *MATRICES)
+    return workdir
+
+
+def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subprocess.Popen:
+    """Start the run up to the matrices; send ``sig`` to its process group once ``after`` feature
+    JSONs exist (part-way through the 24 feature jobs)."""
+    log = open(workdir / "interrupted.log", "w")
+    command = [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--configfile", SMALL]
+    process = subprocess.Popen(command, cwd=workdir, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    deadline = time.monotonic() + 600
+    features = workdir / "results/features"
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            pytest.fail(f"run ended before it could be interrupted:\n{(workdir / 'interrupted.log').read_text()[-3000:]}")
+        if features.exists() and len(list(features.glob("*.json"))) >= after:
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail("feature stage did not start in time")
+    os.killpg(process.pid, sig)
+    try:
+        process.wait(timeout=120)
+    finally:
+        if process.poll() is None:  # pragma: no cover - only when snakemake hangs on SIGINT
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+        log.close()
+    if sig == signal.SIGKILL:  # orphaned grandchildren would still be in the group: wait for them
+        for _ in range(100):
+            try:
+                os.killpg(process.pid, 0)
+            except ProcessLookupError:
+                break
+            time.sleep(0.1)
+    return process
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+def test_interrupted_run_resumes_to_identical_matrices(clouds, reference, sig):
+    workdir = clone(clouds, f"killed_{signal.Signals(sig).name}")
+    process = interrupt_during_features(workdir, sig)
+    assert process.returncode != 0
+    present = feature_jsons(workdir)
+    incomplete = incomplete_outputs(workdir)
+    finished = {name: mtime for name, mtime in present.items() if f"results/features/{name}" not in incomplete}
+    assert 0 < len(finished) < N_OBJECTS, (len(present), sorted(incomplete))
+    for name in present:  # atomic outputs: whatever exists is a whole JSON document
+        json.loads((workdir / "results/features" / name).read_text())
+    assert not any((workdir / path).exists() for path in MATRICES)
+
+    if sig == signal.SIGKILL:
+        # A killed Snakemake cannot release its lock on the working directory: the next run
+        # refuses to start and says so; `--unlock` (Snakemake's documented recovery) releases it.
+        locked = subprocess.run(
+            [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--rerun-incomplete", "--configfile", SMALL],
+            cwd=workdir, capture_output=True, text=True, timeout=300,
+        )
+        assert locked.returncode != 0 and "--unlock" in locked.stdout + locked.stderr
+        snakemake(workdir, *MATRICES, "--unlock")
+    result = snakemake(workdir, *MATRICES, "--rerun-incomplete")
+    after = feature_jsons(workdir)
+    assert len(after) == N_OBJECTS
+    recomputed = sorted(name for name, mtime in finished.items() if after[name] != mtime)
+    assert recomputed == [], f"finished before the kill but recomputed: {recomputed}"
+    stats = re.findall(r"^features\s+(\d+)$", result.stdout + result.stderr, flags=re.M)
+    assert stats and int(stats[0]) == N_OBJECTS - len(finished), stats
+    for path in MATRICES:
+        assert (workdir / path).read_bytes() == (reference / path).read_bytes(), path
+    assert incomplete_outputs(workdir) == set()
+    if sig == signal.SIGINT:  # every job could clean up: no temporary file is left behind
+        assert [p for p in (workdir / "results").rglob("*.tmp")] == []
+    again = snakemake(workdir, *MATRICES, "-n")  # and a further run has nothing to do
+    assert "Nothing to be done" in again.stdout + again.stderr

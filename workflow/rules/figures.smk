@@ -1,0 +1,441 @@
+# Figures and tables of the dissertation, re-drawn from cached results (issue 5).
+#
+# Every rule here reads results of the upstream stages and recomputes nothing. The style of all
+# figures (config figures.style) reaches only these rules, through params, so changing a style
+# key re-draws the figures and nothing else. Numbering follows the dissertation:
+#   3.1-3.3 dataset; 4.2-4.6 views, 4.8-4.58 distributions, 4.59-4.63 Poly(5,5) surfaces of the
+#   five example objects (config figures.example_objects); 4.64-4.66 symmetry; 5.1-5.9 model
+#   comparisons; 5.10-5.17 attribute subtraction / singleton training; X.1 confusion matrices,
+#   X.2 invariance. Tables 3.1, 4.1, 4.2, 4.3, 5.1 go to results/tables/ (CSV, Markdown, HTML).
+from cloudsig.distributions import DESCRIPTORS as FIG_DESCRIPTORS
+from cloudsig.figures import catalog as figcat
+
+FIG_CONFIG = config.get("figures", {}) or {}
+FIG_STYLE = dict(FIG_CONFIG.get("style", {}) or {})
+FIG_EXAMPLE_CLASSES = list(FIG_CONFIG.get("example_objects") or ["boot", "chair", "clip", "glass_bottle", "truck"])
+#: The classes of the dissertation's Tables 4.1 / 4.2, whatever figures.example_objects says.
+DISSERTATION_EXAMPLES = ["boot", "chair", "clip", "glass_bottle", "truck"]
+FIG_MODEL_SPECS = figcat.model_figures(MODELS)
+FIG_IMPACT_SPECS = figcat.impact_figures(VECTORS)
+FIG = "results/figures"
+TAB = "results/tables"
+TABLE_EXTS = ("csv", "md", "html")
+
+
+def fig_example_slots():
+    """``[(position, class)]`` of the Chapter 4 examples, known when the Snakefile is parsed.
+
+    Synthetic data: the configured classes present in the plan (or, when none is, the first
+    classes present). Folder data: every configured class; one absent from the manifest gets a
+    placeholder figure that says so.
+    """
+    if SYNTHETIC:
+        rows = [(oid, row["class"]) for oid, row in PLAN.items()]
+        return [(p, c) for p, c, _ in figcat.example_objects(rows, FIG_EXAMPLE_CLASSES)]
+    return list(enumerate(FIG_EXAMPLE_CLASSES))
+
+
+FIG_SLOTS = fig_example_slots()
+
+
+def fig_example_objects():
+    """Example class -> its first object in the manifest (classes present only)."""
+    first = {}
+    for oid, row in sorted(manifest().items()):
+        first.setdefault(row["class"], oid)
+    return {c: first[c] for _, c in FIG_SLOTS if c in first}
+
+
+def fig_example_inputs(kind):
+    """Input function: the clouds or feature documents of the present examples, named
+    ``cloud.<class>`` / ``features.<class>``."""
+
+    def inputs(wildcards):
+        folder = "results/clouds" if kind == "cloud" else "results/features"
+        ext = "ply" if kind == "cloud" else "json"
+        return {f"{kind}.{c}": f"{folder}/{oid}.{ext}" for c, oid in fig_example_objects().items()}
+
+    return inputs
+
+
+def fig_example_params(wildcards):
+    """``[{position, class, object_id (None if absent), title}]`` in slot order."""
+    objects = fig_example_objects()
+    return [
+        {"position": p, "class": c, "object_id": objects.get(c),
+         "title": f"{c.replace('_', ' ')} ({objects[c]})" if c in objects else c.replace("_", " ")}
+        for p, c in FIG_SLOTS
+    ]
+
+
+def fig_symmetry_object():
+    """The object whose cloud illustrates Figures 4.65 / 4.66: the first example present."""
+    objects = fig_example_objects()
+    for _, c in FIG_SLOTS:
+        if c in objects:
+            return objects[c]
+    return object_ids()[0]
+
+
+def dissertation_example_ids():
+    """Class -> first object of the dissertation's five example classes present (for the summary)."""
+    first = {}
+    for oid, row in sorted(manifest().items()):
+        first.setdefault(row["class"], oid)
+    return {c: first[c] for c in DISSERTATION_EXAMPLES if c in first}
+
+
+def _stem_files(stem, exts=("png", "pdf")):
+    return [f"{stem}.{ext}" for ext in exts]
+
+
+def figure_targets():
+    """Every figure (PNG + PDF) and table (CSV, Markdown, HTML) of this run, and the summary."""
+    out = []
+    out += _stem_files(f"{FIG}/fig_3_1_instances_per_class")
+    out += _stem_files(f"{FIG}/fig_3_2_instances_per_size_class")
+    out += _stem_files(f"{FIG}/fig_3_3_instances_per_symmetry")
+    for p, c in FIG_SLOTS:
+        out += _stem_files(figcat.example_stem("views", p, c))
+        out += [f for d in FIG_DESCRIPTORS for f in _stem_files(figcat.example_stem("distribution", p, c, d))]
+        out += _stem_files(figcat.example_stem("poly", p, c))
+    for name in ("4_64_symmetry_directions", "4_65_symmetric_direction", "4_66_nonsymmetric_direction"):
+        out += _stem_files(f"{FIG}/fig_{name}")
+    for spec in FIG_MODEL_SPECS:
+        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
+    for spec in FIG_IMPACT_SPECS:
+        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
+    for vector in VECTORS:
+        out += _stem_files(f"{FIG}/fig_X_1_confusion_{vector}")
+    out += _stem_files(f"{FIG}/fig_X_2_invariance")
+    tables = ["table_3_1_classes", "table_4_1_bounding_boxes", "table_4_2_size_classes", "table_4_3_feature_vectors"]
+    if "tree" in MODELS:
+        tables.append("table_5_1_decision_trees")
+    out += [f"{TAB}/{t}.{ext}" for t in tables for ext in TABLE_EXTS]
+    out += [f"results/report/summary.{ext}" for ext in ("md", "csv", "html")]
+    out += ["results/report/config_used.yaml"]
+    return out
+
+
+def _caption(name):
+    return f"../report/{name}.rst"
+
+
+# ------------------------------------------------------------------ Chapter 3: Figures 3.1-3.3
+
+
+rule fig_dataset:
+    input:
+        manifest="results/dataset/manifest.tsv",
+        features=feature_jsons,
+    output:
+        class_png=report(f"{FIG}/fig_3_1_instances_per_class.png", caption=_caption("fig_3_1"),
+                         category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.1"}),
+        class_pdf=f"{FIG}/fig_3_1_instances_per_class.pdf",
+        size_png=report(f"{FIG}/fig_3_2_instances_per_size_class.png", caption=_caption("fig_3_2"),
+                        category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.2"}),
+        size_pdf=f"{FIG}/fig_3_2_instances_per_size_class.pdf",
+        symmetry_png=report(f"{FIG}/fig_3_3_instances_per_symmetry.png", caption=_caption("fig_3_3"),
+                            category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.3"}),
+        symmetry_pdf=f"{FIG}/fig_3_3_instances_per_symmetry.pdf",
+    params:
+        style=FIG_STYLE,
+        synthetic=SYNTHETIC,
+        thresholds=config["size_classes"]["thresholds_cm3"],
+    log:
+        log_path("figures", "fig_dataset"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_dataset.py"
+
+
+# ------------------------------------------------------------------ Chapter 4: example objects
+
+
+def _example_outputs(family, caption, subcategory, descriptors=(None,)):
+    png, pdf = [], []
+    for p, c in FIG_SLOTS:
+        for d in descriptors:
+            stem = figcat.example_stem(family, p, c, d)
+            labels = {"figure": figcat.example_number(family, p, d), "object": c}
+            if d is not None:
+                labels["descriptor"] = d
+            png.append(report(stem + ".png", caption=_caption(caption), category="Chapter 4: features",
+                              subcategory=subcategory, labels=labels))
+            pdf.append(stem + ".pdf")
+    return {"png": png, "pdf": pdf}
+
+
+rule fig_views:
+    input:
+        unpack(fig_example_inputs("cloud")),
+    output:
+        **_example_outputs("views", "fig_4_views", "Figures 4.2-4.6: views and bounding box"),
+    params:
+        style=FIG_STYLE,
+        examples=fig_example_params,
+    log:
+        log_path("figures", "fig_views"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_views.py"
+
+
+rule fig_distributions:
+    input:
+        unpack(fig_example_inputs("features")),
+    output:
+        **_example_outputs("distribution", "fig_4_distributions", "Figures 4.8-4.58: shape distributions",
+                           FIG_DESCRIPTORS),
+    params:
+        style=FIG_STYLE,
+        examples=fig_example_params,
+        descriptors=list(FIG_DESCRIPTORS),
+    log:
+        log_path("figures", "fig_distributions"),
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/fig_distributions.py"
+
+
+def _poly_inputs(wildcards):
+    return {**fig_example_inputs("cloud")(wildcards), **fig_example_inputs("features")(wildcards)}
+
+
+rule fig_poly:
+    input:
+        unpack(_poly_inputs),
+    output:
+        **_example_outputs("poly", "fig_4_poly", "Figures 4.59-4.63: Poly(5,5) surfaces"),
+    params:
+        style=FIG_STYLE,
+        examples=fig_example_params,
+    log:
+        log_path("figures", "fig_poly"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_poly.py"
+
+
+rule fig_symmetry:
+    input:
+        cloud=lambda w: f"results/clouds/{fig_symmetry_object()}.ply",
+        features=lambda w: f"results/features/{fig_symmetry_object()}.json",
+    output:
+        directions_png=report(f"{FIG}/fig_4_64_symmetry_directions.png", caption=_caption("fig_4_64"),
+                              category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
+                              labels={"figure": "4.64"}),
+        directions_pdf=f"{FIG}/fig_4_64_symmetry_directions.pdf",
+        symmetric_png=report(f"{FIG}/fig_4_65_symmetric_direction.png", caption=_caption("fig_4_65"),
+                             category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
+                             labels={"figure": "4.65"}),
+        symmetric_pdf=f"{FIG}/fig_4_65_symmetric_direction.pdf",
+        nonsymmetric_png=report(f"{FIG}/fig_4_66_nonsymmetric_direction.png", caption=_caption("fig_4_66"),
+                                category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
+                                labels={"figure": "4.66"}),
+        nonsymmetric_pdf=f"{FIG}/fig_4_66_nonsymmetric_direction.pdf",
+    params:
+        style=FIG_STYLE,
+        title=lambda w: f"{manifest()[fig_symmetry_object()]['class'].replace('_', ' ')} ({fig_symmetry_object()})",
+    log:
+        log_path("figures", "fig_symmetry"),
+    resources:
+        mem_mb=1500,
+        runtime=5,
+    script:
+        "../scripts/fig_symmetry.py"
+
+
+# ------------------------------------------------------------------ Chapter 5: Figures 5.1-5.17
+
+
+rule fig_models:
+    input:
+        summary="results/learning/summary.csv",
+    output:
+        png=[
+            report(figcat.figure_stem(s["number"], s["name"]) + ".png", caption=_caption("fig_5_models"),
+                   category="Chapter 5: learning", subcategory="Figures 5.1-5.9: model comparison",
+                   labels={"figure": s["number"], "title": s["title"]})
+            for s in FIG_MODEL_SPECS
+        ],
+        pdf=[figcat.figure_stem(s["number"], s["name"]) + ".pdf" for s in FIG_MODEL_SPECS],
+    params:
+        style=FIG_STYLE,
+        specs=FIG_MODEL_SPECS,
+        vectors=VECTORS,
+    log:
+        log_path("figures", "fig_models"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_models.py"
+
+
+rule fig_impact:
+    input:
+        tables=list(dict.fromkeys(f"results/impact/{s['vector']}/{s['analysis']}.csv" for s in FIG_IMPACT_SPECS)),
+    output:
+        png=[
+            report(figcat.figure_stem(s["number"], s["name"]) + ".png", caption=_caption("fig_5_impact"),
+                   category="Chapter 5: learning", subcategory="Figures 5.10-5.17: feature impact",
+                   labels={"figure": s["number"], "analysis": s["analysis"], "vector": s["vector"],
+                           "metric": s["metric"]})
+            for s in FIG_IMPACT_SPECS
+        ],
+        pdf=[figcat.figure_stem(s["number"], s["name"]) + ".pdf" for s in FIG_IMPACT_SPECS],
+    params:
+        style=FIG_STYLE,
+        specs=FIG_IMPACT_SPECS,
+    log:
+        log_path("figures", "fig_impact"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_impact.py"
+
+
+rule fig_confusion:
+    input:
+        best="results/impact/best_models.json",
+        runs=expand("results/learning/runs/{vector}/{model}.json", vector=VECTORS, model=MODELS),
+    output:
+        png=[
+            report(f"{FIG}/fig_X_1_confusion_{v}.png", caption=_caption("fig_x_confusion"),
+                   category="Beyond the dissertation", subcategory="Confusion matrices",
+                   labels={"figure": "X.1", "vector": v})
+            for v in VECTORS
+        ],
+        pdf=[f"{FIG}/fig_X_1_confusion_{v}.pdf" for v in VECTORS],
+    params:
+        style=FIG_STYLE,
+        vectors=VECTORS,
+        synthetic=SYNTHETIC,
+    log:
+        log_path("figures", "fig_confusion"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_confusion.py"
+
+
+rule fig_invariance:
+    input:
+        report="results/reports/invariance.csv",
+    output:
+        png=report(f"{FIG}/fig_X_2_invariance.png", caption=_caption("fig_x_invariance"),
+                   category="Beyond the dissertation", subcategory="Invariance", labels={"figure": "X.2"}),
+        pdf=f"{FIG}/fig_X_2_invariance.pdf",
+    params:
+        style=FIG_STYLE,
+    log:
+        log_path("figures", "fig_invariance"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/fig_invariance.py"
+
+
+# ------------------------------------------------------------------ tables (no style: never re-run by it)
+
+
+def _table(name, caption, number):
+    return {
+        ext: (report(f"{TAB}/{name}.html", caption=_caption(caption), category="Tables",
+                     subcategory=f"Table {number}", labels={"table": number, "format": "html"})
+              if ext == "html" else f"{TAB}/{name}.{ext}")
+        for ext in TABLE_EXTS
+    }
+
+
+rule table_classes:
+    input:
+        manifest="results/dataset/manifest.tsv",
+    output:
+        **_table("table_3_1_classes", "table_3_1", "3.1"),
+    params:
+        synthetic=SYNTHETIC,
+    log:
+        log_path("figures", "table_classes"),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/table_classes.py"
+
+
+rule table_bounding_boxes:
+    input:
+        unpack(fig_example_inputs("features")),
+    output:
+        **_table("table_4_1_bounding_boxes", "table_4_1", "4.1"),
+    params:
+        examples=fig_example_params,
+    log:
+        log_path("figures", "table_bounding_boxes"),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/table_bounding_boxes.py"
+
+
+rule table_size_classes:
+    input:
+        features=feature_jsons,
+    output:
+        **_table("table_4_2_size_classes", "table_4_2", "4.2"),
+    params:
+        thresholds=config["size_classes"]["thresholds_cm3"],
+        preferred=lambda w: list(fig_example_objects().values()),
+    log:
+        log_path("figures", "table_size_classes"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/table_size_classes.py"
+
+
+rule table_feature_vectors:
+    input:
+        matrices=expand("results/matrices/{vector}.parquet", vector=VECTORS),
+    output:
+        **_table("table_4_3_feature_vectors", "table_4_3", "4.3"),
+    params:
+        vectors=VECTORS,
+    log:
+        log_path("figures", "table_feature_vectors"),
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/table_feature_vectors.py"
+
+
+rule table_decision_trees:
+    input:
+        runs=expand("results/learning/runs/{vector}/tree.json", vector=VECTORS),
+    output:
+        **_table("table_5_1_decision_trees", "table_5_1", "5.1"),
+    params:
+        vectors=VECTORS,
+    log:
+        log_path("figures", "table_decision_trees"),
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/table_decision_trees.py"

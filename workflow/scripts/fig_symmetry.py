@@ -1,0 +1,38 @@
+"""Rule fig_symmetry: the 26 directions (4.64), a symmetric (4.65) and a non-symmetric (4.66)
+direction of a real cloud."""
+
+from _glue import run
+
+
+def main(snakemake):
+    import json
+    from pathlib import Path
+
+    from cloudsig.errors import CloudsigError
+    from cloudsig.figures.symmetry import choose_directions, plot_direction, plot_directions
+    from cloudsig.geometry import normalize
+    from cloudsig.io import read_ply_points
+    from cloudsig.symmetry import symmetry_details
+
+    out, style = snakemake.output, snakemake.params.style
+    plot_directions([out.directions_png, out.directions_pdf], style,
+                    title="Figure 4.64: 13 critical directions (solid) and their mirrors (dashed)")
+    document = json.loads(Path(snakemake.input.features).read_text(encoding="utf-8"))
+    params = document["parameters"]
+    norm, sym = params["normalization"], params["symmetry"]
+    points = normalize(read_ply_points(snakemake.input.cloud), cube_side=float(norm["cube_side"]),
+                       align=str(norm["align"]))
+    details = symmetry_details(points, float(sym["sphere_fraction"]), float(sym["rotation_deg"]),
+                               int(sym["n_rotations"]))
+    symmetric, nonsymmetric = choose_directions(details)
+    for choice, png, pdf, what, number in (
+        (symmetric, out.symmetric_png, out.symmetric_pdf, "symmetric", "4.65"),
+        (nonsymmetric, out.nonsymmetric_png, out.nonsymmetric_pdf, "non-symmetric", "4.66"),
+    ):
+        if choice is None:
+            raise CloudsigError(f"{snakemake.params.title} has no {what} direction in any rotation")
+        plot_direction(points, details, choice[0], choice[1], f"Figure {number}: {snakemake.params.title}",
+                       [png, pdf], style)
+
+
+run(snakemake, main)  # noqa: F821

@@ -1,0 +1,26 @@
+"""Rule table_bounding_boxes: Table 4.1, the bounding boxes (mm) of the example objects."""
+
+from _glue import run
+
+
+def main(snakemake):
+    import json
+    from pathlib import Path
+
+    from cloudsig.figures.tables import bounding_box_table, write_table
+
+    examples = []
+    for example in snakemake.params.examples:
+        if example["object_id"] is None:
+            continue
+        document = json.loads(Path(snakemake.input[f"features.{example['class']}"]).read_text(encoding="utf-8"))
+        if "features" in document:
+            examples.append({**example, "features": document["features"]})
+    frame = bounding_box_table(examples)
+    out = snakemake.output
+    write_table(frame, out.csv, out.md, title="Table 4.1: bounding boxes of the example objects",
+                note="Length, width and height are the cloud's extents along x, y and z (4.3.2), in mm.",
+                html_path=out.html)
+
+
+run(snakemake, main)  # noqa: F821

@@ -1,0 +1,28 @@
+"""Rule table_size_classes: Table 4.2, size-class thresholds with an example object per class."""
+
+from _glue import run
+
+
+def main(snakemake):
+    import json
+    from pathlib import Path
+
+    from cloudsig.figures.tables import size_class_table, write_table
+
+    objects = []
+    for path in snakemake.input.features:
+        document = json.loads(Path(path).read_text(encoding="utf-8"))
+        if "features" in document:
+            f = document["features"]
+            objects.append({"object_id": document["object_id"], "class": document["label"],
+                            "size_class": f["size_class"], "volume_cm3": float(f["bbox_volume_cm3"])})
+    frame = size_class_table(objects, snakemake.params.thresholds, preferred=snakemake.params.preferred)
+    out = snakemake.output
+    write_table(frame, out.csv, out.md, title="Table 4.2: size-class thresholds and an example object per class",
+                note="Bounding-box volume in cm³; lower bounds inclusive (config size_classes.thresholds_cm3). "
+                     "Example: a Chapter 4 example object where one falls in the class, else the object "
+                     "closest to the class's geometric centre.",
+                html_path=out.html)
+
+
+run(snakemake, main)  # noqa: F821
