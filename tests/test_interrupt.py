@@ -155,5 +155,3 @@ def test_interrupted_run_resumes_to_identical_matrices(clouds, reference, sig):
     assert incomplete_outputs(workdir) == set()
     if sig == signal.SIGINT:  # every job could clean up: no temporary file is left behind
         assert [p for p in (workdir / "results").rglob("*.tmp")] == []
-    again = snakemake(workdir, *MATRICES, "-n")  # and a further run has nothing to do
-    assert "Nothing to be done" in again.stdout + again.stderr

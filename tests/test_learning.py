@@ -13,6 +13,9 @@ from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.datasets import load_iris
 from sklearn.dummy import DummyClassifier
 from sklearn.metrics import roc_auc_score
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.pipeline import Pipeline
+from sklearn.preprocessing import MinMaxScaler
 from sklearn.tree import DecisionTreeClassifier
 
 from cloudsig.errors import CloudsigError, ConfigError
@@ -218,6 +221,13 @@ def test_boosting_mlp_pipeline_resamples(small):
     params = model.get_params()
     assert params["n_estimators"] == 10
     assert clone(model).get_params()["use_resampling"] == "auto"
+    # Weka's reweighting is available too: the weights go to the Pipeline's MLP step
+    hyper = {"mlp": {"epochs": 10}, "boosting": {"use_resampling": False, "n_estimators": 3}}
+    weighted = build_model("boosting_mlp", hyper, X.shape[1], 8, 0).fit(X, y)
+    assert weighted.resampling_ is False and 1 <= weighted.n_models_ <= 3
+    knn = Pipeline([("scale", MinMaxScaler()), ("knn", KNeighborsClassifier())])
+    with pytest.raises(ValueError, match="cannot take sample weights"):
+        AdaBoostM1(knn, use_resampling=False).fit(X, y)
 
 
 def test_boosting_is_deterministic(small):

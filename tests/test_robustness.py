@@ -444,3 +444,34 @@ def test_skip_mode_matrices_hold_the_usable_files_and_no_nan(skip_run):
     metrics = json.loads((workdir / "results/learning/runs/fourier_polynomial/tree.json").read_text())
     assert metrics["per_class"]["cube"]["support"] == 1
     assert metrics["n_objects"] == len(expected)
+
+
+# --------------------------------------------------------------------------------------------
+# configuration errors stop Snakemake at parse time, naming the key (tests/test_config.py checks
+# the same classes at library level, and unknown units through Snakemake; here the other classes
+# through Snakemake, one run each)
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("overlay", "says"),
+    [
+        ("cloud:\n  n_pointz: 100\n", "config key 'cloud.n_pointz': unknown key"),
+        ("cloud:\n  n_points: lots\n", "config key 'cloud.n_points': 'lots' is not of type 'integer'"),
+        ("descriptors:\n  V1: {sampling_rate: 0.5, bins: 100000}\n", "config key 'descriptors.V1.bins': 100000 is greater than the maximum of 4096"),
+        ("dataset:\n  kind: folder\n  root: /no/such/dataset\n", "config key 'dataset.root': folder '/no/such/dataset' does not exist"),
+    ],
+    ids=["unknown key", "wrong type", "out of range", "missing path"],
+)
+def test_config_errors_stop_snakemake_before_any_job(repo_root, tmp_path, overlay, says):
+    workdir = copy_workflow(repo_root, tmp_path / "work")
+    (workdir / "bad.yaml").write_text(overlay)
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-j2", "--configfile", SMALL, "bad.yaml"],
+        cwd=workdir, capture_output=True, text=True, timeout=300,
+    )
+    output = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert says in output, output[-2000:]
+    assert "Building DAG of jobs" not in output and not (workdir / "results").exists()

@@ -4,6 +4,8 @@
 # one object), which go 50 objects to a job.
 executor: slurm
 jobs: 100                        # SLURM jobs queued or running at once
+cores: 2                         # the most CPUs one SLURM job asks for (a group of 50 objects
+                                 # runs 2 at a time); rules ask for their own `threads`
 latency-wait: 60                 # shared file systems can be slow to show a job's outputs
 max-status-checks-per-second: 1
 local-cores: 1                   # the checkpoint / localrules that run on the login node

@@ -16,7 +16,8 @@ def file_features(path: str, pipeline: Mapping[str, Any], seed: int) -> dict[str
     from cloudsig.features import extract_features
     from cloudsig.generator import object_seed
 
-    object_id = os.path.basename(os.fsdecode(path))
+    # The file name seeds the sampling; undecodable bytes of a name are taken as \xNN text.
+    object_id = os.fsencode(os.path.basename(os.fsdecode(path))).decode("utf-8", "backslashreplace")
     row = {"path": path, "source": "mesh", "seed": object_seed(seed, object_id)}
     points = make_cloud(row, pipeline["cloud"], pipeline.get("units", "m"))
     return extract_features(points, pipeline["features"], int(row["seed"]), source=str(path))
@@ -54,5 +55,8 @@ def predict_files(model_path: str, files: Sequence[str], top: int = 5) -> list[d
                 }
             )
         except (CloudsigError, OSError, ValueError) as error:
-            results.append({"file": str(path), "ok": False, "error": str(error)})
+            message = str(error)
+            if not message.startswith(f"{path}: "):  # every error line names its file
+                message = f"{path}: {message}"
+            results.append({"file": str(path), "ok": False, "error": message})
     return results

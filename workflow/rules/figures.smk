@@ -85,6 +85,28 @@ def dissertation_example_ids():
     return {c: first[c] for c in DISSERTATION_EXAMPLES if c in first}
 
 
+def summary_inputs(wildcards):
+    """The result files the summary reads (models and vectors of this configuration only)."""
+    inputs = {
+        "manifest": "results/dataset/manifest.tsv",
+        "summary": "results/learning/summary.csv",
+        "best_models": "results/impact/best_models.json",
+        "invariance": "results/reports/invariance.csv",
+    }
+    for vector in VECTORS:
+        inputs[f"{vector}.matrix"] = f"results/matrices/{vector}.parquet"
+        inputs[f"{vector}.attribute_selection"] = f"results/impact/{vector}/attribute_selection.json"
+        inputs[f"{vector}.info_gain"] = f"results/impact/{vector}/info_gain.csv"
+        inputs[f"{vector}.subtraction"] = f"results/impact/{vector}/subtraction.csv"
+        inputs[f"{vector}.singleton"] = f"results/impact/{vector}/singleton.csv"
+        for model in ("tree", "mlp"):
+            if model in MODELS:
+                inputs[f"{vector}.{model}"] = f"results/learning/runs/{vector}/{model}.json"
+    for class_name, object_id in dissertation_example_ids().items():
+        inputs[f"example.{class_name}"] = f"results/features/{object_id}.json"
+    return inputs
+
+
 def _stem_files(stem, exts=("png", "pdf")):
     return [f"{stem}.{ext}" for ext in exts]
 
@@ -162,9 +184,9 @@ def _example_outputs(family, caption, subcategory, descriptors=(None,)):
             labels = {"figure": figcat.example_number(family, p, d), "object": c}
             if d is not None:
                 labels["descriptor"] = d
-            png.append(report(stem + ".png", caption=_caption(caption), category="Chapter 4: features",
+            png.append(report(f"{stem}.png", caption=_caption(caption), category="Chapter 4: features",
                               subcategory=subcategory, labels=labels))
-            pdf.append(stem + ".pdf")
+            pdf.append(f"{stem}.pdf")
     return {"png": png, "pdf": pdf}
 
 
@@ -262,12 +284,12 @@ rule fig_models:
         summary="results/learning/summary.csv",
     output:
         png=[
-            report(figcat.figure_stem(s["number"], s["name"]) + ".png", caption=_caption("fig_5_models"),
+            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("fig_5_models"),
                    category="Chapter 5: learning", subcategory="Figures 5.1-5.9: model comparison",
                    labels={"figure": s["number"], "title": s["title"]})
             for s in FIG_MODEL_SPECS
         ],
-        pdf=[figcat.figure_stem(s["number"], s["name"]) + ".pdf" for s in FIG_MODEL_SPECS],
+        pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_MODEL_SPECS],
     params:
         style=FIG_STYLE,
         specs=FIG_MODEL_SPECS,
@@ -286,13 +308,13 @@ rule fig_impact:
         tables=list(dict.fromkeys(f"results/impact/{s['vector']}/{s['analysis']}.csv" for s in FIG_IMPACT_SPECS)),
     output:
         png=[
-            report(figcat.figure_stem(s["number"], s["name"]) + ".png", caption=_caption("fig_5_impact"),
+            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("fig_5_impact"),
                    category="Chapter 5: learning", subcategory="Figures 5.10-5.17: feature impact",
                    labels={"figure": s["number"], "analysis": s["analysis"], "vector": s["vector"],
                            "metric": s["metric"]})
             for s in FIG_IMPACT_SPECS
         ],
-        pdf=[figcat.figure_stem(s["number"], s["name"]) + ".pdf" for s in FIG_IMPACT_SPECS],
+        pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_IMPACT_SPECS],
     params:
         style=FIG_STYLE,
         specs=FIG_IMPACT_SPECS,

@@ -19,15 +19,15 @@ def main(snakemake):
     order += sorted(c for c in counts if c not in set(order))
     style = snakemake.params.style
     out = snakemake.output
-    plot_class_counts({c: counts[c] for c in order}, [out.class_png, out.class_pdf], style)
+    plot_class_counts({c: counts[c] for c in order}, [out.class_png, out.class_pdf], style, number="3.1")
     sizes, symmetry = [], []
     for path in snakemake.input.features:
         document = json.loads(Path(path).read_text(encoding="utf-8"))
         if "features" in document:
             sizes.append(document["features"]["size_class"])
             symmetry.append(document["features"]["symmetry"])
-    plot_size_classes(sizes, [out.size_png, out.size_pdf], snakemake.params.thresholds, style)
-    plot_symmetry_histogram(symmetry, [out.symmetry_png, out.symmetry_pdf], style)
+    plot_size_classes(sizes, [out.size_png, out.size_pdf], snakemake.params.thresholds, style, number="3.2")
+    plot_symmetry_histogram(symmetry, [out.symmetry_png, out.symmetry_pdf], style, number="3.3")
 
 
 run(snakemake, main)  # noqa: F821

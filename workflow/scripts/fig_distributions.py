@@ -25,8 +25,8 @@ def main(snakemake):
                 why = "excluded" if document is not None else "not in this dataset"
                 plot_placeholder(f"{example['title']}: {why}", [png, pdf], params.style, f"Figure {number}: {descriptor}")
                 continue
-            plot_distribution(descriptor, document["features"]["descriptors"][descriptor],
-                              f"{example['title']} (Figure {number})", [png, pdf], params.style)
+            plot_distribution(descriptor, document["features"]["descriptors"][descriptor], example["title"],
+                              [png, pdf], params.style, number=number)
 
 
 run(snakemake, main)  # noqa: F821

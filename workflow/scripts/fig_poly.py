@@ -27,8 +27,8 @@ def main(snakemake):
         points = normalize(read_ply_points(snakemake.input[f"cloud.{example['class']}"]),
                            cube_side=float(norm["cube_side"]), align=str(norm["align"]))
         poly = document["features"]["poly_surface"]
-        plot_poly_surface(points, poly["coefficients"], poly.get("r2"), f"{example['title']} (Figure {number})",
-                          [png, pdf], style)
+        plot_poly_surface(points, poly["coefficients"], poly.get("r2"), example["title"], [png, pdf], style,
+                          number=number)
 
 
 run(snakemake, main)  # noqa: F821

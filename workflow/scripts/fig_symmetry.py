@@ -8,8 +8,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
-    from cloudsig.errors import CloudsigError
-    from cloudsig.figures.symmetry import choose_directions, plot_direction, plot_directions
+    from cloudsig.figures.symmetry import choose_directions, closest_direction, plot_direction, plot_directions
     from cloudsig.geometry import normalize
     from cloudsig.io import read_ply_points
     from cloudsig.symmetry import symmetry_details
@@ -29,10 +28,11 @@ def main(snakemake):
         (symmetric, out.symmetric_png, out.symmetric_pdf, "symmetric", "4.65"),
         (nonsymmetric, out.nonsymmetric_png, out.nonsymmetric_pdf, "non-symmetric", "4.66"),
     ):
-        if choice is None:
-            raise CloudsigError(f"{snakemake.params.title} has no {what} direction in any rotation")
-        plot_direction(points, details, choice[0], choice[1], f"Figure {number}: {snakemake.params.title}",
-                       [png, pdf], style)
+        title = f"Figure {number}: {snakemake.params.title}"
+        if choice is None:  # e.g. a cloud with no symmetric direction: show the closest one
+            choice = closest_direction(details, symmetric=what == "symmetric")
+            title += f" (no {what} direction: the closest one)"
+        plot_direction(points, details, choice[0], choice[1], title, [png, pdf], style)
 
 
 run(snakemake, main)  # noqa: F821

@@ -17,7 +17,8 @@ __all__ = ["plot_class_counts", "plot_size_classes", "plot_symmetry_histogram"]
 Paths = Sequence[str | os.PathLike[str]]
 
 
-def plot_class_counts(counts: Mapping[str, int], outputs: Paths, style: Mapping[str, Any] | None = None) -> None:
+def plot_class_counts(counts: Mapping[str, int], outputs: Paths, style: Mapping[str, Any] | None = None,
+                      number: str = "") -> None:
     """Figure 3.1: number of instances of each class, horizontal bars (Table 3.1's order kept).
 
     Horizontal bars keep 50 class names readable without rotation or overlap.
@@ -37,13 +38,13 @@ def plot_class_counts(counts: Mapping[str, int], outputs: Paths, style: Mapping[
     ax.set_xlabel("number of instances")
     ax.set_ylabel("object class")
     ax.set_xlim(0, values.max() * 1.1 + 1 if len(values) else 1)
-    ax.set_title(f"Instances per class ({int(values.sum())} objects, {len(names)} classes)")
+    ax.set_title(f"{_prefix(number)}Instances per class ({int(values.sum())} objects, {len(names)} classes)")
     ax.grid(axis="x", alpha=0.3)
     save_figure(fig, outputs, style)
 
 
 def plot_size_classes(size_classes: Sequence[str], outputs: Paths, thresholds_cm3: Sequence[float] | None = None,
-                      style: Mapping[str, Any] | None = None) -> None:
+                      style: Mapping[str, Any] | None = None, number: str = "") -> None:
     """Figure 3.2: number of objects in each of the five size classes (Table 4.2)."""
     plt = pyplot(style)
     counts = Counter(size_classes)
@@ -62,8 +63,12 @@ def plot_size_classes(size_classes: Sequence[str], outputs: Paths, thresholds_cm
     ax.set_xlabel("size class (bounding-box volume)")
     ax.set_ylabel("number of objects")
     ax.set_ylim(0, max(values + [1]) * 1.15)
-    ax.set_title(f"Objects per size class ({sum(values)} objects)")
+    ax.set_title(f"{_prefix(number)}Objects per size class ({sum(values)} objects)")
     save_figure(fig, outputs, style)
+
+
+def _prefix(number: str) -> str:
+    return f"Figure {number}: " if number else ""
 
 
 def _fmt(value: float | None) -> str:
@@ -72,7 +77,8 @@ def _fmt(value: float | None) -> str:
     return f"{value:,.0f}" if value < 1e6 else f"{value:.0e}".replace("e+0", "e")
 
 
-def plot_symmetry_histogram(values: Sequence[float], outputs: Paths, style: Mapping[str, Any] | None = None) -> None:
+def plot_symmetry_histogram(values: Sequence[float], outputs: Paths, style: Mapping[str, Any] | None = None,
+                            number: str = "") -> None:
     """Figure 3.3: histogram of the degree of symmetry (0..13 symmetric directions)."""
     plt = pyplot(style)
     v = np.asarray(values, dtype=float)
@@ -87,5 +93,5 @@ def plot_symmetry_histogram(values: Sequence[float], outputs: Paths, style: Mapp
     mean = float(v.mean()) if len(v) else float("nan")
     ax.axvline(mean, color="black", ls="--", lw=1, label=f"mean {mean:.2f}")
     ax.legend()
-    ax.set_title(f"Objects per degree of symmetry ({len(v)} objects)")
+    ax.set_title(f"{_prefix(number)}Objects per degree of symmetry ({len(v)} objects)")
     save_figure(fig, outputs, style)

@@ -46,7 +46,8 @@ def plot_views(points_m: ArrayLike, title: str, outputs: Paths, style: Mapping[s
     size = hi - lo
     shown = subsample(p)
     cmap = plt.rcParams["image.cmap"]
-    fig = plt.figure(figsize=(9.5, 8.0), constrained_layout=True)
+    fig = plt.figure(figsize=(10.5, 8.0), layout="constrained")
+    fig.get_layout_engine().set(wspace=0.12)  # room for the 3-D panel's z label
     ax3 = fig.add_subplot(2, 2, 1, projection="3d")
     ax3.scatter(*shown.T, s=0.6, c=shown[:, 2], cmap=cmap, depthshade=False, rasterized=True)
     corners = _box_corners(lo, hi)
@@ -55,7 +56,7 @@ def plot_views(points_m: ArrayLike, title: str, outputs: Paths, style: Mapping[s
     ax3.set_box_aspect(tuple(np.maximum(size, size.max() * 0.02)))
     ax3.set_xlabel("x (mm)")
     ax3.set_ylabel("y (mm)")
-    ax3.set_zlabel("z (mm)")
+    ax3.set_zlabel("z (mm)", labelpad=9)
     ax3.set_title("3-D scatter with bounding box")
     names = ("length", "width", "height")
     for k, (i, j) in enumerate(((0, 1), (0, 2), (1, 2))):
@@ -73,7 +74,7 @@ def plot_views(points_m: ArrayLike, title: str, outputs: Paths, style: Mapping[s
 
 
 def plot_distribution(descriptor: str, entry: Mapping[str, Any], title: str, outputs: Paths,
-                      style: Mapping[str, Any] | None = None) -> None:
+                      style: Mapping[str, Any] | None = None, number: str = "") -> None:
     """One descriptor of one object: histogram as dots, the Gaussian or Sinusoid fit and the
     Fourier fit as curves with R² in the legend (Figures 4.8-4.58; :func:`cloudsig.plots.draw_distribution`)."""
     from cloudsig.plots import draw_distribution
@@ -82,7 +83,8 @@ def plot_distribution(descriptor: str, entry: Mapping[str, Any], title: str, out
     fig, ax = plt.subplots(figsize=(5.6, 3.8), constrained_layout=True)
     draw_distribution(ax, descriptor, entry)
     hist = entry["histogram"]
-    ax.set_title(f"{descriptor} of {title} ({hist.get('n_samples', '?')} samples, "
+    prefix = f"Figure {number}: " if number else ""
+    ax.set_title(f"{prefix}{descriptor} of {title}\n({hist.get('n_samples', '?')} samples, "
                  f"{len(hist['probabilities'])} bins)")
     ax.legend(fontsize="small", loc="best")
     ax.grid(alpha=0.25)
@@ -105,7 +107,7 @@ def _footprint(x: NDArray[np.float64], y: NDArray[np.float64], gx: NDArray[np.fl
 
 def plot_poly_surface(normalized: ArrayLike, coefficients: Sequence[float | None], r2: float | None,
                       title: str, outputs: Paths, style: Mapping[str, Any] | None = None,
-                      grid: int = 60) -> None:
+                      grid: int = 60, number: str = "") -> None:
     """The normalized cloud with its fitted Poly(5,5) surface ``z = p(x, y)`` (Figures 4.59-4.63).
 
     The surface is drawn over the cloud's x-y footprint (grid cells with a point within two
@@ -145,5 +147,6 @@ def plot_poly_surface(normalized: ArrayLike, coefficients: Sequence[float | None
     ax2.set_ylabel("surface p(x, y) at the point (l)")
     ax2.set_title("fitted against measured z")
     ax2.legend(fontsize="x-small")
-    fig.suptitle(f"Poly(5,5) surface of {title} (normalized cloud, cube side l)")
+    prefix = f"Figure {number}: " if number else ""
+    fig.suptitle(f"{prefix}Poly(5,5) surface of {title} (normalized cloud, cube side l)")
     save_figure(fig, outputs, style)

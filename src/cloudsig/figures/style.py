@@ -44,8 +44,7 @@ def pyplot(style: Mapping[str, Any] | None = None) -> Any:
             "figure.titlesize": size + 2,
             "image.cmap": str(s["cmap"]),
             "axes.grid": False,
-            "savefig.bbox": "tight",
-            "pdf.fonttype": 42,
+            "pdf.fonttype": 3,
         }
     )
     return plt
@@ -89,7 +88,7 @@ def plot_placeholder(message: str, outputs: Sequence[str | os.PathLike[str]],
     """A figure that only says why there is nothing to draw (e.g. an example class absent
     from a folder dataset), so that every planned figure exists."""
     plt = pyplot(style)
-    fig, ax = plt.subplots(figsize=(5.0, 2.2))
+    fig, ax = plt.subplots(figsize=(5.0, 2.2), constrained_layout=True)
     ax.axis("off")
     ax.text(0.5, 0.5, message, ha="center", va="center", wrap=True, transform=ax.transAxes)
     if title:

@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.figures.style import pyplot, save_figure
 
-__all__ = ["choose_directions", "plot_direction", "plot_directions", "ray_direction"]
+__all__ = ["choose_directions", "closest_direction", "plot_direction", "plot_directions", "ray_direction"]
 
 Paths = Sequence[str | os.PathLike[str]]
 
@@ -86,6 +86,15 @@ def choose_directions(details: Any) -> tuple[tuple[int, int] | None, tuple[int, 
         return None
 
     return pick(details.symmetric & hit, "min"), pick(~details.symmetric, "max")
+
+
+def closest_direction(details: Any, symmetric: bool) -> tuple[int, int]:
+    """The ``(rotation, direction)`` nearest to being symmetric (or, with ``symmetric=False``,
+    the most asymmetric) over all rotations: a stand-in when :func:`choose_directions` finds none."""
+    diff = np.abs(details.extension_pos - details.extension_neg)
+    flat = int(np.argmin(diff) if symmetric else np.argmax(diff))
+    k, j = np.unravel_index(flat, diff.shape)
+    return int(k), int(j)
 
 
 def _perpendicular(u: NDArray[np.float64]) -> NDArray[np.float64]:

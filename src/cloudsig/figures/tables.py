@@ -22,7 +22,9 @@ __all__ = [
     "decision_tree_table",
     "feature_vector_table",
     "size_class_table",
+    "to_html",
     "to_markdown",
+    "write_config",
     "write_table",
 ]
 
@@ -217,3 +219,14 @@ def decision_tree_table(tree_runs: Mapping[str, Mapping[str, Any]]) -> Any:
             row[describe(VECTOR_LABELS, vector)] = _format(metrics.get(key), kind)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def write_config(config: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
+    """The configuration a run used, as YAML (atomically), for the report."""
+    import json
+
+    import yaml
+
+    plain = json.loads(json.dumps(dict(config), default=str))
+    atomic_write_text(path, "# The configuration this run used (config.yaml + overlays).\n"
+                      + yaml.safe_dump(plain, sort_keys=False, allow_unicode=True))

@@ -43,6 +43,18 @@ def supports_sample_weight(estimator: Any) -> bool:
     return bool(has_fit_parameter(estimator, "sample_weight"))
 
 
+def _weighted_fit_params(estimator: Any, weights: NDArray[np.float64]) -> dict[str, Any]:
+    """Fit keyword giving ``weights`` to the estimator (a Pipeline's last step for Pipelines)."""
+    if supports_sample_weight(estimator):
+        return {"sample_weight": weights}
+    steps = getattr(estimator, "steps", None)
+    if steps and supports_sample_weight(steps[-1][1]):
+        return {f"{steps[-1][0]}__sample_weight": weights}
+    raise ValueError(
+        f"{type(estimator).__name__} cannot take sample weights; use use_resampling='auto'"
+    )
+
+
 def _reseed(estimator: BaseEstimator, seed: int) -> BaseEstimator:
     """Set every ``random_state`` parameter (nested ones too) of an estimator to ``seed``."""
     params = estimator.get_params(deep=True)
@@ -63,8 +75,9 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
         Maximum number of boosting rounds (Weka ``-I``, 10).
     use_resampling : {"auto", True, False}
         ``"auto"`` reweights when the base estimator's ``fit`` accepts ``sample_weight``
-        and resamples otherwise (Weka: reweighting for WeightedInstancesHandlers); ``True`` is
-        Weka's ``-Q``.
+        and resamples otherwise, e.g. for a Pipeline (Weka: reweighting for
+        WeightedInstancesHandlers); ``True`` is Weka's ``-Q``; ``False`` always reweights,
+        giving a Pipeline's weights to its last step (``<step>__sample_weight``).
     random_state : int or None
         Seed of the per-round model seeds and of the resampling draws.
 
@@ -143,7 +156,7 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
                     if abs(eps) >= _EPS:
                         break
             else:
-                est.fit(X, y, sample_weight=weights)
+                est.fit(X, y, **_weighted_fit_params(est, weights))
                 wrong = self._wrong(est, X, y_idx)
                 eps = float(weights[wrong].sum() / weights.sum())
             if eps >= 0.5 - _EPS or abs(eps) < _EPS:
