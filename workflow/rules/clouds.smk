@@ -20,5 +20,7 @@ rule cloud:
     resources:
         mem_mb=1500,
         runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/cloud.py"

@@ -23,6 +23,8 @@ if SYNTHETIC:
         resources:
             mem_mb=2000,
             runtime=30,
+        conda:
+            "../../envs/cloudsig.yaml"
         script:
             "../scripts/manifest.py"
 
@@ -44,6 +46,8 @@ else:
         resources:
             mem_mb=2000,
             runtime=30,
+        conda:
+            "../../envs/cloudsig.yaml"
         script:
             "../scripts/manifest.py"
 
@@ -64,5 +68,7 @@ rule contact_sheet:
     resources:
         mem_mb=2000,
         runtime=10,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/contact_sheet.py"

@@ -21,6 +21,8 @@ rule features:
     resources:
         mem_mb=1500,
         runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/features.py"
 
@@ -41,5 +43,7 @@ rule invariance:
     resources:
         mem_mb=2000,
         runtime=20,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/invariance.py"

@@ -14,6 +14,8 @@ rule best_models:
     resources:
         mem_mb=500,
         runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/best_models.py"
 
@@ -33,6 +35,8 @@ rule attribute_selection:
     resources:
         mem_mb=2000,
         runtime=10,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/attribute_selection.py"
 
@@ -59,6 +63,8 @@ rule impact_analysis:
     resources:
         mem_mb=3000,
         runtime=60,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/impact_analysis.py"
 
@@ -80,5 +86,7 @@ rule final_model:
     resources:
         mem_mb=3000,
         runtime=30,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/final_model.py"

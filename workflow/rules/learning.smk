@@ -20,6 +20,8 @@ rule model_run:
     resources:
         mem_mb=3000,
         runtime=30,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/model_run.py"
 
@@ -34,5 +36,7 @@ rule learning_summary:
     resources:
         mem_mb=1000,
         runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/learning_summary.py"

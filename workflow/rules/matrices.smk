@@ -20,5 +20,7 @@ rule matrix:
     resources:
         mem_mb=2000,
         runtime=10,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/matrix.py"
