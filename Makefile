@@ -4,7 +4,7 @@ STAMP := $(VENV)/.cloudsig-installed
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 JOBS ?= 2
 
-.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features lint clean dry-run
+.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow lint clean dry-run
 
 setup: $(STAMP)
 
@@ -21,7 +21,7 @@ test: $(STAMP)  ## set up and run the test suite (includes the small end-to-end 
 test-fast: $(STAMP)
 	python -m pytest -m "not slow and not cluster" -q
 
-test-cluster: $(STAMP)  ## one-node SLURM cluster on localhost (root, Debian)
+test-cluster: $(STAMP)  ## the small workflow on a one-node SLURM cluster on localhost (root, Debian; ~5-10 min)
 	python -m pytest tests/cluster -m cluster -q
 
 figures: $(STAMP)
@@ -31,11 +31,14 @@ report: $(STAMP)
 	snakemake -j$(JOBS)
 	snakemake --report results/report.html
 
-bench: $(STAMP)
+bench: $(STAMP)  ## per object, against points and population, and the last run's stages -> results/benchmarks/
 	python -m cloudsig.cli bench all
 
-bench-features: $(STAMP)
+bench-features: $(STAMP)  ## per-object feature timings only
 	python -m cloudsig.cli bench features
+
+bench-workflow: $(STAMP)  ## per-stage table of the last `snakemake` run here (results/benchmarks/rules)
+	python tools/bench-workflow.py --cores $(JOBS)
 
 dry-run: $(STAMP)
 	snakemake -n -j$(JOBS)

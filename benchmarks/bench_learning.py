@@ -119,8 +119,9 @@ def main() -> None:
             print(json.dumps(rows[-1]), flush=True)
     total = time.perf_counter() - t0
     frame = pd.DataFrame(rows)
-    print(f"\nmachine: {platform.processor() or platform.machine()}, python {platform.python_version()}")
-    print(f"hyperparameter overrides: {hyper or 'none'}; folds {args.folds}; threads {args.threads}")
+    machine = platform.processor() or platform.machine()
+    print(f"\nmachine: {machine}, python {platform.python_version()}")
+    print(f"overrides: {hyper or 'none'}; folds {args.folds}; threads {args.threads}")
     print(frame.to_string(index=False))
     print(f"\nwall time of this benchmark: {total:.1f} s with {args.jobs} job(s)")
     serial = float(frame["wall_s"].sum())

@@ -247,11 +247,12 @@ def measure_features(
 
 
 def _child(argv: Sequence[str]) -> int:
-    """``python -m cloudsig.bench measure CLOUD.npy RATE MODE``: one measurement, JSON on stdout."""
+    """``python -m cloudsig.bench measure CLOUD.npy RATE MODE [PARAMS.json]``: one measurement,
+    JSON on stdout (feature parameters from PARAMS.json, default: config.yaml's)."""
     started = time.perf_counter()
     cloud, rate, mode = argv[0], float(argv[1]), argv[2]
     points = np.load(cloud)
-    params = default_feature_params()
+    params = json.loads(Path(argv[3]).read_text(encoding="utf-8")) if len(argv) > 3 else default_feature_params()
     for entry in params["descriptors"].values():
         entry["sampling_rate"] = rate
     import cloudsig.features  # noqa: F401  (import cost counted in start-up, not in the steps)
@@ -265,15 +266,27 @@ def _child(argv: Sequence[str]) -> int:
 
 
 def measure_in_subprocess(points: np.ndarray, sampling_rate: float = 0.5, mode: str = "both",
-                          timeout: float = 1800.0) -> dict[str, Any]:
-    """:func:`measure_features` in a fresh Python process (its own peak memory)."""
+                          timeout: float = 1800.0, extra_env: Mapping[str, str] | None = None,
+                          params: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """:func:`measure_features` in a fresh Python process (its own peak memory).
+
+    ``extra_env`` is added to the child's environment (e.g. ``PYTHONPATH`` of another copy of
+    the package, for before/after comparisons: ``benchmarks/bench_features_ab.py``).
+    """
     with tempfile.TemporaryDirectory(prefix="cloudsig-bench-") as tmp:
         path = Path(tmp) / "cloud.npy"
         np.save(path, np.ascontiguousarray(points, dtype=np.float64))
-        env = {**os.environ, "PYTHONHASHSEED": "0"}
+        params_path = Path(tmp) / "params.json"
+        params_path.write_text(json.dumps(dict(params) if params is not None else default_feature_params()),
+                               encoding="utf-8")
+        # one thread, as a per-object job (`threads: 1`: Snakemake sets these for the job)
+        blas = {k: "1" for k in ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                 "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")}
+        env = {**os.environ, **blas, "PYTHONHASHSEED": "0", **(extra_env or {})}
         started = time.perf_counter()
         proc = subprocess.run(
-            [sys.executable, "-m", "cloudsig.bench", "measure", str(path), repr(float(sampling_rate)), mode],
+            [sys.executable, "-m", "cloudsig.bench", "measure", str(path), repr(float(sampling_rate)), mode,
+             str(params_path)],
             capture_output=True, text=True, timeout=timeout, env=env, check=False,
         )
         elapsed = time.perf_counter() - started
@@ -653,7 +666,7 @@ def plot_workflow(result: Mapping[str, Any], path: Path) -> None:
     else:
         axes[2].axis("off")
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
+    fig.savefig(path, dpi=150, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -752,7 +765,8 @@ def run_benchmarks(what: str, output: str | Path) -> int:
         results = out.parent
         if (results / "benchmarks" / "rules").is_dir():
             log = latest_snakemake_log(results.parent)
-            result = workflow_summary(results, log=log, cores=2)
+            null_job = null_job_seconds()
+            result = workflow_summary(results, log=log, cores=2, null_job=null_job)
             print("the workflow (results/benchmarks/rules):")
             print(write_workflow_summary(result, out))
             summary["workflow"] = result["summary"]

@@ -64,7 +64,14 @@ def folder_manifest(
     With ``on_bad_object: fail`` the first bad file raises :class:`BadInputError` naming it.
     """
     from cloudsig.generator import object_seed
-    from cloudsig.io import DEFAULT_EXTENSIONS, PointCloud, load_geometry, scan_dataset, validate_mesh, validate_points
+    from cloudsig.io import (
+        DEFAULT_EXTENSIONS,
+        PointCloud,
+        load_geometry,
+        scan_dataset,
+        validate_mesh,
+        validate_points,
+    )
 
     entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or DEFAULT_EXTENSIONS))
     entries = _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
@@ -83,7 +90,9 @@ def folder_manifest(
         except BadInputError as error:
             if dataset["on_bad_object"] == "fail":
                 raise
-            excluded.append({"object_id": entry.object_id, "path": printable_path(entry.path), "reason": error.reason})
+            excluded.append(
+                {"object_id": entry.object_id, "path": printable_path(entry.path), "reason": error.reason}
+            )
             continue
         rows.append(
             {

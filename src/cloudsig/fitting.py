@@ -74,6 +74,12 @@ _EPS = float(np.finfo(np.float64).eps)
 #: features (measured: the largest |a| shrinks by 1e3-1e6 for a loss of ~5e-4 in mean R^2);
 #: None would be numpy.linalg.lstsq's default eps * max(m, n), no regularization (as MATLAB).
 INNER_RCOND: float | None = 1e-6
+#: Lower bound of the Fourier fundamental w, in full periods over the x range: 1 means the
+#: fundamental period is at most the support. Lower frequencies make the harmonics nearly
+#: collinear over the range, and their fitted amplitudes huge and unstable between objects.
+FOURIER_MIN_PERIODS = 1.0
+#: Points of the log-spaced grid of Fourier start frequencies (besides the FFT-peak starts).
+FOURIER_GRID_POINTS = 32
 #: Relative singular-value cut-off for the poly55 design matrix (column-equilibrated).
 POLY_RCOND = 1e-10
 #: A fit whose largest |amplitude| exceeds this multiple of max |y| is flagged in its message
@@ -893,7 +899,7 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     n = _check_order(order)
     data = _prepare(x, y)
     span = float(data.u[-1] - data.u[0])
-    lb = np.array([math.pi / (2.0 * n * span)])
+    lb = np.array([FOURIER_MIN_PERIODS * 2.0 * math.pi / span])
     ub = np.array([math.pi / data.spacing])
     basis, dbasis = _fourier_basis(data.u, n)
     problem = _VarPro(data.v, basis, dbasis)
@@ -902,7 +908,12 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     spec = np.abs(np.fft.rfft(vg - vg.mean()))
     k_peak = int(np.argmax(spec))
     w_peak = 2.0 * math.pi * max(0.5, k_peak) / span
-    candidates = [float(np.clip(w_peak / k, lb[0], ub[0])) for k in range(1, n + 1)]
+    peak_starts = [float(np.clip(w_peak / k, lb[0], ub[0])) for k in range(1, n + 1)]
+    # The FFT peak is quantized to whole periods over the range; a coarse log grid of w
+    # (ranked by the same linear residual) keeps the start near the best basin.
+    grid = np.geomspace(lb[0], max(lb[0], ub[0] / n), FOURIER_GRID_POINTS).tolist()
+    candidates = peak_starts + grid
+    labels = [f"w_peak/{k}" for k in range(1, n + 1)] + [f"grid {i}" for i in range(len(grid))]
     costs = []
     for w in candidates:
         try:
@@ -910,8 +921,8 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
                 costs.append(problem.linear(np.array([w]))[1])
         except np.linalg.LinAlgError:
             costs.append(math.inf)
-    ranked = sorted(range(n), key=lambda i: (not math.isfinite(costs[i]), costs[i], i))
-    starts = [(f"w_peak/{i + 1}", np.array([candidates[i]])) for i in ranked]
+    ranked = sorted(range(len(candidates)), key=lambda i: (not math.isfinite(costs[i]), costs[i], i))
+    starts = [(labels[i], np.array([candidates[i]])) for i in ranked[:n]]
     attempt, tried, log = _run_starts(problem, starts, lb, ub)
 
     def convert(at: _Attempt) -> NDArray[np.float64]:

@@ -38,7 +38,8 @@ def _free_port_pair() -> int:
 
 @pytest.fixture(scope="session")
 def slurm_cluster(tmp_path_factory):
-    """``{"SLURM_CONF": ..., "dir": ...}`` of a running one-node cluster (partition ``debug``)."""
+    """A running one-node cluster (partition ``debug``): ``SLURM_CONF``, ``bin`` (client
+    wrappers to put first on PATH) and ``dir``."""
     if os.name != "posix" or os.geteuid() != 0:
         pytest.skip("the SLURM cluster test needs root (it installs slurm-wlm/munge and runs slurmd)")
     if shutil.which("apt-get") is None and shutil.which("slurmctld") is None:
@@ -60,7 +61,7 @@ def slurm_cluster(tmp_path_factory):
             logs = "\n".join(f"--- {p.name}\n{p.read_text(errors='replace')[-1500:]}"
                              for p in sorted((folder / "log").glob("*.log")))
             pytest.fail(f"the local SLURM cluster did not start:\n{started.stdout}\n{started.stderr}\n{logs}")
-        yield {"SLURM_CONF": str(folder / "slurm.conf"), "dir": str(folder)}
+        yield {"SLURM_CONF": str(folder / "slurm.conf"), "bin": str(folder / "bin"), "dir": str(folder)}
     finally:
         subprocess.run([str(SCRIPT), "stop", str(folder)], capture_output=True, text=True, timeout=120)
         if not os.environ.get("CLOUDSIG_SLURM_DIR"):

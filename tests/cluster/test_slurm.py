@@ -9,6 +9,7 @@ columns aside) and that the work really went through SLURM.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -22,6 +23,12 @@ pytestmark = [pytest.mark.cluster, pytest.mark.slow]
 SMALL = "tests/configs/small.yaml"
 VECTORS = ("fourier_polynomial", "gaussian_sinusoid_polynomial")
 TIMING_COLUMNS = ("build_time_s", "cv_time_s")
+#: What the comparison needs (the figures, impact analyses and models are left out: each SLURM
+#: job starts its own Snakemake, so every extra job costs seconds of start-up on a 2-core box).
+TARGETS = [
+    "results/learning/summary.csv",
+    *(f"results/matrices/{v}.{ext}" for v in VECTORS for ext in ("parquet", "arff")),
+]
 
 
 def _copy_repo(repo_root: Path, target: Path) -> Path:
@@ -48,8 +55,9 @@ def runs(slurm_cluster, repo_root, tmp_path_factory):
     local = _copy_repo(repo_root, base / "local")
     slurm = _copy_repo(repo_root, base / "slurm")
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ.get('PATH', '')}"}
-    _snakemake(local, ["--profile", "profiles/local"], env, timeout=900)
-    slurm_env = {**env, "SLURM_CONF": slurm_cluster["SLURM_CONF"]}
+    _snakemake(local, ["--profile", "profiles/local", *TARGETS], env, timeout=900)
+    slurm_env = {**env, "SLURM_CONF": slurm_cluster["SLURM_CONF"],
+                 "PATH": f"{slurm_cluster['bin']}:{env['PATH']}"}
     result = _snakemake(
         slurm,
         [
@@ -60,6 +68,7 @@ def runs(slurm_cluster, repo_root, tmp_path_factory):
             "--slurm-status-command", "squeue",
             "--slurm-init-seconds-before-status-checks", "2",
             "--latency-wait", "10",
+            *TARGETS,
         ],
         slurm_env,
         timeout=1500,
@@ -69,11 +78,12 @@ def runs(slurm_cluster, repo_root, tmp_path_factory):
 
 def test_jobs_ran_through_slurm_grouped(runs):
     log = runs["log"]
-    assert "Job" in log and "has been submitted with SLURM jobid" in log, log[-3000:]
-    # 24 objects (48 per-object jobs) in one group job: far fewer SLURM jobs than rule jobs
     submitted = log.count("has been submitted with SLURM jobid")
-    assert 10 <= submitted < 48, f"{submitted} SLURM jobs"
-    assert "group_per_object" in " ".join(p.name for p in (runs["slurm"] / ".snakemake/slurm_logs").iterdir())
+    assert submitted > 0, log[-3000:]
+    # the 48 per-object jobs (cloud + features of 24 objects) went as one SLURM job
+    assert "group_per_object" in log
+    total = int(re.search(r"^total\s+(\d+)$", log, re.M).group(1))
+    assert submitted <= total - 47, f"{submitted} SLURM jobs for {total} jobs"
 
 
 @pytest.mark.parametrize("vector", VECTORS)
@@ -94,5 +104,5 @@ def test_learning_summary_equals_local_run(runs):
 
 
 def test_every_target_built_and_nothing_left(runs):
-    result = _snakemake(runs["slurm"], ["-n", "--profile", "profiles/slurm"], runs["env"], timeout=300)
+    result = _snakemake(runs["slurm"], ["-n", "--profile", "profiles/slurm", *TARGETS], runs["env"], timeout=300)
     assert "Nothing to be done" in result.stdout + result.stderr

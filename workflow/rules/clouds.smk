@@ -18,8 +18,8 @@ rule cloud:
         "per_object"
     threads: 1
     resources:
-        mem_mb=1500,
-        runtime=5,
+        mem_mb=500 + config["cloud"]["n_points"] // 1000,
+        runtime=1 + config["cloud"]["n_points"] // 100_000,
     conda:
         "../../envs/cloudsig.yaml"
     script:

@@ -6,7 +6,6 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from cloudsig.config import check_config, validate_schema
-from cloudsig.provenance import code_version
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
 if config["dataset"].get("root") and not Path(config["dataset"]["root"]).is_absolute():
@@ -28,7 +27,6 @@ GROUPS = [
     "volume",
     "polynomial",
 ]
-CODE = code_version()
 SYNTHETIC = config["dataset"]["kind"] == "synthetic"
 
 
@@ -124,10 +122,6 @@ def invariance_clouds(wildcards):
 def feature_params():
     """Everything a feature JSON depends on besides the cloud (the params re-run trigger)."""
     return {key: config[key] for key in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}
-
-
-def provenance(stage):
-    return {"stage": stage, "code": CODE, "seed": config["seed"]}
 
 
 def dataset_targets():

@@ -14,14 +14,13 @@ if SYNTHETIC:
         params:
             dataset=config["dataset"],
             seed=config["seed"],
-            provenance=provenance("manifest"),
         log:
             log_path("dataset", "manifest"),
         benchmark:
             "results/benchmarks/rules/manifest.tsv"
         threads: 1
         resources:
-            mem_mb=2000,
+            mem_mb=1000,
             runtime=30,
         conda:
             "../../envs/cloudsig.yaml"
@@ -37,14 +36,13 @@ else:
         params:
             dataset=config["dataset"],
             seed=config["seed"],
-            provenance=provenance("manifest"),
         log:
             log_path("dataset", "manifest"),
         benchmark:
             "results/benchmarks/rules/manifest.tsv"
         threads: 1
         resources:
-            mem_mb=2000,
+            mem_mb=1000,
             runtime=30,
         conda:
             "../../envs/cloudsig.yaml"
@@ -65,8 +63,9 @@ rule contact_sheet:
         log_path("dataset", "contact_sheet"),
     benchmark:
         "results/benchmarks/rules/contact_sheet.tsv"
+    threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=1000,
         runtime=10,
     conda:
         "../../envs/cloudsig.yaml"

@@ -19,8 +19,8 @@ rule features:
         "per_object"
     threads: 1
     resources:
-        mem_mb=1500,
-        runtime=5,
+        mem_mb=400 + config["cloud"]["n_points"] // 1000,
+        runtime=1 + config["cloud"]["n_points"] // 100_000,
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -40,9 +40,10 @@ rule invariance:
         log_path("features", "invariance"),
     benchmark:
         "results/benchmarks/rules/invariance.tsv"
+    threads: 1
     resources:
-        mem_mb=2000,
-        runtime=20,
+        mem_mb=1000,
+        runtime=60,
     conda:
         "../../envs/cloudsig.yaml"
     script:

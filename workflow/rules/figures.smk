@@ -12,7 +12,7 @@ from cloudsig.figures import catalog as figcat
 
 FIG_CONFIG = config.get("figures", {}) or {}
 FIG_STYLE = dict(FIG_CONFIG.get("style", {}) or {})
-FIG_EXAMPLE_CLASSES = list(FIG_CONFIG.get("example_objects") or ["boot", "chair", "clip", "glass_bottle", "truck"])
+FIG_EXAMPLE_CLASSES = list(dict.fromkeys(FIG_CONFIG.get("example_objects") or ["boot", "chair", "clip", "glass_bottle", "truck"]))
 #: The classes of the dissertation's Tables 4.1 / 4.2, whatever figures.example_objects says.
 DISSERTATION_EXAMPLES = ["boot", "chair", "clip", "glass_bottle", "truck"]
 FIG_MODEL_SPECS = figcat.model_figures(MODELS)

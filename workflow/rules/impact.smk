@@ -11,6 +11,7 @@ rule best_models:
         rule=config["impact"]["selection_rule"],
     log:
         log_path("impact", "best_models"),
+    threads: 1
     resources:
         mem_mb=500,
         runtime=5,

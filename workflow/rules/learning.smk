@@ -11,15 +11,14 @@ rule model_run:
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
         seed=config["seed"],
-        provenance=provenance("model_run"),
     log:
         log_path("learning", "{vector}.{model}"),
     benchmark:
         "results/benchmarks/rules/model_run/{vector}.{model}.tsv"
     threads: config["learning"]["threads"]
     resources:
-        mem_mb=3000,
-        runtime=30,
+        mem_mb=1500,
+        runtime=60,
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -33,8 +32,9 @@ rule learning_summary:
         summary="results/learning/summary.csv",
     log:
         log_path("learning", "summary"),
+    threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=500,
         runtime=5,
     conda:
         "../../envs/cloudsig.yaml"

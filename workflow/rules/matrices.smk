@@ -11,14 +11,15 @@ rule matrix:
         excluded="results/matrices/{vector}.excluded.tsv",
     params:
         on_bad_object=config["dataset"]["on_bad_object"],
-        provenance=provenance("matrix"),
+        seed=config["seed"],
         features=feature_params(),
     log:
         log_path("matrices", "{vector}"),
     benchmark:
         "results/benchmarks/rules/matrix/{vector}.tsv"
+    threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=1000,
         runtime=10,
     conda:
         "../../envs/cloudsig.yaml"

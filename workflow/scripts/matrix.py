@@ -8,6 +8,7 @@ def main(snakemake):
 
     from cloudsig.dataset import write_table
     from cloudsig.matrices import build_matrix, write_arff, write_parquet
+    from cloudsig.provenance import code_version
 
     documents, excluded = [], []
     for path in snakemake.input.features:
@@ -20,7 +21,13 @@ def main(snakemake):
     vector = snakemake.wildcards.vector
     frame, failed = build_matrix(documents, vector, snakemake.params.on_bad_object)
     excluded += failed
-    provenance = {**snakemake.params.provenance, "vector": vector, "parameters": snakemake.params.features}
+    provenance = {
+        "stage": "matrix",
+        "vector": vector,
+        "code": code_version(),
+        "seed": snakemake.params.seed,
+        "parameters": snakemake.params.features,
+    }
     write_parquet(frame, snakemake.output.parquet, provenance)
     write_arff(frame, snakemake.output.arff, relation=vector, comment=json.dumps(provenance, sort_keys=True))
     write_table(

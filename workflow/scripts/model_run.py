@@ -4,6 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
+    from cloudsig.provenance import code_version
     from cloudsig.study import run_and_write
 
     run_and_write(
@@ -15,7 +16,12 @@ def main(snakemake):
         threads=snakemake.threads,
         metrics_path=snakemake.output.metrics,
         predictions_path=snakemake.output.predictions,
-        provenance={**snakemake.params.provenance, "vector": snakemake.wildcards.vector},
+        provenance={
+            "stage": "model_run",
+            "vector": snakemake.wildcards.vector,
+            "code": code_version(),
+            "seed": snakemake.params.seed,
+        },
     )
 
 

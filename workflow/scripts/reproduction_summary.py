@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.figures.summary import build_summary, write_summary
+    from cloudsig.figures.summary import build_summary, run_facts, write_summary
 
     inputs = dict(snakemake.input.items())
     paths = {key: inputs.get(key) for key in ("manifest", "summary", "best_models", "invariance")}
@@ -17,7 +17,7 @@ def main(snakemake):
             paths["vectors"].setdefault(vector, {})[what] = value
     frame = build_summary(paths)
     out = snakemake.output
-    write_summary(frame, out.md, out.csv, out.html, synthetic=snakemake.params.synthetic)
+    write_summary(frame, out.md, out.csv, out.html, synthetic=snakemake.params.synthetic, facts=run_facts(paths))
 
 
 run(snakemake, main)  # noqa: F821

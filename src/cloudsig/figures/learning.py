@@ -12,6 +12,7 @@ import numpy as np
 
 from cloudsig.figures.catalog import (
     GROUP_LABELS,
+    MODEL_FAMILIES,
     MODEL_LABELS,
     VECTOR_LABELS,
     describe,
@@ -48,8 +49,8 @@ def plot_model_bars(summary: Any, models: Sequence[str], metric: str, title: str
     vecs = list(vectors) if vectors is not None else list(dict.fromkeys(summary["vector"]))
     scale = _scale(metric)
     width = 0.8 / max(len(vecs), 1)
-    fig, ax = plt.subplots(figsize=(max(5.0, 0.75 * len(models) * max(len(vecs), 1) + 2.0), 4.2),
-                           constrained_layout=True)
+    width_in = min(11.0, max(5.0, 0.4 * len(models) * max(len(vecs), 1) + 2.0))
+    fig, ax = plt.subplots(figsize=(width_in, 4.4), constrained_layout=True)
     x = np.arange(len(models))
     palette = colors(style, len(vecs))
     values_all = []
@@ -66,6 +67,10 @@ def plot_model_bars(summary: Any, models: Sequence[str], metric: str, title: str
         ax.bar_label(bars, labels=[("" if not np.isfinite(v) else (f"{v:.1f}" if scale > 1 else f"{v:.3f}"))
                                    for v in vals], fontsize="x-small", padding=2, rotation=90 if len(models) > 6 else 0)
         values_all.extend(vals[np.isfinite(vals)])
+    family = {m: f for f, members in MODEL_FAMILIES.items() for m in members}
+    for i in range(1, len(models)):  # dotted lines between primitive / bagging / boosting / stacking
+        if family.get(models[i]) != family.get(models[i - 1]):
+            ax.axvline(i - 0.5, color="0.6", ls=":", lw=0.8)
     ax.set_xticks(x, [describe(MODEL_LABELS, m) for m in models], rotation=30 if len(models) > 3 else 0,
                   ha="right" if len(models) > 3 else "center")
     ax.set_ylabel(metric_label(metric))

@@ -26,6 +26,9 @@ __all__ = [
     "build_summary",
     "default_paths",
     "load_dissertation_numbers",
+    "run_facts",
+    "summary_html",
+    "summary_markdown",
     "write_summary",
 ]
 
@@ -95,9 +98,11 @@ class Missing(Exception):
     """An input of a claim is not in this run (model or vector not configured, file absent)."""
 
 
-def _exists(path: Any) -> Path:
-    if path is None or not Path(path).exists():
-        raise Missing(str(path))
+def _exists(path: Any, what: str = "") -> Path:
+    if path is None:
+        raise Missing(f"{what or 'file'} not in this run")
+    if not Path(path).exists():
+        raise Missing(f"{path} does not exist")
     return Path(path)
 
 
@@ -109,7 +114,7 @@ class RunResults:
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def _vector_path(self, vector: str, key: str) -> Path:
-        return _exists(self.paths.get("vectors", {}).get(vector, {}).get(key))
+        return _exists(self.paths.get("vectors", {}).get(vector, {}).get(key), f"{vector} {key}")
 
     def _load(self, key: str, loader: Callable[[], Any]) -> Any:
         if key not in self._cache:
@@ -126,11 +131,11 @@ class RunResults:
 
     @cached_property
     def manifest(self) -> Any:
-        return self.csv(_exists(self.paths.get("manifest")), sep="\t")
+        return self.csv(_exists(self.paths.get("manifest"), "manifest"), sep="\t")
 
     @cached_property
     def summary(self) -> Any:
-        return self.csv(_exists(self.paths.get("summary")))
+        return self.csv(_exists(self.paths.get("summary"), "summary"))
 
     def model_value(self, vector: str, model: str, metric: str) -> float:
         s = self.summary
@@ -150,7 +155,7 @@ class RunResults:
         return rows
 
     def best(self, vector: str) -> Mapping[str, Any]:
-        best = self.json(_exists(self.paths.get("best_models")))["best"]
+        best = self.json(_exists(self.paths.get("best_models"), "best_models"))["best"]
         if vector not in best:
             raise Missing(vector)
         return best[vector]
@@ -168,10 +173,10 @@ class RunResults:
         return self.csv(self._vector_path(vector, analysis))
 
     def invariance(self) -> Any:
-        return self.csv(_exists(self.paths.get("invariance")))
+        return self.csv(_exists(self.paths.get("invariance"), "invariance"))
 
     def example(self, class_name: str) -> Mapping[str, Any]:
-        path = _exists(self.paths.get("examples", {}).get(class_name))
+        path = _exists(self.paths.get("examples", {}).get(class_name), f"an object of class {class_name}")
         document = self.json(path)
         if "features" not in document:
             raise Missing(f"{class_name}: excluded")
@@ -730,21 +735,38 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
     return pd.DataFrame(rows, columns=list(COLUMNS))
 
 
+def run_facts(paths: Mapping[str, Any]) -> str:
+    """One line on what this run covered (objects, classes, models), from its result files."""
+    r = RunResults(paths)
+    parts = []
+    try:
+        parts.append(f"{len(r.manifest)} objects in {r.manifest['class'].nunique()} classes")
+    except Missing:
+        pass
+    try:
+        models = list(dict.fromkeys(r.summary["model"]))
+        vectors = list(dict.fromkeys(r.summary["vector"]))
+        parts.append(f"{len(models)} models × {len(vectors)} feature vectors")
+    except Missing:
+        pass
+    return ("This run: " + "; ".join(parts) + ".\n\n") if parts else ""
+
+
 def _tally(frame: Any) -> str:
     counts = frame["holds"].value_counts()
     parts = [f"{counts.get(k, 0)} {k}" for k in ("yes", "partly", "no", "not tested")]
     return f"{len(frame)} claims: " + ", ".join(parts) + ".\n\n"
 
 
-def summary_markdown(frame: Any, synthetic: bool = True) -> str:
+def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     """The summary as Markdown (header, tally, one table row per claim)."""
     from cloudsig.figures.tables import to_markdown
 
-    body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + _tally(frame)
+    body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + facts + _tally(frame)
     return body + to_markdown(frame.drop(columns=["id"]))
 
 
-def summary_html(frame: Any, synthetic: bool = True) -> str:
+def summary_html(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     """A standalone HTML page of the summary (for the Snakemake report)."""
     import html
 
@@ -763,16 +785,18 @@ def summary_html(frame: Any, synthetic: bool = True) -> str:
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>Reproduction summary</title>"
             "<style>body{font-family:sans-serif;font-size:13px}table{border-collapse:collapse}"
             "td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top}th{background:#eee}</style>"
-            f"</head><body><h1>Reproduction summary</h1>{note}<p>{html.escape(_tally(frame).strip())}</p>"
+            f"</head><body><h1>Reproduction summary</h1>{note}<p>{html.escape(facts.strip())}</p>"
+            f"<p>{html.escape(_tally(frame).strip())}</p>"
             f"<table><tr>{head}</tr>{''.join(body)}</table></body></html>\n")
 
 
 def write_summary(frame: Any, md_path: str | os.PathLike[str], csv_path: str | os.PathLike[str],
-                  html_path: str | os.PathLike[str] | None = None, synthetic: bool = True) -> None:
+                  html_path: str | os.PathLike[str] | None = None, synthetic: bool = True,
+                  facts: str = "") -> None:
     """Write the summary as Markdown, CSV (and HTML), each atomically."""
     from cloudsig.atomic import atomic_write_text
 
-    atomic_write_text(md_path, summary_markdown(frame, synthetic))
+    atomic_write_text(md_path, summary_markdown(frame, synthetic, facts))
     atomic_write_text(csv_path, frame.to_csv(index=False))
     if html_path is not None:
-        atomic_write_text(html_path, summary_html(frame, synthetic))
+        atomic_write_text(html_path, summary_html(frame, synthetic, facts))

@@ -33,7 +33,7 @@ def _cell(value: Any) -> str:
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return ""
     if isinstance(value, float):
-        return f"{value:.6g}"
+        return f"{value:,.0f}" if abs(value) >= 1e4 else f"{value:.6g}"
     return str(value).replace("|", "\\|")
 
 

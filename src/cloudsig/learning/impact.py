@@ -173,7 +173,11 @@ def _first_tree(model: Any) -> Any:
 
 def _entry(columns: Sequence[str], feature: int) -> dict[str, str]:
     col = str(columns[feature])
-    return {"attribute": col, "descriptor": attribute_descriptor(col), "group": attribute_group(col)}
+    return {
+        "attribute": col,
+        "descriptor": attribute_descriptor(col),
+        "group": attribute_group(col),
+    }
 
 
 def tree_top_attributes(

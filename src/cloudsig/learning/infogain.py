@@ -46,7 +46,10 @@ def _xlogx(x: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def entropy_bits(counts: NDArray[np.floating]) -> NDArray[np.float64] | float:
-    """Entropy in bits of class-count vectors along the last axis (Weka ``ContingencyTables.entropy``)."""
+    """Entropy in bits of class-count vectors along the last axis.
+
+    Weka's ``ContingencyTables.entropy``: ``(N log N - sum c log c) / (N ln 2)``; 0 when N = 0.
+    """
     c = np.asarray(counts, dtype=np.float64)
     tot = c.sum(axis=-1)
     num = _xlogx(tot) - _xlogx(c).sum(axis=-1)
