@@ -165,14 +165,17 @@ def bench_objects(n_points: int = 10_000, classes: tuple[str, ...] = DEFAULT_CLA
     from cloudsig.generator import generate_object, object_seed
     from cloudsig.sampling import sample_surface
 
+    from threadpoolctl import threadpool_limits
+
     params = default_feature_params()
     rows = []
     for class_name in classes:
         seed = object_seed(0, f"{class_name}_bench")
         points = sample_surface(generate_object(class_name, seed), n_points, np.random.default_rng(seed))
-        start = time.perf_counter()
-        features = extract_features(points, params, seed)
-        total = time.perf_counter() - start
+        with threadpool_limits(1):  # one BLAS thread, as in a per-object job (threads: 1)
+            start = time.perf_counter()
+            features = extract_features(points, params, seed)
+            total = time.perf_counter() - start
         rows.append({"object": class_name, "n_points": n_points, "total_s": total, **_steps(features)})
     return rows
 
@@ -770,6 +773,7 @@ def run_benchmarks(what: str, output: str | Path) -> int:
             print("the workflow (results/benchmarks/rules):")
             print(write_workflow_summary(result, out))
             summary["workflow"] = result["summary"]
+    summary["load_average_end"] = machine()["load_average"]
     (out / "features_summary.json").write_text(json.dumps(summary, indent=1, default=float), encoding="utf-8")
     return 0
 
