@@ -37,3 +37,4 @@ def chair_points() -> np.ndarray:
     from cloudsig.sampling import sample_surface
 
     return sample_surface(generate_object("chair", 7), 2000, np.random.default_rng(7))
+

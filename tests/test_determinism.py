@@ -14,7 +14,6 @@ different matrices.
 from __future__ import annotations
 
 import io
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,6 +23,7 @@ import pytest
 import yaml
 
 from cloudsig.study import TIMING_COLUMNS
+from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow
 
@@ -35,9 +35,7 @@ SUMMARY = "results/learning/summary.csv"
 
 def run_copy(repo_root: Path, target: Path, jobs: int, targets: list[str], overlay: str | None = None) -> Path:
     target.mkdir(parents=True)
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     configs = [SMALL]
     if overlay is not None:
         (target / "tests/configs/overlay.yaml").write_text(overlay)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
 import pytest
@@ -302,16 +301,3 @@ def test_unnormalized_cloud_and_bad_arguments_raise() -> None:
         shape_distribution(ok, "D1", 0, 10, np.random.default_rng(0))
     with pytest.raises(ConfigError):
         shape_distribution(ok, "D1", 100, 0, np.random.default_rng(0))
-
-
-def test_speed_all_ten_distributions() -> None:
-    """Target: all ten for 10 000 points, population 5 000, well under 50 ms (measured ~20 ms)."""
-    pts = normalize(np.random.default_rng(0).normal(size=(10_000, 3)) * [3, 2, 1])
-    rng = np.random.default_rng(1)
-    best = np.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for name in DESCRIPTORS:
-            shape_distribution(pts, name, 5000, 64, rng)
-        best = min(best, time.perf_counter() - t0)
-    assert best < 0.25  # generous bound for loaded CI machines

@@ -8,7 +8,6 @@ repository, that every figure and table of the dissertation is a target of ``sna
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -20,6 +19,7 @@ import pytest
 from cloudsig.distributions import DESCRIPTORS
 from cloudsig.figures import catalog
 from cloudsig.learning.models import MODEL_NAMES
+from workflow_copy import copy_workflow
 
 FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
 VECTORS = (FP, GSP)
@@ -366,9 +366,7 @@ def _planned_files(workdir: Path, *config: str) -> set[str]:
 @pytest.fixture(scope="module")
 def repo_copy(tmp_path_factory, repo_root) -> Path:
     target = tmp_path_factory.mktemp("figures_workflow")
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     return target
 
 

@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 import pytest
+from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow
 
@@ -65,9 +66,7 @@ def clouds(repo_root, tmp_path_factory) -> Path:
     """A copy of the repository whose cloud stage is done (the features stage not started)."""
     target = tmp_path_factory.mktemp("interrupt") / "clouds"
     target.mkdir()
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     snakemake(target, *MATRICES, "--until", "cloud")
     assert len(list((target / "results/clouds").glob("*.ply"))) == N_OBJECTS
     assert not (target / "results/features").exists()

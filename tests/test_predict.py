@@ -29,6 +29,7 @@ import pytest
 
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
 from cloudsig.learning.persistence import METADATA_ENTRY, save_model
+from workflow_copy import copy_workflow
 
 SMALL = "tests/configs/small.yaml"
 VECTOR = "fourier_polynomial"
@@ -205,9 +206,7 @@ def small_run(repo_root, tmp_path_factory) -> Path:
     """The small configuration run up to the Fourier-Polynomial matrix (meshes, clouds, features)."""
     target = tmp_path_factory.mktemp("predict") / "run"
     target.mkdir()
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     command = [sys.executable, "-m", "snakemake", "-j2", f"results/matrices/{VECTOR}.parquet", "--configfile", SMALL]
     result = subprocess.run(command, cwd=target, capture_output=True, text=True, timeout=1200)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]

@@ -32,6 +32,7 @@ from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.generator import generate_object
 from cloudsig.io import PointCloud, load_geometry, validate_points, write_ply_mesh, write_ply_points
 from cloudsig.mesh import Mesh
+from workflow_copy import copy_workflow
 
 SMALL = "tests/configs/small.yaml"
 DATA = Path(__file__).parent / "data"
@@ -163,9 +164,7 @@ def printable(path: Path) -> str:
 
 def copy_workflow(repo_root: Path, target: Path) -> Path:
     target.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     return target
 
 

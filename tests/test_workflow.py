@@ -8,13 +8,13 @@ descriptor's parameters change.
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow
 
@@ -32,17 +32,13 @@ def snakemake(workdir: Path, *args: str, timeout: int = 600) -> subprocess.Compl
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory, repo_root) -> Path:
     target = tmp_path_factory.mktemp("workflow")
-    for name in ("Snakefile", "config.yaml", "workflow", "tests"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, target / name)
+    copy_workflow(target)
     snakemake(target)
     return target
 
 
 def test_default_dry_run_lists_300_cloud_jobs(repo_root, tmp_path):
-    for name in ("Snakefile", "config.yaml", "workflow"):
-        source = repo_root / name
-        (shutil.copytree if source.is_dir() else shutil.copy)(source, tmp_path / name)
+    copy_workflow(tmp_path, with_tests=False)
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules"],
         cwd=tmp_path, capture_output=True, text=True, timeout=300,
@@ -80,6 +76,36 @@ def test_stages_produce_their_outputs(workdir):
             table = pd.read_csv(results / f"impact/{vector}/{analysis}.csv")
             assert len(table) == 8
         assert (results / f"models/{vector}.skops").stat().st_size > 0
+
+
+def test_figures_tables_summary_and_report(workdir):
+    from cloudsig.figures.summary import load_dissertation_numbers
+
+    results = workdir / "results"
+    assert (results / "figures/fig_5_8_all_accuracy.png").stat().st_size > 10_000
+    assert (results / "figures/fig_3_1_instances_per_class.pdf").stat().st_size > 0
+    summary = pd.read_csv(results / "report/summary.csv")
+    assert len(summary) == len(load_dissertation_numbers())
+    assert len(list((results / "tables").glob("table_*.md"))) >= 5
+    subprocess.run(
+        [sys.executable, "-m", "snakemake", "--report", "results/report.html", "--configfile", SMALL],
+        cwd=workdir, check=True, capture_output=True, timeout=300,
+    )
+    assert (results / "report.html").stat().st_size > 100_000
+
+
+def test_style_change_redraws_only_figures(workdir):
+    overlay = workdir / "tests/configs/style.yaml"
+    overlay.write_text("figures:\n  style: {dpi: 90, font_size: 9, cmap: viridis}\n")
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules", "--configfile", SMALL, str(overlay)],
+        cwd=workdir, capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    planned = {line.split()[0] for line in result.stdout.splitlines()
+               if len(line.split()) == 2 and line.split()[1].isdigit()}
+    planned -= {"all", "total", "figures"}
+    assert planned and all(rule.startswith(("fig_", "table_", "config_used", "reproduction")) for rule in planned), planned
 
 
 def test_second_run_has_nothing_to_do(workdir):

@@ -502,7 +502,8 @@ def workflow_summary(
 
     Shares of the run's core time (``cores`` x elapsed): **computing** (what the jobs recorded
     themselves — feature and model timings — and, for rules that record nothing, their benchmark
-    wall time less one null job's start-up), **job start-up** (the rest of the jobs' benchmark
+    wall time less the start-up of one job: the median of wall minus recorded computing over
+    this run's feature jobs, else the null job's), **job start-up** (the rest of the jobs' benchmark
     wall time: Python, Snakemake's script preamble, imports, reading and writing files) and
     **scheduling / idle** (core time in no job's benchmark: Snakemake's bookkeeping between
     jobs, waiting for dependencies, a core left idle). ``elapsed_s`` defaults to the log's first
@@ -514,7 +515,17 @@ def workflow_summary(
     if jobs.empty:
         raise FileNotFoundError(f"no benchmark files under {Path(results) / 'benchmarks' / 'rules'}")
     recorded = recorded_compute(results)
-    startup = float(null_job["job_s"]) if null_job else 0.0
+    # Start-up of one job under this run's own conditions (load, file system): the median of
+    # benchmark wall minus recorded computing over the per-object feature jobs (the shortest
+    # jobs that record their computing); without those, the null job's.
+    overhead = [row["wall_s"] - recorded["features"][row["job"]] for _, row in jobs.iterrows()
+                if row["rule"] == "features" and row["job"] in recorded["features"]]
+    if overhead:
+        startup, startup_source = max(0.0, float(np.median(overhead))), "features jobs of this run"
+    elif null_job:
+        startup, startup_source = float(null_job["job_s"]), "null job"
+    else:
+        startup, startup_source = 0.0, "none"
 
     def compute_of(row: pd.Series) -> tuple[float, str]:
         table = recorded.get(row["rule"], {})
@@ -553,6 +564,8 @@ def workflow_summary(
         "compute_recorded_s": float(jobs.loc[jobs["compute_source"] == "recorded", "compute_s"].sum()),
         "cpu_s_sampled": float(jobs["cpu_s"].sum(skipna=True)),
         "null_job": dict(null_job) if null_job else None,
+        "startup_per_job_s": startup,
+        "startup_source": startup_source,
         "compute_share_of_job_wall": compute / job_wall if job_wall else None,
     }
     if parsed is not None:
@@ -696,6 +709,8 @@ def stage_table_markdown(result: Mapping[str, Any]) -> str:
     lines.append(f"| **all** | {s['n_jobs']} | {s['job_wall_s']:.1f} | | {s['cpu_s_sampled']:.1f} | {s['compute_s']:.1f} | |")
     if s.get("core_s"):
         lines.append("")
+        lines.append(f"Start-up per job: {s['startup_per_job_s']:.2f} s ({s['startup_source']}"
+                     + (f"; null job {s['null_job']['job_s']:.2f} s" if s.get("null_job") else "") + ").")
         lines.append(f"Elapsed {s['elapsed_s']:.0f} s on {s['cores']} cores = {s['core_s']:.0f} core-s: "
                      f"computing {s['share_computing']:.0%}, job start-up {s['share_startup']:.0%}, "
                      f"scheduling / idle {s['share_scheduling_idle']:.0%} "

@@ -33,7 +33,7 @@ TARGETS = [
 
 def _copy_repo(repo_root: Path, target: Path) -> Path:
     target.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "config.yaml", "workflow", "profiles", "tests/configs"):
+    for name in ("Snakefile", "config.yaml", "workflow", "envs", "profiles", "tests/configs"):
         source = repo_root / name
         destination = target / name
         destination.parent.mkdir(parents=True, exist_ok=True)
