@@ -67,7 +67,7 @@ learning:
   threads: 1              # threads per model run (BLAS / OpenMP limited to this)
   hyperparameters:
     tree: {criterion: entropy, min_samples_leaf: 2, collapse: true}
-    mlp: {hidden: a, learning_rate: 0.3, momentum: 0.2, epochs: 500, batch_size: 32}
+    mlp: {hidden: a, learning_rate: 0.3, momentum: 0.2, epochs: 500, batch_size: 32, implementation: numpy}
     forest: {n_estimators: 10, max_features: log2+1}
     bagging: {n_estimators: 10, max_samples: 1.0}
     boosting: {n_estimators: 10}

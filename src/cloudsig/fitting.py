@@ -286,11 +286,21 @@ def evaluate(model: str, coefficients: ArrayLike | FitResult, x: ArrayLike) -> N
 
 
 def _poly_design(x: NDArray[np.float64], y: NDArray[np.float64], degree: int) -> NDArray:
-    # The powers come from one broadcast ``**`` (kept: a per-column np.power may take another
-    # SIMD path and differ in the last ulp); the products are written column by column from
-    # contiguous power rows, which is ~5x faster than stacking strided columns (same values).
-    xp = np.ascontiguousarray((x[:, None] ** np.arange(degree + 1)).T)
-    yp = np.ascontiguousarray((y[:, None] ** np.arange(degree + 1)).T)
+    # Powers 0 and 1 are exact (pow(x, 0) == 1, pow(x, 1) == x) and not computed; the others
+    # come from one broadcast ``**`` over at least two exponents, as before (numpy takes its
+    # scalar pow loop for that; a single exponent or a per-column np.power takes a SIMD loop
+    # that differs in the last ulp). The products are written column by column from
+    # contiguous power rows, ~5x faster than stacking strided columns (same values).
+    def powers(v: NDArray[np.float64]) -> NDArray[np.float64]:
+        out = np.empty((degree + 1, v.shape[0]), dtype=np.result_type(v, np.float64))
+        out[0] = 1.0
+        out[1] = v
+        if degree >= 2:
+            low = 2 if degree >= 3 else 1
+            out[low:] = (v[:, None] ** np.arange(low, degree + 1)).T
+        return out
+
+    xp, yp = powers(x), powers(y)
     exponents = _poly_exponents(degree)
     design = np.empty((x.shape[0], len(exponents)), dtype=np.result_type(xp, yp))
     for column, (i, j) in enumerate(exponents):

@@ -181,6 +181,7 @@ properties:
               momentum: {type: number, minimum: 0, maximum: 1}
               epochs: {type: integer, minimum: 1}
               batch_size: {type: integer, minimum: 1}
+              implementation: {enum: [numpy, sklearn], description: "numpy = cloudsig's own trainer (default, ~4x faster); sklearn = MLPClassifier."}
           forest:
             type: object
             additionalProperties: false

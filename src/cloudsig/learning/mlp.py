@@ -13,6 +13,7 @@ overhead, which was ~85 % of a fit on the dissertation's 270 x 203 matrices:
   (scikit-learn's ``SGDOptimizer`` with ``nesterov=False``, constant learning rate);
 - a fresh permutation of the training set every epoch, a fixed number of epochs
   (no early stopping), a final partial batch as scikit-learn's ``gen_batches`` makes;
+- two classes get a 2-way softmax (scikit-learn uses one logistic output: the same model);
 - float32 arithmetic; biases are folded into the weight matrices (a constant-1 input column),
   and every batch is a few in-place numpy operations on preallocated buffers.
 
@@ -28,8 +29,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.special import expit
 from sklearn.base import BaseEstimator, ClassifierMixin
+from threadpoolctl import threadpool_limits
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 __all__ = ["SigmoidMLP"]
@@ -168,6 +169,7 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
         bs = min(int(self.batch_size), n)
         lr = float(self.learning_rate)
         mom = _F(self.momentum)
+        one = _F(1.0)
 
         # preallocated buffers
         Xs = np.empty_like(Xa)  # shuffled inputs of one epoch
@@ -187,53 +189,59 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
         # per-batch gradient scale -lr / batch size (unweighted)
         scales = [_F(-lr / (min(s + bs, n) - s)) for s in starts]
 
-        for _epoch in range(int(self.epochs)):
-            perm = rng.permutation(n)
-            np.take(Xa, perm, axis=0, out=Xs)
-            np.take(Y, perm, axis=0, out=Ys)
-            if sw is not None:
-                sw_perm = sw[perm]
-                ws[:] = sw_perm
-            for bi, s in enumerate(starts):
-                e = min(s + bs, n)
-                m = e - s
-                xb = Xs[s:e]
-                hb = H[:m]
-                hh = hb[:, :h]
-                zb = Z[:m]
-                d1 = D1[:m]
-                tb = T[:m]
-                # forward
-                np.matmul(xb, w1, out=d1)
-                expit(d1, out=hh)
-                np.matmul(hb, w2, out=zb)
-                np.max(zb, axis=1, keepdims=True, out=zmax[:m])
-                zb -= zmax[:m]
-                np.exp(zb, out=zb)
-                np.sum(zb, axis=1, keepdims=True, out=zmax[:m])
-                zb /= zmax[:m]
-                # output delta, pre-scaled by -lr / (batch weight)
-                zb -= Ys[s:e]
-                if ws is None:
-                    zb *= scales[bi]
-                else:
-                    wb = ws[s:e]
-                    tot = float(sw_perm[s:e].sum())
-                    if tot <= 0:
-                        continue
-                    zb *= (wb * _F(-lr / tot))[:, None]
-                # backward
-                np.matmul(hb.T, zb, out=g2)
-                np.matmul(zb, w2h.T, out=d1)
-                np.subtract(1.0, hh, out=tb)
-                tb *= hh
-                d1 *= tb
-                np.matmul(xb.T, d1, out=g1)
-                # momentum step: v = mom * v - lr * grad (grad already scaled); w += v
-                vel *= mom
-                vel += grads
-                params += vel
-            self.n_iter_ += 1
+        # tiny matrices: BLAS threads only add overhead (and oversubscribe parallel folds)
+        with np.errstate(over="ignore"), threadpool_limits(limits=1, user_api="blas"):
+            for _epoch in range(int(self.epochs)):
+                perm = rng.permutation(n)
+                np.take(Xa, perm, axis=0, out=Xs)
+                np.take(Y, perm, axis=0, out=Ys)
+                if sw is not None:
+                    sw_perm = sw[perm]
+                    ws[:] = sw_perm
+                for bi, s in enumerate(starts):
+                    e = min(s + bs, n)
+                    m = e - s
+                    xb = Xs[s:e]
+                    hb = H[:m]
+                    hh = hb[:, :h]
+                    zb = Z[:m]
+                    d1 = D1[:m]
+                    tb = T[:m]
+                    # forward
+                    np.matmul(xb, w1, out=d1)
+                    np.negative(d1, out=d1)  # logistic as 1 / (1 + exp(-z)): faster than expit
+                    np.exp(d1, out=d1)
+                    d1 += one
+                    np.reciprocal(d1, out=hh)
+                    np.matmul(hb, w2, out=zb)
+                    np.max(zb, axis=1, keepdims=True, out=zmax[:m])
+                    zb -= zmax[:m]
+                    np.exp(zb, out=zb)
+                    np.sum(zb, axis=1, keepdims=True, out=zmax[:m])
+                    zb /= zmax[:m]
+                    # output delta, pre-scaled by -lr / (batch weight)
+                    zb -= Ys[s:e]
+                    if ws is None:
+                        zb *= scales[bi]
+                    else:
+                        wb = ws[s:e]
+                        tot = float(sw_perm[s:e].sum())
+                        if tot <= 0:
+                            continue
+                        zb *= (wb * _F(-lr / tot))[:, None]
+                    # backward
+                    np.matmul(hb.T, zb, out=g2)
+                    np.matmul(zb, w2h.T, out=d1)
+                    np.subtract(1.0, hh, out=tb)
+                    tb *= hh
+                    d1 *= tb
+                    np.matmul(xb.T, d1, out=g1)
+                    # momentum step: v = mom * v - lr * grad (grad already scaled); w += v
+                    vel *= mom
+                    vel += grads
+                    params += vel
+                self.n_iter_ += 1
+        self.w_hidden_, self.w_out_ = w1.copy(), w2.copy()  # own arrays, not views of params
         return self
 
     # ----------------------------------------------------------------------------- predict
@@ -246,7 +254,8 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
             return np.ones((X.shape[0], 1), dtype=np.float64)
         Xa = self._scale_augmented(X)
         hidden = np.ones((X.shape[0], self.w_hidden_.shape[1] + 1), dtype=_F)
-        expit(Xa @ self.w_hidden_, out=hidden[:, :-1])
+        with np.errstate(over="ignore"):
+            hidden[:, :-1] = 1.0 / (1.0 + np.exp(-(Xa @ self.w_hidden_)))
         z = (hidden @ self.w_out_).astype(np.float64)
         z -= z.max(axis=1, keepdims=True)
         np.exp(z, out=z)

@@ -8,7 +8,9 @@ Weka; the estimators here follow Weka's defaults as the dissertation states them
 - ``tree``: J48 unpruned (``-U -M 2``) -> :class:`J48Tree`, an entropy-criterion
   ``DecisionTreeClassifier`` with ``min_samples_leaf=2`` followed by J48's *collapse* step.
 - ``mlp``: MultilayerPerceptron (``-L 0.3 -M 0.2 -N 500 -H a``) -> inputs scaled to [-1, 1],
-  one sigmoid hidden layer of ``a`` units, plain SGD with momentum.
+  one sigmoid hidden layer of ``a`` units, plain SGD with momentum
+  (:class:`cloudsig.learning.mlp.SigmoidMLP`; ``implementation: sklearn`` gives the
+  equivalent ``MinMaxScaler`` + ``MLPClassifier`` pipeline).
 - ``forest``: RandomForest ``-I 10`` with K = int(log2 M) + 1 features per split.
 - ``bagging_X``: Bagging ``-P 100 -I 10``; ``boosting_X``: AdaBoostM1 ``-P 100 -I 10``
   (:class:`cloudsig.learning.boosting.AdaBoostM1`); ``stacking_X``: Stacking ``-X 10`` of the
@@ -41,6 +43,7 @@ from sklearn.tree._tree import Tree
 
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.mlp import SigmoidMLP
 
 __all__ = [
     "DEFAULT_HYPERPARAMETERS",
@@ -96,6 +99,7 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
         "epochs": 500,
         "batch_size": 32,
         "scale": "minmax_-1_1",
+        "implementation": "numpy",
     },
     "forest": {"n_estimators": 10, "max_features": "log2+1", "criterion": "entropy"},
     "bagging": {"n_estimators": 10, "max_samples": 1.0},
@@ -512,6 +516,27 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
         if m["scale"] != "minmax_-1_1":
             raise ConfigError("learning.hyperparameters.mlp.scale", "only 'minmax_-1_1'")
         epochs = int(m["epochs"])
+        hidden = mlp_hidden_units(m["hidden"], n_attr, n_cls)
+        impl = m.get("implementation", "numpy")
+        if impl == "numpy":  # same network, without scikit-learn's per-batch overhead
+            return Pipeline(
+                [
+                    ("impute", SimpleImputer(strategy="mean", keep_empty_features=True)),
+                    (
+                        "mlp",
+                        SigmoidMLP(
+                            hidden_units=hidden,
+                            learning_rate=float(m["learning_rate"]),
+                            momentum=float(m["momentum"]),
+                            epochs=epochs,
+                            batch_size=int(m["batch_size"]),
+                            random_state=seed,
+                        ),
+                    ),
+                ]
+            )
+        if impl != "sklearn":
+            raise ConfigError("learning.hyperparameters.mlp.implementation", "'numpy' or 'sklearn'")
         return Pipeline(
             [
                 ("impute", SimpleImputer(strategy="mean", keep_empty_features=True)),
@@ -519,7 +544,7 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
                 (
                     "mlp",
                     QuietMLPClassifier(
-                        hidden_layer_sizes=(mlp_hidden_units(m["hidden"], n_attr, n_cls),),
+                        hidden_layer_sizes=(hidden,),
                         activation="logistic",
                         solver="sgd",
                         learning_rate="constant",

@@ -36,6 +36,7 @@ _FORMAT_VERSION = 1
 ALLOWED_TYPES: frozenset[str] = frozenset(
     {
         "cloudsig.learning.boosting.AdaBoostM1",
+        "cloudsig.learning.mlp.SigmoidMLP",
         "cloudsig.learning.models.J48Tree",
         "cloudsig.learning.models.QuietMLPClassifier",
         "cloudsig.learning.models.WekaStratifiedKFold",
