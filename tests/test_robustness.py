@@ -162,12 +162,6 @@ def printable(path: Path) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-def copy_workflow(repo_root: Path, target: Path) -> Path:
-    target.mkdir(parents=True, exist_ok=True)
-    copy_workflow(target)
-    return target
-
-
 def write_overlay(workdir: Path, root: Path, on_bad_object: str) -> Path:
     bins = "\n".join(f"  {d}: {{sampling_rate: 0.5, bins: 16}}" for d in
                      ("D1", "D2", "A1", "A2", "T1", "T2", "Ar1", "Ar2", "V1", "V2"))
@@ -378,7 +372,7 @@ def test_fail_mode_stops_at_the_manifest_naming_the_file(repo_root, tmp_path, ca
     relative, writer, _, reason = BAD[case]
     root = make_dataset(tmp_path / "data", {"wine_glass": (11,)})
     path = _place(root, relative, writer)
-    workdir = copy_workflow(repo_root, tmp_path / "work")
+    workdir = copy_workflow(tmp_path / "work")
     overlay = write_overlay(workdir, root, "fail")
     result = snakemake(workdir, ["results/dataset/manifest.tsv"], overlay)
     output = result.stdout + result.stderr
@@ -400,7 +394,7 @@ def skip_run(repo_root, tmp_path_factory):
     base = tmp_path_factory.mktemp("robust_skip")
     root = make_dataset(base / "data")
     paths = {case: _place(root, rel, writer) for case, (rel, writer, *_rest) in {**BAD, **USABLE}.items()}
-    workdir = copy_workflow(repo_root, base / "work")
+    workdir = copy_workflow(base / "work")
     overlay = write_overlay(workdir, root, "skip")
     targets = [
         "results/dataset/excluded.tsv",
@@ -464,7 +458,7 @@ def test_skip_mode_matrices_hold_the_usable_files_and_no_nan(skip_run):
     ids=["unknown key", "wrong type", "out of range", "missing path"],
 )
 def test_config_errors_stop_snakemake_before_any_job(repo_root, tmp_path, overlay, says):
-    workdir = copy_workflow(repo_root, tmp_path / "work")
+    workdir = copy_workflow(tmp_path / "work")
     (workdir / "bad.yaml").write_text(overlay)
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "-j2", "--configfile", SMALL, "bad.yaml"],
