@@ -1,7 +1,7 @@
 # cloudsig: reproduce the point-cloud recognition study end to end.
 #   snakemake -j2                 everything (default target `all`)
-#   snakemake -j2 features        up to the two feature matrices
-#   snakemake -j2 learning        up to the learning summary and impact tables
+#   snakemake -j2 matrices        up to the two feature matrices and the invariance report
+#   snakemake -j2 learning        up to the learning summary, impact tables and saved models
 #   snakemake -j2 figures         re-draw every figure and table from cached results
 #   snakemake --report results/report.html
 from snakemake.utils import min_version
@@ -33,6 +33,16 @@ rule all:
         feature_targets(),
         learning_targets(),
         figure_targets(),
+
+
+rule matrices:
+    input:
+        feature_targets(),
+
+
+rule learning:
+    input:
+        learning_targets(),
 
 
 rule figures:

@@ -54,17 +54,21 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _elapsed_from_time_file(path: Path) -> float | None:
-    """Seconds from GNU time output: a bare number, 'h:mm:ss', 'm:ss.ss' or '... 0:12:34elapsed'."""
+    """Seconds from `time` output: '0:12:34elapsed' / '1:02.5elapsed' (GNU default),
+    '754.2 elapsed' (-f "%e elapsed"), 'real 12m34.5s' (bash), or a bare number (-f %e)."""
     import re
 
     text = path.read_text(encoding="utf-8", errors="replace")
     m = re.search(r"(?:(\d+):)?(\d+):(\d+(?:\.\d+)?)\s*elapsed", text)
     if m:
-        hours = int(m.group(1) or 0)
-        return hours * 3600 + int(m.group(2)) * 60 + float(m.group(3))
-    m = re.search(r"(?m)^\s*(?:real\s+)?(\d+(?:\.\d+)?)\s*$", text) or re.search(r"real\s+(\d+)m(\d+(?:\.\d+)?)s", text)
-    if m and m.re.groups == 2:
+        return int(m.group(1) or 0) * 3600 + int(m.group(2)) * 60 + float(m.group(3))
+    m = re.search(r"(\d+(?:\.\d+)?)\s*elapsed", text)
+    if m:
+        return float(m.group(1))
+    m = re.search(r"real\s+(\d+)m(\d+(?:\.\d+)?)s", text)
+    if m:
         return int(m.group(1)) * 60 + float(m.group(2))
+    m = re.search(r"(?m)^\s*(\d+(?:\.\d+)?)\s*$", text)
     return float(m.group(1)) if m else None
 
 

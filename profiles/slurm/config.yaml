@@ -14,8 +14,8 @@ printshellcmds: true
 show-failed-logs: true
 retries: 1                       # one retry (a node failure, a pre-empted job)
 
-# Per-object jobs: 50 objects (100 jobs: cloud + features) to one SLURM job, run one after
-# another on one core; 300 objects -> 6 SLURM jobs instead of 600.
+# Per-object jobs: 50 objects (100 jobs: cloud + features) to one SLURM job, two objects at a
+# time (`cores: 2`); 300 objects -> 6 SLURM jobs instead of 600.
 group-components:
   per_object: 50
 
@@ -28,17 +28,17 @@ default-resources:
   mem_mb: 1000
   runtime: 30
 
-# Per rule, what differs from the rule's own resources (workflow/rules/*.smk, set from the
-# benchmarks on the 2-core reference machine) on a cluster: the per-object rules ask for
-# 1 minute each, so a group of 50 objects asks for 100 minutes, not 50 x 10.
+# Per rule, what differs on a cluster from the rule's own resources (workflow/rules/*.smk,
+# set from the benchmarks on the 2-core reference machine, docs/performance.md): twice the time
+# limit for the long single jobs, since cluster nodes are often slower or shared and a job
+# killed at its limit has to start over. The per-object rules ask for 1 minute each (at the
+# default 10 000 points), so a group of 50 objects run 2 at a time asks for 25 x 2 = 50 minutes.
 set-resources:
-  cloud:
-    runtime: 1
-  features:
-    runtime: 1
-  model_run:
-    runtime: 60
-  impact_analysis:
+  invariance:
     runtime: 120
+  model_run:
+    runtime: 120
+  impact_analysis:
+    runtime: 240
   final_model:
     runtime: 60

@@ -11,6 +11,8 @@ rule best_models:
         rule=config["impact"]["selection_rule"],
     log:
         log_path("impact", "best_models"),
+    benchmark:
+        "results/benchmarks/rules/best_models.tsv"
     threads: 1
     resources:
         mem_mb=500,
@@ -33,6 +35,9 @@ rule attribute_selection:
         seed=config["seed"],
     log:
         log_path("impact", "{vector}.attribute_selection"),
+    benchmark:
+        "results/benchmarks/rules/attribute_selection/{vector}.tsv"
+    threads: 1
     resources:
         mem_mb=2000,
         runtime=10,
@@ -84,6 +89,9 @@ rule final_model:
         units=config["dataset"]["units"],
     log:
         log_path("impact", "{vector}.final_model"),
+    benchmark:
+        "results/benchmarks/rules/final_model/{vector}.tsv"
+    threads: 1
     resources:
         mem_mb=3000,
         runtime=30,

@@ -32,6 +32,8 @@ rule learning_summary:
         summary="results/learning/summary.csv",
     log:
         log_path("learning", "summary"),
+    benchmark:
+        "results/benchmarks/rules/learning_summary.tsv"
     threads: 1
     resources:
         mem_mb=500,
