@@ -321,3 +321,21 @@ def test_variable_projection_jacobian_matches_finite_differences(make, theta):
         e[k] = h
         num[:, k] = (problem.fun(theta + e) - problem.fun(theta - e)) / (2 * h)
     np.testing.assert_allclose(jac, num, rtol=1e-5, atol=1e-6 * np.abs(num).max())
+
+
+def test_chunked_poly_fit_equals_the_one_shot_solve(monkeypatch):
+    """Large clouds are fitted in chunks (bounded memory) with the same solution and rank."""
+    import cloudsig.fitting as fitting
+
+    rng = np.random.default_rng(5)
+    xy = rng.uniform(-0.5, 0.5, size=(3000, 2))
+    z = np.sin(3 * xy[:, 0]) * xy[:, 1] + 0.01 * rng.normal(size=3000)
+    pts = np.column_stack([xy, z])
+    one_shot = fitting.fit_poly_surface(pts)
+    monkeypatch.setattr(fitting, "POLY_CHUNK_ROWS", 700)
+    chunked = fitting.fit_poly_surface(pts)
+    np.testing.assert_allclose(chunked.coefficients, one_shot.coefficients, rtol=1e-9, atol=1e-12)
+    assert chunked.rank == one_shot.rank == 21
+    assert chunked.r2 == pytest.approx(one_shot.r2, rel=1e-12)
+    line = np.column_stack([np.linspace(-0.5, 0.5, 3000), np.zeros(3000), np.linspace(0, 1, 3000)])
+    assert fitting.fit_poly_surface(line).rank < 21

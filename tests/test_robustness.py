@@ -317,12 +317,6 @@ def test_single_object_class_in_cross_validation():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="peak ~2.8 GB: cloudsig.fitting.fit_poly_surface holds three full copies of the "
-    "(n, 21) Poly(5,5) design matrix (design, design / norms, lstsq's copy); every other stage "
-    "stays under 0.6 GB. Fix belongs in fitting.py (see docs/robustness.md).",
-)
 def test_five_million_point_cloud_within_memory(tmp_path):
     """A 5 000 000-point cloud goes through load → cloud → features in one process; its peak
     resident memory stays under 2 GB (measured in a child process)."""
