@@ -25,7 +25,9 @@ def default_config() -> dict:
 @pytest.fixture()
 def feature_params(default_config) -> dict:
     """Feature parameters of config.yaml with fewer bins (fast, same code paths)."""
-    params = {k: copy.deepcopy(default_config[k]) for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}
+    from cloudsig.features import feature_params as sections
+
+    params = sections(default_config)
     for entry in params["descriptors"].values():
         entry["bins"] = 32
     return params

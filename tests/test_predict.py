@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from cloudsig.features import feature_params
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
 from cloudsig.learning.persistence import METADATA_ENTRY, save_model
 from workflow_copy import copy_workflow
@@ -233,7 +234,7 @@ def train(run: Path, out: Path, model: str = "forest", leave_out: str | None = N
     best = out.with_suffix(".best.json")
     best.write_text(json.dumps({"best": {VECTOR: {"model": model}}}))
     pipeline = {
-        "features": {k: config[k] for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")},
+        "features": feature_params(config),
         "cloud": config["cloud"],
         "units": config["dataset"]["units"],
     }

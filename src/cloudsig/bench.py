@@ -60,7 +60,9 @@ def default_feature_params() -> dict[str, Any]:
 
     config_path = Path(__file__).resolve().parents[2] / "config.yaml"
     config = yaml.safe_load(config_path.read_text(encoding="utf-8"))
-    return {k: config[k] for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}
+    from cloudsig.features import feature_params
+
+    return feature_params(config)
 
 
 def machine() -> dict[str, Any]:

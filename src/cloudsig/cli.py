@@ -41,12 +41,13 @@ def _features(args: argparse.Namespace) -> int:
     import yaml
 
     from cloudsig.errors import CloudsigError
+    from cloudsig.features import feature_params
     from cloudsig.predict import file_features
 
     with open(args.config, encoding="utf-8") as handle:
         config = yaml.safe_load(handle)
     pipeline = {
-        "features": {k: config[k] for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")},
+        "features": feature_params(config),
         "cloud": config["cloud"],
         "units": args.units or config["dataset"]["units"],
     }

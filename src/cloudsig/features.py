@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from cloudsig import __version__
 from cloudsig.atomic import atomic_write_text
-from cloudsig.distributions import DESCRIPTORS, shape_distribution
+from cloudsig.distributions import DESCRIPTORS, population_size, shape_distribution
 from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
 
 #: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
@@ -39,14 +39,20 @@ VECTORS: dict[str, dict[str, str]] = {
 }
 
 
+#: The configuration sections every feature depends on (the feature stage's parameters).
+FEATURE_SECTIONS = ("normalization", "size_classes", "descriptors", "fits", "symmetry")
+
+
+def feature_params(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The feature-stage parameters of a workflow configuration (copies of its sections)."""
+    import copy
+
+    return {key: copy.deepcopy(config[key]) for key in FEATURE_SECTIONS}
+
+
 def descriptor_seed(object_seed: int, descriptor: str) -> np.random.Generator:
     """The random stream of one descriptor of one object (independent of the other nine)."""
     return np.random.default_rng([int(object_seed), DESCRIPTORS.index(descriptor)])
-
-
-def population_size(n_points: int, sampling_rate: float) -> int:
-    """Number of sampled tuples: the sampling rate times the number of points (4.3.5, 50 %)."""
-    return max(1, int(round(sampling_rate * n_points)))
 
 
 def cache_key(payload: Mapping[str, Any]) -> str:

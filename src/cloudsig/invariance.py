@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.geometry import SIZE_CLASSES
+from cloudsig.primitives import random_rotation
 
 TRANSFORMS = ("shuffle", "translation", "scaling", "rotation")
 
@@ -37,23 +38,6 @@ def pick_objects(objects: Sequence[tuple[str, str]], n_objects: int, seed: int) 
                 picked.append(members[depth])
         depth += 1
     return sorted(picked)
-
-
-def random_rotation(rng: np.random.Generator) -> NDArray[np.float64]:
-    """A rotation uniform on SO(3) (normalized Gaussian quaternion)."""
-    qw, qx, qy, qz = _unit(rng)
-    return np.array(
-        [
-            [1 - 2 * (qy**2 + qz**2), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)],
-            [2 * (qx * qy + qw * qz), 1 - 2 * (qx**2 + qz**2), 2 * (qy * qz - qw * qx)],
-            [2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx**2 + qy**2)],
-        ]
-    )
-
-
-def _unit(rng: np.random.Generator) -> NDArray[np.float64]:
-    q = rng.normal(size=4)
-    return q / np.linalg.norm(q)
 
 
 def transform_cloud(points: NDArray[np.float64], transform: str, rng: np.random.Generator) -> NDArray[np.float64]:

@@ -6,6 +6,7 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from cloudsig.config import check_config, validate_schema
+from cloudsig.features import feature_params as features_of_config
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
 if config["dataset"].get("root") and not Path(config["dataset"]["root"]).is_absolute():
@@ -121,7 +122,7 @@ def invariance_clouds(wildcards):
 
 def feature_params():
     """Everything a feature JSON depends on besides the cloud (the params re-run trigger)."""
-    return {key: config[key] for key in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}
+    return features_of_config(config)
 
 
 def dataset_targets():
