@@ -48,6 +48,7 @@ def test_default_dry_run_lists_300_cloud_jobs(repo_root, tmp_path):
               if len(line.split()) == 2 and line.split()[1].isdigit()}
     assert counts["cloud"] == 300 and counts["features"] == 300
     assert counts["model_run"] == 24
+    assert counts["stacking_base_layer"] == 2  # one per vector, shared by its 3 stacking runs
 
 
 def test_stages_produce_their_outputs(workdir):
@@ -67,7 +68,13 @@ def test_stages_produce_their_outputs(workdir):
     invariance = pd.read_csv(results / "reports/invariance.csv")
     assert {"none", "pca"} == set(invariance["align"])
     summary = pd.read_csv(results / "learning/summary.csv")
-    assert len(summary) == 2 * 4 and summary["accuracy"].between(0, 1).all()
+    assert len(summary) == 2 * 6 and summary["accuracy"].between(0, 1).all()
+    for vector in ("fourier_polynomial", "gaussian_sinusoid_polynomial"):
+        layers = pd.read_parquet(results / f"learning/stacking_base/{vector}.parquet")
+        assert set(layers["fold"]) == {-1, 0, 1, 2, 3}  # the full fit and the 4 CV folds
+        for model in ("stacking_tree", "stacking_mlp"):
+            run = json.loads((results / f"learning/runs/{vector}/{model}.json").read_text())
+            assert run["shared_base_layer"] and run["n_objects"] == 24
     best = json.loads((results / "impact/best_models.json").read_text())["best"]
     for vector in ("fourier_polynomial", "gaussian_sinusoid_polynomial"):
         rows = summary[summary["vector"] == vector]

@@ -54,6 +54,27 @@ def _evaluation(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
     }
 
 
+def write_base_layers(
+    matrix_path: str | Path,
+    hyperparameters: Mapping[str, Any],
+    evaluation: Mapping[str, Any],
+    seed: int,
+    threads: int,
+    layers_path: str | Path,
+    provenance: Mapping[str, Any],
+) -> None:
+    """Compute the stacking base layer of every evaluation split once (5.2.2) and write it as
+    Parquet, with its provenance in the schema metadata; the three stacking runs read it."""
+    from cloudsig.learning.evaluation import compute_base_layers
+    from cloudsig.learning.stacking import layers_to_frame
+    from cloudsig.matrices import write_parquet
+
+    frame = read_matrix(matrix_path)
+    layers = compute_base_layers(frame, hyperparameters, _evaluation(evaluation, seed), n_threads=threads)
+    table = layers_to_frame(layers, frame["object_id"].to_numpy())
+    write_parquet(table, layers_path, {**provenance, "hyperparameters": dict(hyperparameters)})
+
+
 def run_and_write(
     matrix_path: str | Path,
     model: str,
@@ -65,15 +86,29 @@ def run_and_write(
     predictions_path: str | Path,
     provenance: Mapping[str, Any],
     columns: Sequence[str] | None = None,
+    base_layers_path: str | Path | None = None,
 ) -> dict[str, Any]:
-    """Evaluate one model on one matrix; write its metrics JSON and predictions Parquet."""
+    """Evaluate one model on one matrix; write its metrics JSON and predictions Parquet.
+
+    A stacking model given ``base_layers_path`` (from :func:`write_base_layers` on the same
+    matrix and settings) fits only its meta classifier on the shared base layer.
+    """
+    import pandas as pd
+
     from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.stacking import layers_from_frame
 
     frame = read_matrix(matrix_path)
+    layers = None
+    if base_layers_path is not None:
+        table = pd.read_parquet(base_layers_path)
+        layers = layers_from_frame(table, frame["object_id"].to_numpy(), str(base_layers_path))
     metrics, predictions = run_model(
-        frame, model, hyperparameters, _evaluation(evaluation, seed), columns=columns, n_threads=threads
+        frame, model, hyperparameters, _evaluation(evaluation, seed), columns=columns,
+        n_threads=threads, base_layers=layers,
     )
-    metrics = {**metrics, "model": model, "provenance": dict(provenance)}
+    metrics = {**metrics, "model": model, "shared_base_layer": layers is not None,
+               "provenance": dict(provenance)}
     _write_json(metrics_path, metrics)
     with atomic_write(predictions_path, "wb") as handle:
         predictions.to_parquet(handle, index=False)

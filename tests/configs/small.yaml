@@ -20,7 +20,7 @@ invariance:
   n_objects: 2
   n_trials: 1
 learning:
-  models: [tree, forest, boosting_tree, mlp]
+  models: [tree, forest, boosting_tree, mlp, stacking_tree, stacking_mlp]
   hyperparameters:
     mlp: {hidden: a, learning_rate: 0.3, momentum: 0.2, epochs: 60, batch_size: 32}
     stacking: {cv_folds: 2}

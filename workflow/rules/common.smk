@@ -141,6 +141,14 @@ def feature_targets():
     ) + ["results/reports/invariance.csv"]
 
 
+def model_run_inputs(wildcards):
+    """The vector's matrix; for a stacking model also the vector's shared base layer (5.2.2)."""
+    inputs = {"matrix": f"results/matrices/{wildcards.vector}.parquet"}
+    if wildcards.model.startswith("stacking_"):
+        inputs["base_layers"] = f"results/learning/stacking_base/{wildcards.vector}.parquet"
+    return inputs
+
+
 def learning_targets():
     return [
         "results/learning/summary.csv",

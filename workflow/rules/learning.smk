@@ -1,9 +1,33 @@
 # Phase 3 (5.2): every model cross-validated on every feature vector, and their summary.
+# The three stacking runs of a vector share one base layer (rule stacking_base_layer).
+
+
+rule stacking_base_layer:
+    input:
+        matrix="results/matrices/{vector}.parquet",
+    output:
+        layers="results/learning/stacking_base/{vector}.parquet",
+    params:
+        hyperparameters=config["learning"]["hyperparameters"],
+        evaluation=config["evaluation"],
+        seed=config["seed"],
+    log:
+        log_path("learning", "{vector}.stacking_base_layer"),
+    benchmark:
+        "results/benchmarks/rules/stacking_base_layer/{vector}.tsv"
+    threads: config["learning"]["threads"]
+    resources:
+        mem_mb=1500,
+        runtime=60,
+    conda:
+        "../../envs/cloudsig.yaml"
+    script:
+        "../scripts/stacking_base_layer.py"
 
 
 rule model_run:
     input:
-        matrix="results/matrices/{vector}.parquet",
+        unpack(model_run_inputs),
     output:
         metrics="results/learning/runs/{vector}/{model}.json",
         predictions="results/learning/runs/{vector}/{model}.parquet",

@@ -16,6 +16,7 @@ def main(snakemake):
         threads=snakemake.threads,
         metrics_path=snakemake.output.metrics,
         predictions_path=snakemake.output.predictions,
+        base_layers_path=snakemake.input.get("base_layers"),
         provenance={
             "stage": "model_run",
             "vector": snakemake.wildcards.vector,

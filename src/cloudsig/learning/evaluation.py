@@ -31,12 +31,16 @@ from cloudsig.learning.models import (
     j48_collapsed_structure,
     mlp_hidden_units,
     resolve_hyperparameters,
+    stacking_parts,
     weka_cv_fold_ids,
 )
+from cloudsig.learning.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
 
 __all__ = [
     "DEFAULT_EVALUATION",
     "Folds",
+    "compute_base_layers",
+    "evaluation_splits",
     "j48_tree_size",
     "make_folds",
     "per_class_roc_auc",
@@ -218,12 +222,99 @@ def _resolve_evaluation(evaluation: Mapping[str, Any] | None) -> dict[str, Any]:
     return ev
 
 
-def _proba_full(model: Any, X: NDArray, classes: NDArray) -> NDArray[np.float64]:
-    """Class probabilities in the column order of ``classes`` (zeros for unseen classes)."""
-    p = np.asarray(model.predict_proba(X), dtype=np.float64)
-    out = np.zeros((X.shape[0], len(classes)), dtype=np.float64)
-    out[:, np.searchsorted(classes, np.asarray(model.classes_).astype(str))] = p
+def _in_class_order(proba: NDArray, proba_classes: NDArray, classes: NDArray) -> NDArray[np.float64]:
+    """``proba`` (columns ``proba_classes``) in the column order of ``classes`` (zeros for
+    classes the model never saw)."""
+    out = np.zeros((proba.shape[0], len(classes)), dtype=np.float64)
+    out[:, np.searchsorted(classes, np.asarray(proba_classes).astype(str))] = proba
     return out
+
+
+def _proba_full(model: Any, X: NDArray, classes: NDArray) -> NDArray[np.float64]:
+    """A fitted model's class probabilities in the column order of ``classes``."""
+    p = np.asarray(model.predict_proba(X), dtype=np.float64)
+    return _in_class_order(p, model.classes_, classes)
+
+
+def evaluation_splits(
+    df: pd.DataFrame, evaluation: Mapping[str, Any] | None
+) -> tuple[NDArray[np.int64], NDArray[np.int64], Folds]:
+    """The rows a model is fitted on, the rows it is tested on, and the CV folds (5.2).
+
+    ``cv``: every row, and :func:`make_folds` (the same folds for every model). ``holdout``:
+    the ``train`` rows and the ``test`` rows of the matrix's ``split`` column, as one split.
+    """
+    ev = _resolve_evaluation(evaluation)
+    if ev["protocol"] == "holdout":
+        if "split" not in df.columns:
+            raise CloudsigError("holdout protocol needs a 'split' column")
+        split = df["split"].astype(str).to_numpy()
+        fit_rows = np.flatnonzero(split == "train")
+        test_rows = np.flatnonzero(split == "test")
+        if len(fit_rows) == 0 or len(test_rows) == 0:
+            raise CloudsigError(
+                f"holdout protocol needs train and test rows; found {len(fit_rows)} train "
+                f"and {len(test_rows)} test"
+            )
+        return fit_rows, test_rows, [[(fit_rows, test_rows)]]
+    rows = np.arange(len(df))
+    folds = make_folds(
+        df["label"].astype(str).to_numpy(),
+        int(ev["folds"]),
+        int(ev["repeats"]),
+        int(ev["seed"]),
+        stratification=ev["stratification"],
+        min_class_policy=ev["min_class_policy"],
+    )
+    return rows, rows, folds
+
+
+def _layer_for(
+    layers: Mapping[tuple[int, int], BaseLayer], key: tuple[int, int], tr: NDArray, te: NDArray
+) -> BaseLayer:
+    """The shared layer of split ``key``, checked to have been fitted on the same rows."""
+    layer = layers.get(key)
+    if layer is None or not (np.array_equal(layer.train_rows, tr) and np.array_equal(layer.test_rows, te)):
+        raise CloudsigError(
+            f"the stacking base layer has no split {key} with these rows: it was computed with "
+            "another evaluation protocol, folds or seed"
+        )
+    return layer
+
+
+def compute_base_layers(
+    df: pd.DataFrame,
+    hyper: Mapping[str, Any] | None = None,
+    evaluation: Mapping[str, Any] | None = None,
+    columns: Sequence[str] | None = None,
+    n_threads: int = 1,
+    dtype: type = np.float32,
+) -> dict[tuple[int, int], BaseLayer]:
+    """The stacking base layer of every split :func:`run_model` fits (5.2.2), computed once.
+
+    Keys: :data:`~cloudsig.learning.stacking.FULL_FIT` for the fit on all training rows (with
+    the test rows under ``holdout``), ``(repeat, fold)`` for each CV fold. Seeds as in
+    :func:`run_model`: ``seed`` for the full fit, ``seed + repeat`` for a fold.
+    """
+    ev = _resolve_evaluation(evaluation)
+    hp = resolve_hyperparameters(hyper)
+    cols = list(columns) if columns is not None else attribute_columns(df)
+    X_all = encode_features(df, cols, dtype=dtype)
+    y_all = df["label"].astype(str).to_numpy()
+    fit_rows, test_rows, splits = evaluation_splits(df, ev)
+    n_attr, n_cls = len(cols), len(np.unique(y_all[fit_rows]))
+    seed = int(ev["seed"])
+    holdout = ev["protocol"] == "holdout"
+    plan = [(FULL_FIT, fit_rows, test_rows if holdout else test_rows[:0], seed)]
+    if not holdout:
+        plan += [((r, f), tr, te, seed + r) for r, rep in enumerate(splits) for f, (tr, te) in enumerate(rep)]
+    layers: dict[tuple[int, int], BaseLayer] = {}
+    with threadpool_limits(limits=int(n_threads)):
+        for key, tr, te, s in plan:
+            # the meta classifier's name does not change the stack or the inner CV
+            stack, _, cv = stacking_parts("tree", hp, n_attr, n_cls, s)
+            layers[key] = base_layer(stack, cv, X_all, y_all, tr, te)
+    return layers
 
 
 def _per_class(cm: NDArray[np.int64], classes: NDArray) -> dict[str, dict[str, float]]:
@@ -254,7 +345,7 @@ def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> 
     if "mlp" in name.split("_"):
         info["mlp_hidden_units"] = mlp_hidden_units(hp["mlp"]["hidden"], n_attr, n_cls)
     if name.startswith("stacking_"):
-        info["stacking_cv_folds"] = int(model.cv.get_n_splits())
+        info["stacking_cv_folds"] = int(hp["stacking"]["cv_folds"])
     return info
 
 
@@ -267,6 +358,7 @@ def run_model(
     n_threads: int = 1,
     dtype: type = np.float32,
     return_model: bool = False,
+    base_layers: Mapping[tuple[int, int], BaseLayer] | None = None,
 ) -> tuple[dict[str, Any], pd.DataFrame] | tuple[dict[str, Any], pd.DataFrame, Any]:
     """Evaluate one model of Section 5.2 on a feature matrix, as Weka's Explorer reports it.
 
@@ -292,6 +384,11 @@ def run_model(
         Feature dtype (float32 by default: trees use it internally; it speeds the MLP).
     return_model : bool
         Also return the model fitted on all rows (cv) or on the train rows (holdout).
+    base_layers : mapping or None
+        For ``stacking_*`` only: the shared base layer of every split, from
+        :func:`compute_base_layers` with the same data, hyperparameters, evaluation and columns.
+        Only the meta classifier is then fitted; the predictions are those of the full model,
+        and ``build_time_s`` / ``cv_time_s`` include the base layer's fit times.
 
     Returns
     -------
@@ -319,59 +416,49 @@ def run_model(
     if not cols:
         raise CloudsigError("no attribute columns to learn from")
     seed = int(ev["seed"])
-
     X_all = encode_features(df, cols, dtype=dtype)
     y_all = df["label"].astype(str).to_numpy()
-    splits: Folds
-    if ev["protocol"] == "holdout":
-        if "split" not in df.columns:
-            raise CloudsigError("holdout protocol needs a 'split' column")
-        split = df["split"].astype(str).to_numpy()
-        fit_rows = np.flatnonzero(split == "train")
-        test_rows = np.flatnonzero(split == "test")
-        if len(fit_rows) == 0 or len(test_rows) == 0:
-            raise CloudsigError(
-                f"holdout protocol needs train and test rows; found {len(fit_rows)} train "
-                f"and {len(test_rows)} test"
-            )
-        splits = [[(fit_rows, test_rows)]]
-    else:
-        fit_rows = np.arange(len(df))
-        test_rows = fit_rows
-        splits = make_folds(
-            y_all,
-            int(ev["folds"]),
-            int(ev["repeats"]),
-            seed,
-            stratification=ev["stratification"],
-            min_class_policy=ev["min_class_policy"],
-        )
+    fit_rows, test_rows, splits = evaluation_splits(df, ev)
     classes = np.unique(y_all[fit_rows])
     n_attr, n_cls = len(cols), len(classes)
+    shared = base_layers is not None
+    if shared and not model_name.startswith("stacking_"):
+        raise ValueError(f"a stacking base layer was given for '{model_name}', which does not stack")
+    if shared and return_model:
+        raise ValueError("a shared base layer gives no single estimator: fit without base_layers")
 
-    def _build(s: int) -> Any:
-        return build_model(model_name, hp, n_attr, n_cls, s)
-
-    fold_models_n: list[int] = []
-    with threadpool_limits(limits=int(n_threads)):
+    def fit_predict(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> tuple[NDArray, Any, float]:
+        """Probabilities of rows ``te`` (columns ``classes``) from a fit on rows ``tr``."""
+        if shared:
+            layer = _layer_for(base_layers, key, tr, te)
+            _, meta, _ = stacking_parts(model_name.split("_", 1)[1], hp, n_attr, n_cls, s)
+            proba, proba_classes, meta_time = meta_fit_predict(meta, layer)
+            return _in_class_order(proba, proba_classes, classes), None, layer.fit_time_s + meta_time
         t0 = time.perf_counter()
-        full_model = _build(seed).fit(X_all[fit_rows], y_all[fit_rows])
-        build_time = time.perf_counter() - t0
-        records = []
+        model = build_model(model_name, hp, n_attr, n_cls, s).fit(X_all[tr], y_all[tr])
+        fit_time = time.perf_counter() - t0
+        proba = _proba_full(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
+        return proba, model, fit_time
+
+    holdout = ev["protocol"] == "holdout"
+    fold_models_n: list[int] = []
+    records = []
+    with threadpool_limits(limits=int(n_threads)):
+        full_test = test_rows if holdout else test_rows[:0]
+        proba, full_model, build_time = fit_predict(FULL_FIT, fit_rows, full_test, seed)
         t1 = time.perf_counter()
-        if ev["protocol"] == "holdout":
-            tr, te = splits[0][0]
-            proba = _proba_full(full_model, X_all[te], classes)
-            records.append((0, np.zeros(len(te), dtype=np.int64), te, proba))
+        if holdout:
+            records.append((0, np.zeros(len(full_test), dtype=np.int64), full_test, proba))
         else:
             for r, rep in enumerate(splits):
                 for f, (tr, te) in enumerate(rep):
-                    m = _build(seed + r).fit(X_all[tr], y_all[tr])
+                    proba, m, _ = fit_predict((r, f), tr, te, seed + r)
                     if isinstance(m, AdaBoostM1):
                         fold_models_n.append(int(m.n_models_))
-                    proba = _proba_full(m, X_all[te], classes)
                     records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
         cv_time = time.perf_counter() - t1
+        if shared:
+            cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)
 
     # assemble predictions
     frames = []

@@ -61,6 +61,7 @@ __all__ = [
     "java_random_ints",
     "mlp_hidden_units",
     "resolve_hyperparameters",
+    "stacking_parts",
     "weka_cv_fold_ids",
 ]
 
@@ -629,15 +630,33 @@ def build_model(
             random_state=seed,
         )
     if kind == "stacking":
-        s = hp["stacking"]
-        stack = [(m, _primitive(m, hp, n_attributes, n_classes, seed)) for m in _STACK_ORDER]
-        meta_attributes = len(_STACK_ORDER) * n_classes  # base class-probability vectors
+        stack, meta, cv = stacking_parts(base_name, hp, n_attributes, n_classes, seed)
         return StackingClassifier(
             estimators=stack,
-            final_estimator=_primitive(base_name, hp, meta_attributes, n_classes, seed),
-            cv=WekaStratifiedKFold(n_splits=int(s["cv_folds"]), random_state=seed),
+            final_estimator=meta,
+            cv=cv,
             stack_method="predict_proba",
             n_jobs=1,
             passthrough=False,
         )
     raise ConfigError("learning.models", f"unknown model '{name}'")
+
+
+def stacking_parts(
+    meta_name: str,
+    hyper: Mapping[str, Any] | None,
+    n_attributes: int,
+    n_classes: int,
+    seed: int,
+) -> tuple[list[tuple[str, BaseEstimator]], BaseEstimator, WekaStratifiedKFold]:
+    """The parts of ``stacking_<meta_name>`` (5.2.2): the stack, the meta classifier, the inner CV.
+
+    The stack is tree (bottom), forest and mlp (top); the meta classifier sees their class
+    probabilities (``3 * n_classes`` attributes); the inner CV is Weka's ``-X`` folds.
+    """
+    hp = resolve_hyperparameters(hyper)
+    stack = [(m, _primitive(m, hp, n_attributes, n_classes, seed)) for m in _STACK_ORDER]
+    meta_attributes = len(_STACK_ORDER) * n_classes  # base class-probability vectors
+    meta = _primitive(meta_name, hp, meta_attributes, n_classes, seed)
+    cv = WekaStratifiedKFold(n_splits=int(hp["stacking"]["cv_folds"]), random_state=seed)
+    return stack, meta, cv

@@ -1,0 +1,186 @@
+"""Stacking's base layer, computed once per feature vector and shared by the three stacking models.
+
+Section 5.2.2 stacks the same three classifiers (decision tree, random forest, neural network)
+under three meta classifiers: ``stacking_tree``, ``stacking_mlp`` and ``stacking_forest`` differ
+only in the model trained on the base layer's class probabilities. Fitting the base layer is
+nearly all of a stacking run's cost (per evaluation split: the three base models on the split's
+training rows, plus an inner 10-fold cross-validation of each), so the workflow computes it once
+per vector (:func:`compute_base_layers`, rule ``stacking_base_layer``) and each stacking run only
+fits its meta classifier on it (:func:`meta_fit_predict`).
+
+:func:`base_layer` reproduces exactly what ``sklearn.ensemble.StackingClassifier`` (as
+:func:`cloudsig.learning.models.build_model` builds it) does in ``fit`` and ``predict_proba``:
+labels encoded in sorted order; each base model fitted on all training rows; its out-of-fold
+class probabilities from the inner cross-validation as the meta classifier's training input;
+in the binary case the first probability column dropped. The shared and the one-model paths
+give identical predictions (tests/test_stacking.py).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from sklearn.base import BaseEstimator, clone
+from sklearn.model_selection import cross_val_predict
+from sklearn.preprocessing import LabelEncoder
+
+from cloudsig.errors import CloudsigError
+
+__all__ = [
+    "BaseLayer",
+    "base_layer",
+    "layers_from_frame",
+    "layers_to_frame",
+    "meta_fit_predict",
+]
+
+#: Key of the base layer fitted on all training rows (the model whose build time Weka reports).
+FULL_FIT: tuple[int, int] = (-1, -1)
+
+
+@dataclass(frozen=True)
+class BaseLayer:
+    """The base layer of one stacking fit: the meta classifier's training and test inputs.
+
+    ``classes`` are the training rows' classes in sorted order (the encoding of the meta
+    classifier's targets ``y_encoded``); ``meta_train[i]`` are the out-of-fold base
+    probabilities of training row ``train_rows[i]``; ``meta_test[j]`` the probabilities of test
+    row ``test_rows[j]`` from the base models fitted on all training rows. ``fit_time_s`` is
+    the time to fit the layer.
+    """
+
+    classes: NDArray[np.str_]
+    train_rows: NDArray[np.int64]
+    test_rows: NDArray[np.int64]
+    y_encoded: NDArray[np.int64]
+    meta_train: NDArray[np.float64]
+    meta_test: NDArray[np.float64]
+    fit_time_s: float
+
+
+def _stacked(predictions: list[NDArray], n_classes: int) -> NDArray[np.float64]:
+    """StackingClassifier's ``_concatenate_predictions`` for ``predict_proba`` outputs."""
+    if n_classes == 2:
+        predictions = [p[:, 1:] for p in predictions]
+    return np.hstack(predictions)
+
+
+def base_layer(
+    estimators: list[tuple[str, BaseEstimator]],
+    cv: Any,
+    X: NDArray,
+    y: NDArray,
+    train_rows: NDArray[np.int64],
+    test_rows: NDArray[np.int64],
+) -> BaseLayer:
+    """Fit the stacked ``estimators`` on ``X[train_rows]`` and build the meta inputs (5.2.2).
+
+    ``cv`` is the inner cross-validation that gives the meta classifier's training inputs
+    (Weka's ``-X 10``); ``estimators`` are unfitted (they are cloned).
+    """
+    t0 = time.perf_counter()
+    encoder = LabelEncoder().fit(y[train_rows])
+    y_encoded = encoder.transform(y[train_rows])
+    X_train, X_test = X[train_rows], X[test_rows]
+    n_classes = len(encoder.classes_)
+    fitted = [clone(est).fit(X_train, y_encoded) for _, est in estimators]
+    out_of_fold = [
+        cross_val_predict(clone(est), X_train, y_encoded, cv=cv, method="predict_proba")
+        for _, est in estimators
+    ]
+    meta_test = [est.predict_proba(X_test) for est in fitted] if len(test_rows) else None
+    n_meta = sum(p.shape[1] for p in out_of_fold) - (len(estimators) if n_classes == 2 else 0)
+    return BaseLayer(
+        classes=np.asarray(encoder.classes_).astype(str),
+        train_rows=np.asarray(train_rows, dtype=np.int64),
+        test_rows=np.asarray(test_rows, dtype=np.int64),
+        y_encoded=np.asarray(y_encoded, dtype=np.int64),
+        meta_train=_stacked(out_of_fold, n_classes),
+        meta_test=_stacked(meta_test, n_classes) if meta_test else np.zeros((0, n_meta)),
+        fit_time_s=time.perf_counter() - t0,
+    )
+
+
+def meta_fit_predict(meta: BaseEstimator, layer: BaseLayer) -> tuple[NDArray[np.float64], NDArray[np.str_], float]:
+    """Fit the meta classifier on the layer and predict its test rows.
+
+    Returns the test probabilities, the class of each probability column, and the fit time.
+    """
+    t0 = time.perf_counter()
+    model = clone(meta).fit(layer.meta_train, layer.y_encoded)
+    fit_time = time.perf_counter() - t0
+    if len(layer.test_rows):
+        proba = np.asarray(model.predict_proba(layer.meta_test), dtype=np.float64)
+    else:
+        proba = np.zeros((0, len(model.classes_)))
+    return proba, layer.classes[np.asarray(model.classes_, dtype=np.int64)], fit_time
+
+
+# --------------------------------------------------------------------------------------
+# storage: one Parquet table of every split's layer
+# --------------------------------------------------------------------------------------
+def layers_to_frame(layers: Mapping[tuple[int, int], BaseLayer], object_ids: NDArray) -> pd.DataFrame:
+    """All layers as one table: a row per (split, role, matrix row) with its meta inputs.
+
+    Columns: ``repeat``, ``fold`` (``-1, -1``: the fit on all training rows), ``role``
+    (``train``/``test``), ``row`` (position in the feature matrix), ``object_id``, ``target``
+    (the encoded class, train rows; ``-1`` for test rows), ``fit_time_s``, ``classes`` (the
+    layer's classes, ``|``-joined) and ``meta.0 .. meta.{m-1}``.
+    """
+    frames = []
+    for (repeat, fold), layer in layers.items():
+        for role, rows, meta, target in (
+            ("train", layer.train_rows, layer.meta_train, layer.y_encoded),
+            ("test", layer.test_rows, layer.meta_test, np.full(len(layer.test_rows), -1)),
+        ):
+            head = pd.DataFrame(
+                {
+                    "repeat": np.full(len(rows), repeat, dtype=np.int64),
+                    "fold": np.full(len(rows), fold, dtype=np.int64),
+                    "role": role,
+                    "row": rows,
+                    "object_id": np.asarray(object_ids)[rows].astype(str),
+                    "target": np.asarray(target, dtype=np.int64),
+                    "fit_time_s": layer.fit_time_s,
+                    "classes": "|".join(layer.classes),
+                }
+            )
+            values = pd.DataFrame(meta, columns=[f"meta.{k}" for k in range(meta.shape[1])])
+            frames.append(pd.concat([head, values], axis=1))
+    return pd.concat(frames, ignore_index=True)
+
+
+def layers_from_frame(frame: pd.DataFrame, object_ids: NDArray, source: str) -> dict[tuple[int, int], BaseLayer]:
+    """Read back :func:`layers_to_frame`'s table, checking it belongs to this matrix.
+
+    Raises
+    ------
+    CloudsigError
+        When a row's ``object_id`` differs from the matrix's (the layer was computed from
+        another matrix), naming ``source``.
+    """
+    ids = np.asarray(object_ids).astype(str)
+    rows = frame["row"].to_numpy(dtype=np.int64)
+    if rows.max(initial=-1) >= len(ids) or not np.array_equal(ids[rows], frame["object_id"].astype(str).to_numpy()):
+        raise CloudsigError(f"{source}: the stacking base layer was computed from another feature matrix")
+    meta_cols = [c for c in frame.columns if c.startswith("meta.")]
+    layers: dict[tuple[int, int], BaseLayer] = {}
+    for (repeat, fold), part in frame.groupby(["repeat", "fold"], sort=False):
+        train = part[part["role"] == "train"]
+        test = part[part["role"] == "test"]
+        layers[(int(repeat), int(fold))] = BaseLayer(
+            classes=np.asarray(str(part["classes"].iloc[0]).split("|")),
+            train_rows=train["row"].to_numpy(dtype=np.int64),
+            test_rows=test["row"].to_numpy(dtype=np.int64),
+            y_encoded=train["target"].to_numpy(dtype=np.int64),
+            meta_train=train[meta_cols].to_numpy(dtype=np.float64),
+            meta_test=test[meta_cols].to_numpy(dtype=np.float64),
+            fit_time_s=float(part["fit_time_s"].iloc[0]),
+        )
+    return layers
