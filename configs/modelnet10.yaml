@@ -1,5 +1,5 @@
 # ModelNet10 as 1 024-point clouds (../shared/datasets/modelnet10-pcd1024), official split.
-#   .venv/bin/snakemake -j2 --configfile configs/modelnet10.yaml --directory <workdir>
+#   snakemake -j2 --scheduler greedy --configfile configs/modelnet10.yaml   (in a second checkout: README)
 # The coordinates are unitless mesh coordinates; `units: m` keeps them as they are, so the
 # size class (by bounding-box volume) is not meaningful in real-world terms here.
 dataset:

@@ -103,6 +103,14 @@ def cloud_inputs(wildcards):
     return {"manifest": checkpoints.manifest.get().output.manifest, "raw": manifest_row(wildcards)["path"]}
 
 
+def feature_inputs(wildcards):
+    """The object's cloud (and, for folder datasets, the manifest its row is read from)."""
+    inputs = {"cloud": f"results/clouds/{wildcards.object}.ply"}
+    if not SYNTHETIC:
+        inputs["manifest"] = checkpoints.manifest.get().output.manifest
+    return inputs
+
+
 def feature_jsons(wildcards):
     return expand("results/features/{object}.json", object=object_ids())
 

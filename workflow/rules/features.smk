@@ -3,7 +3,7 @@
 
 rule features:
     input:
-        cloud="results/clouds/{object}.ply",
+        unpack(feature_inputs),
     output:
         features="results/features/{object}.json",
     params:
