@@ -433,6 +433,20 @@ def test_skip_mode_matrices_hold_the_usable_files_and_no_nan(skip_run):
     assert metrics["n_objects"] == len(expected)
 
 
+@pytest.mark.slow
+def test_one_feature_json_of_a_folder_dataset_can_be_a_target(skip_run):
+    """After the manifest checkpoint ran, a per-object target resolves (the features rule reads
+    the manifest row, so the manifest is its input); used to run a large dataset in chunks."""
+    workdir, _, result = skip_run
+    assert result.returncode == 0
+    target = sorted((workdir / "results/features").glob("*.json"))[0]
+    target.unlink()
+    overlay = workdir / "tests/configs/robustness.yaml"  # written by the skip_run fixture
+    rerun = snakemake(workdir, [str(target.relative_to(workdir))], overlay)
+    assert rerun.returncode == 0, (rerun.stdout + rerun.stderr)[-4000:]
+    assert json.loads(target.read_text())["object_id"] == target.stem
+
+
 # --------------------------------------------------------------------------------------------
 # configuration errors stop Snakemake at parse time, naming the key (tests/test_config.py checks
 # the same classes at library level, and unknown units through Snakemake; here the other classes
