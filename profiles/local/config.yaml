@@ -6,3 +6,6 @@ printshellcmds: true
 rerun-incomplete: true
 latency-wait: 5
 show-failed-logs: true
+# The greedy job selector: Snakemake's default ILP selector re-solves over every ready job, which
+# with thousands of per-object jobs (ModelNet10: 9 800) costs more than the jobs (performance.md).
+scheduler: greedy
