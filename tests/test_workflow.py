@@ -51,6 +51,14 @@ def test_default_dry_run_lists_300_cloud_jobs(repo_root, tmp_path):
     assert counts["stacking_base_layer"] == 2  # one per vector, shared by its 3 stacking runs
 
 
+def test_snakemake_lint_is_clean(repo_root, tmp_path):
+    """Every rule has its conda environment, log and so on; no rule module holds functions."""
+    copy_workflow(tmp_path, with_tests=False)
+    result = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=tmp_path,
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0 and "Lints for" not in result.stdout + result.stderr, result.stdout[-3000:]
+
+
 def test_stages_produce_their_outputs(workdir):
     results = workdir / "results"
     manifest = pd.read_csv(results / "dataset/manifest.tsv", sep="\t")

@@ -6,7 +6,9 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from cloudsig.config import check_config, validate_schema
+from cloudsig.distributions import DESCRIPTORS as FIG_DESCRIPTORS
 from cloudsig.features import feature_params as features_of_config
+from cloudsig.figures import catalog as figcat
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
 if config["dataset"].get("root") and not Path(config["dataset"]["root"]).is_absolute():
@@ -166,3 +168,165 @@ def learning_targets():
         *expand("results/impact/{vector}/attribute_selection.json", vector=VECTORS),
         *expand("results/models/{vector}.skops", vector=VECTORS),
     ]
+
+
+# ---------------------------------------------------------------- Figures and tables (figures.smk)
+
+FIG_CONFIG = config.get("figures", {}) or {}
+FIG_STYLE = dict(FIG_CONFIG.get("style", {}) or {})
+FIG_EXAMPLE_CLASSES = list(dict.fromkeys(FIG_CONFIG.get("example_objects") or ["boot", "chair", "clip", "glass_bottle", "truck"]))
+#: The classes of the dissertation's Tables 4.1 / 4.2, whatever figures.example_objects says.
+DISSERTATION_EXAMPLES = ["boot", "chair", "clip", "glass_bottle", "truck"]
+FIG_MODEL_SPECS = figcat.model_figures(MODELS)
+FIG_IMPACT_SPECS = figcat.impact_figures(VECTORS)
+FIG = "results/figures"
+TAB = "results/tables"
+TABLE_EXTS = ("csv", "md", "html")
+
+
+def fig_example_slots():
+    """``[(position, class)]`` of the Chapter 4 examples, known when the Snakefile is parsed.
+
+    Synthetic data: the configured classes present in the plan (or, when none is, the first
+    classes present). Folder data: every configured class; one absent from the manifest gets a
+    placeholder figure that says so.
+    """
+    if SYNTHETIC:
+        rows = [(oid, row["class"]) for oid, row in PLAN.items()]
+        return [(p, c) for p, c, _ in figcat.example_objects(rows, FIG_EXAMPLE_CLASSES)]
+    return list(enumerate(FIG_EXAMPLE_CLASSES))
+
+
+FIG_SLOTS = fig_example_slots()
+
+
+def fig_example_objects():
+    """Example class -> its first object in the manifest (classes present only)."""
+    first = {}
+    for oid, row in sorted(manifest().items()):
+        first.setdefault(row["class"], oid)
+    return {c: first[c] for _, c in FIG_SLOTS if c in first}
+
+
+def fig_example_inputs(kind):
+    """Input function: the clouds or feature documents of the present examples, named
+    ``cloud.<class>`` / ``features.<class>``."""
+
+    def inputs(wildcards):
+        folder = "results/clouds" if kind == "cloud" else "results/features"
+        ext = "ply" if kind == "cloud" else "json"
+        return {f"{kind}.{c}": f"{folder}/{oid}.{ext}" for c, oid in fig_example_objects().items()}
+
+    return inputs
+
+
+def fig_example_params(wildcards):
+    """``[{position, class, object_id (None if absent), title}]`` in slot order."""
+    objects = fig_example_objects()
+    return [
+        {"position": p, "class": c, "object_id": objects.get(c),
+         "title": f"{c.replace('_', ' ')} ({objects[c]})" if c in objects else c.replace("_", " ")}
+        for p, c in FIG_SLOTS
+    ]
+
+
+def fig_symmetry_object():
+    """The object whose cloud illustrates Figures 4.65 / 4.66: the first example present."""
+    objects = fig_example_objects()
+    for _, c in FIG_SLOTS:
+        if c in objects:
+            return objects[c]
+    return object_ids()[0]
+
+
+def dissertation_example_ids():
+    """Class -> first object of the dissertation's five example classes present (for the summary)."""
+    first = {}
+    for oid, row in sorted(manifest().items()):
+        first.setdefault(row["class"], oid)
+    return {c: first[c] for c in DISSERTATION_EXAMPLES if c in first}
+
+
+def summary_inputs(wildcards):
+    """The result files the summary reads (models and vectors of this configuration only)."""
+    inputs = {
+        "manifest": "results/dataset/manifest.tsv",
+        "summary": "results/learning/summary.csv",
+        "best_models": "results/impact/best_models.json",
+        "invariance": "results/reports/invariance.csv",
+    }
+    for vector in VECTORS:
+        inputs[f"{vector}.matrix"] = f"results/matrices/{vector}.parquet"
+        inputs[f"{vector}.attribute_selection"] = f"results/impact/{vector}/attribute_selection.json"
+        inputs[f"{vector}.info_gain"] = f"results/impact/{vector}/info_gain.csv"
+        inputs[f"{vector}.subtraction"] = f"results/impact/{vector}/subtraction.csv"
+        inputs[f"{vector}.singleton"] = f"results/impact/{vector}/singleton.csv"
+        for model in ("tree", "mlp"):
+            if model in MODELS:
+                inputs[f"{vector}.{model}"] = f"results/learning/runs/{vector}/{model}.json"
+    for class_name, object_id in dissertation_example_ids().items():
+        inputs[f"example.{class_name}"] = f"results/features/{object_id}.json"
+    return inputs
+
+
+def _stem_files(stem, exts=("png", "pdf")):
+    return [f"{stem}.{ext}" for ext in exts]
+
+
+def figure_targets():
+    """Every figure (PNG + PDF) and table (CSV, Markdown, HTML) of this run, and the summary."""
+    out = []
+    out += _stem_files(f"{FIG}/fig_3_1_instances_per_class")
+    out += _stem_files(f"{FIG}/fig_3_2_instances_per_size_class")
+    out += _stem_files(f"{FIG}/fig_3_3_instances_per_symmetry")
+    for p, c in FIG_SLOTS:
+        out += _stem_files(figcat.example_stem("views", p, c))
+        out += [f for d in FIG_DESCRIPTORS for f in _stem_files(figcat.example_stem("distribution", p, c, d))]
+        out += _stem_files(figcat.example_stem("poly", p, c))
+    for name in ("4_64_symmetry_directions", "4_65_symmetric_direction", "4_66_nonsymmetric_direction"):
+        out += _stem_files(f"{FIG}/fig_{name}")
+    for spec in FIG_MODEL_SPECS:
+        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
+    for spec in FIG_IMPACT_SPECS:
+        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
+    for vector in VECTORS:
+        out += _stem_files(f"{FIG}/fig_X_1_confusion_{vector}")
+    out += _stem_files(f"{FIG}/fig_X_2_invariance")
+    tables = ["table_3_1_classes", "table_4_1_bounding_boxes", "table_4_2_size_classes", "table_4_3_feature_vectors"]
+    if "tree" in MODELS:
+        tables.append("table_5_1_decision_trees")
+    out += [f"{TAB}/{t}.{ext}" for t in tables for ext in TABLE_EXTS]
+    out += [f"results/report/summary.{ext}" for ext in ("md", "csv", "html")]
+    out += ["results/report/config_used.yaml"]
+    return out
+
+
+def _caption(name):
+    return f"../report/{name}.rst"
+
+
+def _example_outputs(family, caption, subcategory, descriptors=(None,)):
+    png, pdf = [], []
+    for p, c in FIG_SLOTS:
+        for d in descriptors:
+            stem = figcat.example_stem(family, p, c, d)
+            labels = {"figure": figcat.example_number(family, p, d), "object": c}
+            if d is not None:
+                labels["descriptor"] = d
+            png.append(report(f"{stem}.png", caption=_caption(caption), category="Chapter 4: features",
+                              subcategory=subcategory, labels=labels))
+            pdf.append(f"{stem}.pdf")
+    return {"png": png, "pdf": pdf}
+
+
+def _poly_inputs(wildcards):
+    return {**fig_example_inputs("cloud")(wildcards), **fig_example_inputs("features")(wildcards)}
+
+
+def _table(name, caption, number):
+    return {
+        ext: (report(f"{TAB}/{name}.html", caption=_caption(caption), category="Tables",
+                     subcategory=f"Table {number}", labels={"table": number, "format": "html"})
+              if ext == "html" else f"{TAB}/{name}.{ext}")
+        for ext in TABLE_EXTS
+    }

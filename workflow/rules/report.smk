@@ -18,6 +18,8 @@ rule reproduction_summary:
     resources:
         mem_mb=1000,
         runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
     script:
         "../scripts/reproduction_summary.py"
 
