@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from cloudsig.distributions import DESCRIPTORS
+from cloudsig.errors import CloudsigError
 from cloudsig.features import CURVE_MODELS, VECTORS, extract_features
 from cloudsig.matrices import attribute_names, build_matrix, write_arff, write_parquet
 
@@ -98,7 +99,7 @@ def test_failed_fit_is_an_error_or_an_exclusion(chair_points, feature_params):
     docs = _documents(chair_points, feature_params, n=2)
     fit = docs[1]["features"]["descriptors"]["T1"]["fits"]["sin"]
     fit["status"], fit["coefficients"] = "failed", [None] * len(fit["coefficients"])
-    with pytest.raises(ValueError, match="chair_001.*T1.sin"):
+    with pytest.raises(CloudsigError, match="chair_001.*T1.sin"):
         build_matrix(docs, "gaussian_sinusoid_polynomial", on_bad_object="fail")
     frame, excluded = build_matrix(docs, "gaussian_sinusoid_polynomial", on_bad_object="skip")
     assert list(frame["object_id"]) == ["chair_000"] and excluded[0][0] == "chair_001"

@@ -17,6 +17,7 @@ from typing import Any
 
 from cloudsig.atomic import atomic_write, atomic_write_text
 from cloudsig.distributions import DESCRIPTORS
+from cloudsig.errors import CloudsigError
 from cloudsig.features import VECTORS, failed_fits
 from cloudsig.geometry import SIZE_CLASSES
 
@@ -53,8 +54,8 @@ def build_matrix(
 ) -> tuple["pd.DataFrame", list[tuple[str, str]]]:  # noqa: F821
     """One row per object document (each holds ``object_id``, ``label``, ``split``, ``features``).
 
-    An object with a failed fit either stops the build (``on_bad_object="fail"``, the error
-    names object and descriptor) or is left out and returned in the excluded list
+    An object with a failed fit either stops the build (``on_bad_object="fail"``: a
+    :class:`~cloudsig.errors.CloudsigError` naming object and descriptor) or is left out and returned in the excluded list
     (``"skip"``). Never is a NaN written into the matrix.
     """
     import pandas as pd
@@ -70,17 +71,17 @@ def build_matrix(
         if bad:
             reason = f"failed fits ({vector}): " + ", ".join(bad)
             if on_bad_object == "fail":
-                raise ValueError(f"object {doc['object_id']}: {reason}")
+                raise CloudsigError(f"object {doc['object_id']}: {reason}")
             excluded.append((doc["object_id"], reason))
             continue
         names = attribute_names(feats, vector)
         if columns is None:
             columns = names
         elif names != columns:
-            raise ValueError(f"object {doc['object_id']}: attribute layout differs from the first object")
+            raise CloudsigError(f"object {doc['object_id']}: attribute layout differs from the first object")
         rows.append([doc["object_id"], doc["label"], doc.get("split", "all"), *attribute_values(feats, vector)])
     if columns is None:
-        raise ValueError(f"no object left to build the {vector} matrix")
+        raise CloudsigError(f"no object left to build the {vector} matrix")
     frame = pd.DataFrame(rows, columns=[*ID_COLUMNS, *columns])
     frame["size_class"] = pd.Categorical(frame["size_class"], categories=list(SIZE_CLASSES), ordered=True)
     return frame, excluded
