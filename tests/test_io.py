@@ -16,6 +16,7 @@ from cloudsig.io import (
     load_geometry,
     object_id_from_path,
     read_ply_mesh,
+    read_ply_comments,
     read_ply_points,
     scan_dataset,
     validate_mesh,
@@ -49,6 +50,19 @@ def test_ply_points_round_trip_is_exact(tmp_path: Path) -> None:
     assert np.array_equal(back, points)
     assert isinstance(load_geometry(path), PointCloud)
     assert not list(tmp_path.glob(".*tmp"))  # atomic write left no temp file
+
+
+def test_ply_comments_carry_provenance_and_leave_points_unchanged(tmp_path: Path) -> None:
+    points = np.random.default_rng(1).normal(size=(50, 3))
+    path = tmp_path / "cloud.ply"
+    provenance = 'cloudsig {"code":{"git":"abc"},"stage":"cloud"}'
+    write_ply_points(path, points, comments=[provenance])
+    assert read_ply_comments(path) == ["written by cloudsig", provenance]
+    assert np.array_equal(read_ply_points(path), points)
+    assert np.array_equal(np.asarray(load_geometry(path).points), points)
+    with pytest.raises(ValueError, match="one line"):
+        write_ply_points(tmp_path / "bad.ply", points, comments=["two\nlines"])
+    assert not (tmp_path / "bad.ply").exists()
 
 
 def test_ply_mesh_round_trip_is_exact(tmp_path: Path) -> None:

@@ -66,6 +66,12 @@ def test_stages_produce_their_outputs(workdir):
     assert (manifest["source"] == "scan").sum() == 6
     assert (results / "dataset/contact_sheet.png").stat().st_size > 10_000
     assert len(list((results / "clouds").glob("*.ply"))) == 24
+    from cloudsig.io import read_ply_comments
+
+    (provenance,) = [c for c in read_ply_comments(results / "clouds/chair_001.ply") if c.startswith("cloudsig ")]
+    provenance = json.loads(provenance[len("cloudsig "):])
+    assert provenance["stage"] == "cloud" and provenance["cloud"]["n_points"] == 1500
+    assert provenance["code"]["git"]
     document = json.loads((results / "features/chair_001.json").read_text())
     assert document["label"] == "chair" and document["code"]["cloudsig"]
     assert document["parameters"]["descriptors"]["A2"]["bins"] == 32

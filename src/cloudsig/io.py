@@ -42,6 +42,7 @@ __all__ = [
     "load_geometry",
     "object_id_from_path",
     "read_ply_mesh",
+    "read_ply_comments",
     "read_ply_points",
     "scan_dataset",
     "validate_mesh",
@@ -217,11 +218,15 @@ def _read_ply(
     return vertices, faces
 
 
-def _ply_header_text(n_vertices: int, n_faces: int | None) -> bytes:
+def _ply_header_text(n_vertices: int, n_faces: int | None, comments: Sequence[str] = ()) -> bytes:
+    for comment in comments:
+        if "\n" in comment or "\r" in comment or not comment.isascii():
+            raise ValueError("a PLY comment is one line of ASCII")
     lines = [
         "ply",
         "format binary_little_endian 1.0",
         "comment written by cloudsig",
+        *(f"comment {c}" for c in comments),
         f"element vertex {n_vertices}",
         "property double x",
         "property double y",
@@ -233,12 +238,31 @@ def _ply_header_text(n_vertices: int, n_faces: int | None) -> bytes:
     return ("\n".join(lines) + "\n").encode("ascii")
 
 
-def write_ply_points(path: str | os.PathLike[str], points: NDArray[np.floating]) -> None:
-    """Write a cloud as binary little-endian PLY, ``double`` x y z (exact round trip); atomic."""
+def write_ply_points(
+    path: str | os.PathLike[str], points: NDArray[np.floating], comments: Sequence[str] = ()
+) -> None:
+    """Write a cloud as binary little-endian PLY, ``double`` x y z (exact round trip); atomic.
+
+    ``comments`` become header ``comment`` lines (one line of ASCII each): the workflow writes
+    the cloud's provenance there (:func:`read_ply_comments` reads it back).
+    """
     pts = np.ascontiguousarray(np.asarray(points, dtype="<f8").reshape(-1, 3))
     with atomic_write(path, "wb") as handle:
-        handle.write(_ply_header_text(len(pts), None))
+        handle.write(_ply_header_text(len(pts), None, comments))
         handle.write(pts.tobytes())
+
+
+def read_ply_comments(path: str | os.PathLike[str]) -> list[str]:
+    """The ``comment`` lines of a PLY header, in order, without the keyword."""
+    comments = []
+    with open(path, "rb") as handle:
+        for raw in handle:
+            line = raw.decode("ascii", errors="replace").rstrip("\r\n")
+            if line.startswith("comment "):
+                comments.append(line[len("comment "):])
+            if line == "end_header" or len(comments) > 10_000:
+                break
+    return comments
 
 
 def read_ply_points(path: str | os.PathLike[str]) -> NDArray[np.float64]:
