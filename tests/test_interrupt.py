@@ -86,6 +86,25 @@ def reference(clouds) -> Path:
     return workdir
 
 
+def press_ctrl_c_until_acknowledged(process: subprocess.Popen, log: Path, every: float = 3.0) -> None:
+    """Send SIGINT again, as a user presses Ctrl-C again, while Snakemake has not reacted.
+
+    A SIGINT that arrives while Snakemake's job selection runs its asyncio loop can be lost
+    (the loop's own SIGINT handler cancels a task that then completes anyway), and the run goes
+    on to the end; seen under load in CI and on ModelNet10 (docs/robustness.md).
+    """
+    acknowledged = "Terminating processes on user request"
+    last = time.monotonic()
+    deadline = last + 120
+    while process.poll() is None and time.monotonic() < deadline:
+        if acknowledged in log.read_text(errors="replace"):
+            return
+        if time.monotonic() - last >= every:
+            os.killpg(process.pid, signal.SIGINT)
+            last = time.monotonic()
+        time.sleep(0.2)
+
+
 def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subprocess.Popen:
     """Start the run up to the matrices; send ``sig`` to its process group once ``after`` feature
     JSONs exist (part-way through the 24 feature jobs)."""
@@ -103,6 +122,8 @@ def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subpro
     else:
         pytest.fail("feature stage did not start in time")
     os.killpg(process.pid, sig)
+    if sig == signal.SIGINT:
+        press_ctrl_c_until_acknowledged(process, workdir / "interrupted.log")
     try:
         process.wait(timeout=120)
     finally:
