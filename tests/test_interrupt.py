@@ -86,23 +86,11 @@ def reference(clouds) -> Path:
     return workdir
 
 
-def press_ctrl_c_until_acknowledged(process: subprocess.Popen, log: Path, every: float = 3.0) -> None:
-    """Send SIGINT again, as a user presses Ctrl-C again, while Snakemake has not reacted.
-
-    A SIGINT that arrives while Snakemake's job selection runs its asyncio loop can be lost
-    (the loop's own SIGINT handler cancels a task that then completes anyway), and the run goes
-    on to the end; seen under load in CI and on ModelNet10 (docs/robustness.md).
-    """
-    acknowledged = "Terminating processes on user request"
-    last = time.monotonic()
-    deadline = last + 120
-    while process.poll() is None and time.monotonic() < deadline:
-        if acknowledged in log.read_text(errors="replace"):
-            return
-        if time.monotonic() - last >= every:
-            os.killpg(process.pid, signal.SIGINT)
-            last = time.monotonic()
-        time.sleep(0.2)
+def _default_sigint() -> None:
+    """Give the run Ctrl-C's default disposition: a shell starts background commands with SIGINT
+    ignored, and Python keeps an inherited SIG_IGN, so under ``nohup cmd &`` Snakemake would
+    never see the SIGINT the test sends."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subprocess.Popen:
@@ -110,7 +98,8 @@ def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subpro
     JSONs exist (part-way through the 24 feature jobs)."""
     log = open(workdir / "interrupted.log", "w")
     command = [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--configfile", SMALL]
-    process = subprocess.Popen(command, cwd=workdir, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    process = subprocess.Popen(command, cwd=workdir, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                               preexec_fn=_default_sigint)
     deadline = time.monotonic() + 600
     features = workdir / "results/features"
     while time.monotonic() < deadline:
@@ -122,8 +111,6 @@ def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subpro
     else:
         pytest.fail("feature stage did not start in time")
     os.killpg(process.pid, sig)
-    if sig == signal.SIGINT:
-        press_ctrl_c_until_acknowledged(process, workdir / "interrupted.log")
     try:
         process.wait(timeout=120)
     finally:
