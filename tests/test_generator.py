@@ -257,6 +257,23 @@ def test_rotation_helpers() -> None:
 # ------------------------------------------------------------------------------------------
 # Contact sheet
 # ------------------------------------------------------------------------------------------
+def test_contact_sheet_draws_point_cloud_datasets(tmp_path) -> None:
+    """A folder dataset of scans (ModelNet's .pcd) has clouds, not meshes: drawn as they are."""
+    from cloudsig.contact_sheet import _panel_points
+    from cloudsig.io import PointCloud
+
+    rng = np.random.default_rng(0)
+    cloud = PointCloud(rng.normal(size=(2000, 3)))
+    shown, bounds = _panel_points(cloud, 500, np.random.default_rng(1))
+    assert shown.shape == (500, 3) and np.array_equal(bounds, cloud.points)
+    assert len({tuple(p) for p in shown}) == 500  # thinned without repeating a point
+    small, _ = _panel_points(PointCloud(cloud.points[:100]), 500, np.random.default_rng(1))
+    assert np.array_equal(small, cloud.points[:100])
+    mixed = {"scan": cloud, "clip": G.generate_canonical("clip", np.random.default_rng(0))}
+    contact_sheet(mixed, tmp_path / "sheet.png", None, points_per_object=300, seed=1)
+    assert (tmp_path / "sheet.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_contact_sheet_writes_png_and_pdf(tmp_path) -> None:
     meshes = {c: G.generate_canonical(c, np.random.default_rng(0)) for c in ("clip", "mug", "car")}
     png, pdf = tmp_path / "sheet.png", tmp_path / "sheet.pdf"

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,6 +31,20 @@ def _sample_points(mesh: Mesh, n: int, rng: np.random.Generator) -> NDArray[np.f
     return a + u[:, None] * (b - a) + v[:, None] * (c - a)
 
 
+def _panel_points(geometry: Any, n: int, rng: np.random.Generator) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The points drawn in a panel and the points that bound it.
+
+    A mesh is sampled on its surface (``n`` points); a point cloud (a dataset of scans, as
+    ModelNet's ``.pcd`` files) is drawn as it is, thinned at random to ``n`` points if larger.
+    """
+    if isinstance(geometry, Mesh):
+        return _sample_points(geometry, n, rng), geometry.vertices
+    points = np.asarray(geometry.points, dtype=np.float64)
+    if len(points) > n:
+        points = points[np.sort(rng.choice(len(points), size=n, replace=False))]
+    return points, np.asarray(geometry.points, dtype=np.float64)
+
+
 def _size_label(extent: NDArray[np.float64]) -> str:
     """Bounding-box size in the most readable unit (mm below 10 cm, cm below 1 m, else m)."""
     biggest = float(extent.max())
@@ -38,7 +53,7 @@ def _size_label(extent: NDArray[np.float64]) -> str:
 
 
 def contact_sheet(
-    meshes_by_class: Mapping[str, Mesh],
+    meshes_by_class: Mapping[str, Any],
     path_png: str | os.PathLike[str],
     path_pdf: str | os.PathLike[str] | None = None,
     points_per_object: int = 1500,
@@ -47,7 +62,8 @@ def contact_sheet(
 ) -> None:
     """Draw one 3-D scatter panel per class (equal axis aspect, title = class and bbox size).
 
-    Points are sampled area-weighted from each mesh with ``default_rng(seed)``. Writes the PNG
+    ``meshes_by_class`` maps a class to a :class:`~cloudsig.mesh.Mesh` or a point cloud (any
+    object with ``points``). Mesh points are sampled area-weighted with ``default_rng(seed)``. Writes the PNG
     (110 dpi) and, if given, a PDF, each atomically. Uses the Agg backend; nothing is shown.
     """
     import matplotlib
@@ -63,9 +79,8 @@ def contact_sheet(
     rows = -(-len(names) // cols)
     fig = plt.figure(figsize=(2.6 * cols, 2.7 * rows))
     for k, name in enumerate(names):
-        mesh = meshes_by_class[name]
-        pts = _sample_points(mesh, points_per_object, rng)
-        lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+        pts, bounds = _panel_points(meshes_by_class[name], points_per_object, rng)
+        lo, hi = bounds.min(axis=0), bounds.max(axis=0)
         ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
         ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=0.6, c=pts[:, 2], cmap="viridis",
                    depthshade=False, linewidths=0)  # fmt: skip
