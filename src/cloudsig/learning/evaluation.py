@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -282,6 +283,66 @@ def _layer_for(
     return layer
 
 
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    """A feature matrix made ready for the models of 5.2: encoded attributes, labels, the rows
+    to fit and test, the folds, and the resolved settings."""
+
+    evaluation: dict[str, Any]
+    hyper: dict[str, dict[str, Any]]
+    columns: list[str]
+    X: NDArray
+    y: NDArray
+    fit_rows: NDArray[np.int64]
+    test_rows: NDArray[np.int64]
+    splits: Folds
+
+    @property
+    def seed(self) -> int:
+        return int(self.evaluation["seed"])
+
+    @property
+    def holdout(self) -> bool:
+        return self.evaluation["protocol"] == "holdout"
+
+    @property
+    def classes(self) -> NDArray:
+        return np.unique(self.y[self.fit_rows])
+
+    def fit_plan(self) -> list[tuple[tuple[int, int], NDArray[np.int64], NDArray[np.int64], int]]:
+        """Every fit of a run as ``(key, train rows, test rows, seed)``: first
+        :data:`~cloudsig.learning.stacking.FULL_FIT` on all fit rows (tested on the test rows
+        under ``holdout``, on none under ``cv``) with ``seed``, then each CV fold ``(repeat,
+        fold)`` with ``seed + repeat``."""
+        full_test = self.test_rows if self.holdout else self.test_rows[:0]
+        plan = [(FULL_FIT, self.fit_rows, full_test, self.seed)]
+        if not self.holdout:
+            plan += [((r, f), tr, te, self.seed + r)
+                     for r, rep in enumerate(self.splits) for f, (tr, te) in enumerate(rep)]
+        return plan
+
+
+def _prepare(
+    df: pd.DataFrame,
+    hyper: Mapping[str, Any] | None,
+    evaluation: Mapping[str, Any] | None,
+    columns: Sequence[str] | None,
+    dtype: type,
+) -> _Problem:
+    """Resolve the settings, check the matrix, encode it and make its splits."""
+    ev = _resolve_evaluation(evaluation)
+    hp = resolve_hyperparameters(hyper)
+    for col in ("object_id", "label"):
+        if col not in df.columns:
+            raise CloudsigError(f"feature matrix lacks column '{col}'")
+    cols = list(columns) if columns is not None else attribute_columns(df)
+    if not cols:
+        raise CloudsigError("no attribute columns to learn from")
+    fit_rows, test_rows, splits = evaluation_splits(df, ev)
+    return _Problem(ev, hp, cols, encode_features(df, cols, dtype=dtype),
+                    df["label"].astype(str).to_numpy(), fit_rows, test_rows, splits)
+
+
 def compute_base_layers(
     df: pd.DataFrame,
     hyper: Mapping[str, Any] | None = None,
@@ -290,30 +351,20 @@ def compute_base_layers(
     n_threads: int = 1,
     dtype: type = np.float32,
 ) -> dict[tuple[int, int], BaseLayer]:
-    """The stacking base layer of every split :func:`run_model` fits (5.2.2), computed once.
+    """The stacking base layer of every fit :func:`run_model` makes (5.2.2), computed once.
 
-    Keys: :data:`~cloudsig.learning.stacking.FULL_FIT` for the fit on all training rows (with
-    the test rows under ``holdout``), ``(repeat, fold)`` for each CV fold. Seeds as in
-    :func:`run_model`: ``seed`` for the full fit, ``seed + repeat`` for a fold.
+    Keys and seeds are those of the run's fit plan: :data:`~cloudsig.learning.stacking.FULL_FIT`
+    for the fit on all training rows (with the test rows under ``holdout``), ``(repeat, fold)``
+    for each CV fold.
     """
-    ev = _resolve_evaluation(evaluation)
-    hp = resolve_hyperparameters(hyper)
-    cols = list(columns) if columns is not None else attribute_columns(df)
-    X_all = encode_features(df, cols, dtype=dtype)
-    y_all = df["label"].astype(str).to_numpy()
-    fit_rows, test_rows, splits = evaluation_splits(df, ev)
-    n_attr, n_cls = len(cols), len(np.unique(y_all[fit_rows]))
-    seed = int(ev["seed"])
-    holdout = ev["protocol"] == "holdout"
-    plan = [(FULL_FIT, fit_rows, test_rows if holdout else test_rows[:0], seed)]
-    if not holdout:
-        plan += [((r, f), tr, te, seed + r) for r, rep in enumerate(splits) for f, (tr, te) in enumerate(rep)]
+    problem = _prepare(df, hyper, evaluation, columns, dtype)
+    n_attr, n_cls = len(problem.columns), len(problem.classes)
     layers: dict[tuple[int, int], BaseLayer] = {}
     with threadpool_limits(limits=int(n_threads)):
-        for key, tr, te, s in plan:
+        for key, tr, te, s in problem.fit_plan():
             # the meta classifier's name does not change the stack or the inner CV
-            stack, _, cv = stacking_parts("tree", hp, n_attr, n_cls, s)
-            layers[key] = base_layer(stack, cv, X_all, y_all, tr, te)
+            stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
+            layers[key] = base_layer(stack, cv, problem.X, problem.y, tr, te)
     return layers
 
 
@@ -407,20 +458,11 @@ def run_model(
     """
     if model_name not in MODEL_NAMES:
         raise ConfigError("learning.models", f"unknown model '{model_name}'")
-    ev = _resolve_evaluation(evaluation)
-    hp = resolve_hyperparameters(hyper)
-    for col in ("object_id", "label"):
-        if col not in df.columns:
-            raise CloudsigError(f"feature matrix lacks column '{col}'")
-    cols = list(columns) if columns is not None else attribute_columns(df)
-    if not cols:
-        raise CloudsigError("no attribute columns to learn from")
-    seed = int(ev["seed"])
-    X_all = encode_features(df, cols, dtype=dtype)
-    y_all = df["label"].astype(str).to_numpy()
-    fit_rows, test_rows, splits = evaluation_splits(df, ev)
-    classes = np.unique(y_all[fit_rows])
-    n_attr, n_cls = len(cols), len(classes)
+    problem = _prepare(df, hyper, evaluation, columns, dtype)
+    ev, hp, seed = problem.evaluation, problem.hyper, problem.seed
+    X_all, y_all, test_rows, splits = problem.X, problem.y, problem.test_rows, problem.splits
+    classes = problem.classes
+    n_attr, n_cls = len(problem.columns), len(classes)
     shared = base_layers is not None
     if shared and not model_name.startswith("stacking_"):
         raise ValueError(f"a stacking base layer was given for '{model_name}', which does not stack")
@@ -440,22 +482,20 @@ def run_model(
         proba = _proba_full(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
         return proba, model, fit_time
 
-    holdout = ev["protocol"] == "holdout"
     fold_models_n: list[int] = []
     records = []
+    full_fit, *fold_fits = problem.fit_plan()
     with threadpool_limits(limits=int(n_threads)):
-        full_test = test_rows if holdout else test_rows[:0]
-        proba, full_model, build_time = fit_predict(FULL_FIT, fit_rows, full_test, seed)
+        proba, full_model, build_time = fit_predict(*full_fit)
         t1 = time.perf_counter()
-        if holdout:
+        if problem.holdout:
+            full_test = full_fit[2]
             records.append((0, np.zeros(len(full_test), dtype=np.int64), full_test, proba))
-        else:
-            for r, rep in enumerate(splits):
-                for f, (tr, te) in enumerate(rep):
-                    proba, m, _ = fit_predict((r, f), tr, te, seed + r)
-                    if isinstance(m, AdaBoostM1):
-                        fold_models_n.append(int(m.n_models_))
-                    records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
+        for (r, f), tr, te, s in fold_fits:
+            proba, m, _ = fit_predict((r, f), tr, te, s)
+            if isinstance(m, AdaBoostM1):
+                fold_models_n.append(int(m.n_models_))
+            records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
         cv_time = time.perf_counter() - t1
         if shared:
             cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)

@@ -33,6 +33,7 @@ from sklearn.preprocessing import LabelEncoder
 from cloudsig.errors import CloudsigError
 
 __all__ = [
+    "FULL_FIT",
     "BaseLayer",
     "base_layer",
     "layers_from_frame",
@@ -94,15 +95,18 @@ def base_layer(
         cross_val_predict(clone(est), X_train, y_encoded, cv=cv, method="predict_proba")
         for _, est in estimators
     ]
-    meta_test = [est.predict_proba(X_test) for est in fitted] if len(test_rows) else None
-    n_meta = sum(p.shape[1] for p in out_of_fold) - (len(estimators) if n_classes == 2 else 0)
+    meta_train = _stacked(out_of_fold, n_classes)
+    if len(test_rows):  # predict_proba refuses zero rows
+        meta_test = _stacked([est.predict_proba(X_test) for est in fitted], n_classes)
+    else:
+        meta_test = np.zeros((0, meta_train.shape[1]))
     return BaseLayer(
         classes=np.asarray(encoder.classes_).astype(str),
         train_rows=np.asarray(train_rows, dtype=np.int64),
         test_rows=np.asarray(test_rows, dtype=np.int64),
         y_encoded=np.asarray(y_encoded, dtype=np.int64),
-        meta_train=_stacked(out_of_fold, n_classes),
-        meta_test=_stacked(meta_test, n_classes) if meta_test else np.zeros((0, n_meta)),
+        meta_train=meta_train,
+        meta_test=meta_test,
         fit_time_s=time.perf_counter() - t0,
     )
 
