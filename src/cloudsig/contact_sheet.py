@@ -40,9 +40,9 @@ def _panel_points(geometry: Any, n: int, rng: np.random.Generator) -> tuple[NDAr
     if isinstance(geometry, Mesh):
         return _sample_points(geometry, n, rng), geometry.vertices
     points = np.asarray(geometry.points, dtype=np.float64)
-    if len(points) > n:
-        points = points[np.sort(rng.choice(len(points), size=n, replace=False))]
-    return points, np.asarray(geometry.points, dtype=np.float64)
+    if len(points) <= n:
+        return points, points
+    return points[np.sort(rng.choice(len(points), size=n, replace=False))], points
 
 
 def _size_label(extent: NDArray[np.float64]) -> str:

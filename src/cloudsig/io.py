@@ -104,8 +104,8 @@ class _PlyElement:
     properties: tuple[tuple[str, ...], ...]
 
 
-def _ply_header(data: bytes, source: str) -> tuple[str, list[_PlyElement], int]:
-    """Parse a PLY header: return (format, elements, byte offset of the body)."""
+def _ply_header_lines(data: bytes, source: str) -> tuple[list[str], int]:
+    """The header lines of a PLY (before ``end_header``) and the byte offset of its body."""
     if not data.startswith(b"ply"):
         raise BadInputError(source, "cannot parse as PLY: file does not start with 'ply'")
     end = data.find(b"end_header")
@@ -114,9 +114,14 @@ def _ply_header(data: bytes, source: str) -> tuple[str, list[_PlyElement], int]:
     newline = data.find(b"\n", end)
     body = len(data) if newline < 0 else newline + 1
     try:
-        lines = data[:end].decode("ascii").splitlines()
+        return data[:end].decode("ascii").splitlines(), body
     except UnicodeDecodeError:
         raise BadInputError(source, "cannot parse as PLY: header is not ASCII text") from None
+
+
+def _ply_header(data: bytes, source: str) -> tuple[str, list[_PlyElement], int]:
+    """Parse a PLY header: return (format, elements, byte offset of the body)."""
+    lines, body = _ply_header_lines(data, source)
     fmt = ""
     elements: list[_PlyElement] = []
     name, count, props = "", 0, []
@@ -253,16 +258,19 @@ def write_ply_points(
 
 
 def read_ply_comments(path: str | os.PathLike[str]) -> list[str]:
-    """The ``comment`` lines of a PLY header, in order, without the keyword."""
-    comments = []
+    """The ``comment`` lines of a PLY header, in order, without the keyword.
+
+    Reads only as far as ``end_header``; a file that is not PLY raises :class:`BadInputError`.
+    """
+    head = b""
     with open(path, "rb") as handle:
-        for raw in handle:
-            line = raw.decode("ascii", errors="replace").rstrip("\r\n")
-            if line.startswith("comment "):
-                comments.append(line[len("comment "):])
-            if line == "end_header" or len(comments) > 10_000:
+        while b"end_header" not in head:
+            block = handle.read(1 << 16)
+            if not block:
                 break
-    return comments
+            head += block
+    lines, _ = _ply_header_lines(head, str(path))
+    return [line[len("comment "):] for line in lines if line.startswith("comment ")]
 
 
 def read_ply_points(path: str | os.PathLike[str]) -> NDArray[np.float64]:
