@@ -56,6 +56,9 @@ symmetry:
   rotation_deg: 15.0      # rotation step theta
   n_rotations: 4          # rotations averaged (step 9)
 
+execution:
+  objects_per_job: 25     # objects per cloud / features job, on average (docs/performance.md)
+
 invariance:
   n_objects: 12           # objects sampled for the invariance report
   n_trials: 3             # random rotations / translations / scalings per object

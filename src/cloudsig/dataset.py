@@ -64,17 +64,9 @@ def folder_manifest(
     With ``on_bad_object: fail`` the first bad file raises :class:`BadInputError` naming it.
     """
     from cloudsig.generator import object_seed
-    from cloudsig.io import (
-        DEFAULT_EXTENSIONS,
-        PointCloud,
-        load_geometry,
-        scan_dataset,
-        validate_mesh,
-        validate_points,
-    )
+    from cloudsig.io import PointCloud, load_geometry, validate_mesh, validate_points
 
-    entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or DEFAULT_EXTENSIONS))
-    entries = _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
+    entries = _chosen_entries(dataset)
     rows: list[dict[str, Any]] = []
     excluded: list[dict[str, str]] = []
     for entry in entries:
@@ -109,6 +101,42 @@ def folder_manifest(
     if not rows:
         raise BadInputError(str(dataset["root"]), "no usable object found")
     return rows, excluded
+
+
+def _chosen_entries(dataset: Mapping[str, Any]) -> list[Any]:
+    """The files of a folder dataset that its configuration selects, in the scan's order."""
+    from cloudsig.io import DEFAULT_EXTENSIONS, scan_dataset
+
+    entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or DEFAULT_EXTENSIONS))
+    return _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
+
+
+def folder_objects(dataset: Mapping[str, Any], global_seed: int) -> list[dict[str, Any]]:
+    """The objects of a folder dataset as listed, without loading a file (cheap: a directory
+    scan), so the per-object jobs can be planned before the manifest validates the files.
+
+    Rows hold ``object_id``, ``class``, ``split``, ``seed`` and ``path``, equal to the
+    manifest's for every object the manifest keeps. A file whose name is not valid UTF-8 is
+    left out here; the manifest lists it as excluded (or, in ``fail`` mode, stops on it).
+    """
+    from cloudsig.generator import object_seed
+
+    rows = []
+    for entry in _chosen_entries(dataset):
+        try:
+            _check_utf8_name(entry.path)
+        except BadInputError:
+            continue
+        rows.append(
+            {
+                "object_id": entry.object_id,
+                "class": entry.class_name,
+                "split": entry.split,
+                "seed": object_seed(global_seed, entry.object_id),
+                "path": str(entry.path),
+            }
+        )
+    return rows
 
 
 def printable_path(path: str | Path) -> str:

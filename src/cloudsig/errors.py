@@ -22,3 +22,12 @@ class ConfigError(CloudsigError):
     def __init__(self, key: str, message: str) -> None:
         self.key = key
         super().__init__(f"config key '{key}': {message}")
+
+
+class BadObjectsError(CloudsigError):
+    """Objects of one batch could not be used (``on_bad_object: fail``); names each and why."""
+
+    def __init__(self, failures: list[tuple[str, str]]) -> None:
+        self.failures = list(failures)
+        listed = "; ".join(f"{object_id}: {message}" for object_id, message in self.failures)
+        super().__init__(f"{len(self.failures)} bad object(s): {listed}")

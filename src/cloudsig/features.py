@@ -5,8 +5,10 @@ Every descriptor draws from its own random stream, seeded by the object seed and
 descriptor's position in :data:`cloudsig.distributions.DESCRIPTORS`, so a descriptor computed
 alone (a partial re-run after one descriptor's parameters changed) is identical to the same
 descriptor computed in a full run. Computed descriptors are cached under a key that hashes
-everything they depend on (cloud content, normalization, their own parameters, the seed and the
-code version); a cache hit skips the sampling and the fits.
+everything they depend on (cloud content, normalization, their own parameters, the seed and a
+digest of the source of the modules that compute features, :func:`cloudsig.provenance.code_digest`),
+so an edit to, say, the fitting code invalidates every cached fit; a cache hit skips the sampling
+and the fits.
 """
 
 from __future__ import annotations
@@ -21,10 +23,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig import __version__
 from cloudsig.atomic import atomic_write_text
 from cloudsig.distributions import DESCRIPTORS, population_size, shape_distribution
 from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
+from cloudsig.provenance import code_digest
 
 #: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
 #: distance, area and volume; Sinusoid for angle and torsion; Fourier for all ten.
@@ -158,7 +160,7 @@ def extract_features(
                 "params": dparams,
                 "fit_order": params["fits"]["order"],
                 "seed": int(object_seed),
-                "version": __version__,
+                "code": code_digest("features"),
             }
         )
         cached_path = Path(cache_dir) / f"{descriptor}-{key}.json" if cache_dir is not None else None

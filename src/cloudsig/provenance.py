@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import hashlib
 import subprocess
 from pathlib import Path
 
@@ -21,3 +22,96 @@ def code_version() -> dict[str, str]:
     except (OSError, subprocess.SubprocessError):
         commit = "unknown"
     return {"cloudsig": __version__, "git": commit}
+
+
+#: The modules whose code decides each stage's numbers (the roots of :func:`code_digest`).
+STAGE_MODULES: dict[str, tuple[str, ...]] = {
+    "cloud": ("cloudsig.clouds",),
+    "features": ("cloudsig.features",),
+    "invariance": ("cloudsig.invariance",),
+    "matrix": ("cloudsig.matrices",),
+    "learning": ("cloudsig.study",),
+    "figures": ("cloudsig.figures", "cloudsig.plots", "cloudsig.contact_sheet"),
+}
+
+
+def _package_root() -> Path:
+    return Path(__file__).resolve().parent
+
+
+def _module_file(module: str, root: Path) -> Path | None:
+    """The source file of a ``cloudsig`` module (a package's ``__init__.py``), or None."""
+    parts = module.split(".")
+    if parts[0] != "cloudsig":
+        return None
+    base = root.joinpath(*parts[1:])
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _imported_modules(path: Path, module: str) -> set[str]:
+    """Every ``cloudsig`` module the file imports, at any depth of its code (imports inside
+    functions count: they run when the function does), with the packages that hold them."""
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.add(base)
+            found.update(f"{base}.{alias.name}" for alias in node.names)
+    closed = set()
+    for name in found:
+        parts = name.split(".")
+        closed.update(".".join(parts[:i]) for i in range(1, len(parts) + 1))
+    return {name for name in closed if name.split(".")[0] == "cloudsig"}
+
+
+def module_closure(roots: tuple[str, ...], root: Path | None = None) -> dict[str, Path]:
+    """The ``cloudsig`` modules ``roots`` import, directly or not, with their source files."""
+    base = _package_root() if root is None else Path(root)
+    files: dict[str, Path] = {}
+    pending = list(roots)
+    while pending:
+        module = pending.pop()
+        if module in files:
+            continue
+        path = _module_file(module, base)
+        if path is None:
+            continue
+        files[module] = path
+        if path.name == "__init__.py" and module in roots:
+            pending += [f"{module}.{p.stem}" for p in sorted(path.parent.glob("*.py")) if p.stem != "__init__"]
+        pending += sorted(_imported_modules(path, module) - set(files))
+    return files
+
+
+@functools.lru_cache(maxsize=None)
+def _cached_digest(roots: tuple[str, ...], root: str) -> str:
+    files = module_closure(roots, Path(root))
+    hasher = hashlib.blake2b(digest_size=10)
+    for module in sorted(files):
+        hasher.update(module.encode() + b"\0" + files[module].read_bytes() + b"\0")
+    return hasher.hexdigest()
+
+
+def code_digest(stage: str, root: str | Path | None = None) -> str:
+    """A hash of the source of every module that decides ``stage``'s numbers.
+
+    The roots are :data:`STAGE_MODULES` ``[stage]``; every ``cloudsig`` module they import (at
+    any depth, imports inside functions included) is hashed too, so an edit to, say,
+    ``fitting.py`` changes the digest of ``features`` but not of ``figures``.
+    A root that is a package (``cloudsig.figures``) takes all of its modules. ``root`` is the
+    package folder to read (this installation's by default).
+    """
+    return _cached_digest(STAGE_MODULES[stage], str(_package_root() if root is None else Path(root)))

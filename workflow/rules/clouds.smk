@@ -1,26 +1,38 @@
 # Phase 1b (Sections 3.2-3.4): one point cloud per object, sampled or scanned and registered.
+# One job per batch of objects (cloudsig.batches), one process for the whole batch; each object
+# still gets its own file, so one object's cloud can be asked for as a target.
+# The manifest is an `ancient` input: it orders the jobs after validation, but its rewrite when
+# one object is added does not re-run every batch (a batch re-runs when its own objects change).
 
 
-rule cloud:
-    input:
-        unpack(cloud_inputs),
-    output:
-        cloud="results/clouds/{object}.ply",
-    params:
-        row=manifest_row,
-        cloud=config["cloud"],
-        units=config["dataset"]["units"],
-    log:
-        log_path("clouds", "{object}"),
-    benchmark:
-        "results/benchmarks/rules/cloud/{object}.tsv"
-    group:
-        "per_object"
-    threads: 1
-    resources:
-        mem_mb=500 + config["cloud"]["n_points"] // 1000,
-        runtime=1 + config["cloud"]["n_points"] // 100_000,
-    conda:
-        "../../envs/cloudsig.yaml"
-    script:
-        "../scripts/cloud.py"
+for batch in BATCHES:
+
+    rule:
+        name:
+            f"cloud_{batch.name}"
+        input:
+            manifest=ancient("results/dataset/manifest.tsv"),
+            excluded=ancient("results/dataset/excluded.tsv"),
+            raw=[OBJECTS[o]["path"] for o in batch.objects],
+        output:
+            clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
+        params:
+            objects=list(batch.objects),
+            cloud=config["cloud"],
+            units=config["dataset"]["units"],
+            on_bad_object=config["dataset"]["on_bad_object"],
+            code=code_digest("cloud"),
+        log:
+            log_path("clouds", batch.name),
+        benchmark:
+            f"results/benchmarks/rules/cloud/{batch.name}.tsv"
+        group:
+            "per_object"
+        threads: 1
+        resources:
+            mem_mb=500 + config["cloud"]["n_points"] // 1000,
+            runtime=batch_runtime(batch),
+        conda:
+            "../../envs/cloudsig.yaml"
+        script:
+            "../scripts/cloud.py"

@@ -5,10 +5,12 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
+from cloudsig.batches import batch_objects
 from cloudsig.config import check_config, validate_schema
 from cloudsig.distributions import DESCRIPTORS as FIG_DESCRIPTORS
 from cloudsig.features import feature_params as features_of_config
 from cloudsig.figures import catalog as figcat
+from cloudsig.provenance import code_digest
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
 if config["dataset"].get("root") and not Path(config["dataset"]["root"]).is_absolute():
@@ -57,7 +59,21 @@ def _synthetic_plan():
     }
 
 
+def _listed_objects():
+    """Every object of the dataset, known when the Snakefile is parsed: the generator's plan,
+    or a folder dataset's directory listing (no file is read: the manifest validates them)."""
+    if SYNTHETIC:
+        return PLAN
+    from cloudsig.dataset import folder_objects
+
+    return {row["object_id"]: row for row in folder_objects(config["dataset"], config["seed"])}
+
+
 PLAN = _synthetic_plan() if SYNTHETIC else None
+#: object id -> its row (class, split, seed, path), for every object the per-object jobs plan.
+OBJECTS = _listed_objects()
+#: The per-object jobs' batches: stable under adding or removing an object (cloudsig.batches).
+BATCHES = batch_objects(OBJECTS, config["execution"]["objects_per_job"])
 
 
 wildcard_constraints:
@@ -90,31 +106,33 @@ def object_ids():
     return sorted(manifest())
 
 
-def manifest_row(wildcards):
-    return manifest()[wildcards.object]
-
-
 def mesh_outputs():
     return [row["path"] for row in PLAN.values()] if SYNTHETIC else []
 
 
-def cloud_inputs(wildcards):
-    """The object's raw mesh or cloud (and, for folder datasets, the validated manifest)."""
-    if SYNTHETIC:
-        return {"raw": manifest_row(wildcards)["path"]}
-    return {"manifest": checkpoints.manifest.get().output.manifest, "raw": manifest_row(wildcards)["path"]}
+def batch_rows(batch):
+    """The rows the features stage needs of a batch's objects (label, split, seed)."""
+    return [{key: OBJECTS[o][key] for key in ("object_id", "class", "split", "seed")} for o in batch.objects]
 
 
-def feature_inputs(wildcards):
-    """The object's cloud (and, for folder datasets, the manifest its row is read from)."""
-    inputs = {"cloud": f"results/clouds/{wildcards.object}.ply"}
-    if not SYNTHETIC:
-        inputs["manifest"] = checkpoints.manifest.get().output.manifest
-    return inputs
+def batch_runtime(batch):
+    """A batch's time limit in minutes: 2 s an object per 10 000 points (about three times the
+    measured cost), plus 5 minutes for the process start and the cluster's latencies."""
+    per_object_s = 2.0 * max(1.0, config["cloud"]["n_points"] / 10_000)
+    return 5 + int(len(batch.objects) * per_object_s // 60)
+
+
+def listing_digest():
+    """A hash of the folder listing (ids and paths): the manifest re-runs when a file comes or goes."""
+    import hashlib
+
+    text = "\n".join(f"{oid}\t{OBJECTS[oid]['path']}" for oid in sorted(OBJECTS))
+    return hashlib.blake2b(text.encode("utf-8", "surrogateescape"), digest_size=10).hexdigest()
 
 
 def feature_jsons(wildcards):
-    return expand("results/features/{object}.json", object=object_ids())
+    """Every listed object's feature JSON (an excluded object's says why it was excluded)."""
+    return expand("results/features/{object}.json", object=sorted(OBJECTS))
 
 
 def invariance_clouds(wildcards):

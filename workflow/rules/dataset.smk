@@ -36,6 +36,8 @@ else:
         params:
             dataset=config["dataset"],
             seed=config["seed"],
+            listing=listing_digest(),
+            code=code_digest("cloud"),
         log:
             log_path("dataset", "manifest"),
         benchmark:

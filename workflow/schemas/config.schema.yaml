@@ -137,6 +137,19 @@ properties:
       rotation_deg: {type: number, description: Rotation step theta in degrees.}
       n_rotations: {type: integer, minimum: 1, description: Number of rotations averaged.}
     required: [sphere_fraction, rotation_deg, n_rotations]
+  execution:
+    type: object
+    additionalProperties: false
+    description: How the per-object work is cut into workflow jobs (results do not depend on it).
+    default: {objects_per_job: 25}
+    properties:
+      objects_per_job:
+        type: integer
+        minimum: 1
+        default: 25
+        description: >-
+          Objects per cloud / features job, on average (one process computes the whole batch;
+          batches are stable when objects are added or removed). 1 gives one job per object.
   invariance:
     type: object
     additionalProperties: false

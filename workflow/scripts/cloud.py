@@ -1,28 +1,49 @@
-"""Rule cloud: sample, scan or pass through one object's point cloud (Sections 3.2-3.4)."""
+"""Rule cloud (one per batch): sample, scan or pass through each object's point cloud
+(Sections 3.2-3.4), all in this one process.
+
+The validated rows come from the manifest. An object the manifest excluded, or whose cloud
+turns out unusable (skip mode), gets an empty cloud whose header says why; the features stage
+carries the reason on to the matrix's excluded list.
+"""
 
 from _glue import run
 
 
 def main(snakemake):
     import json
+    import sys
 
+    import numpy as np
+
+    from cloudsig.batches import run_batch
     from cloudsig.clouds import make_cloud
+    from cloudsig.dataset import read_table
     from cloudsig.io import write_ply_points
     from cloudsig.provenance import code_version
 
-    row = snakemake.params.row
-    points = make_cloud(row, snakemake.params.cloud, snakemake.params.units)
-    provenance = {
-        "stage": "cloud",
-        "object_id": row["object_id"],
-        "source": row["source"],
-        "seed": str(row["seed"]),
-        "cloud": snakemake.params.cloud,
-        "units": snakemake.params.units,
-        "code": code_version(),
-    }
-    comment = "cloudsig " + json.dumps(provenance, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
-    write_ply_points(snakemake.output.cloud, points, comments=[comment])
+    rows = {row["object_id"]: row for row in read_table(snakemake.input.manifest)}
+    excluded = {row["object_id"]: row["reason"] for row in read_table(snakemake.input.excluded)}
+    outputs = dict(zip(snakemake.params.objects, snakemake.output.clouds))
+    code = code_version()
+
+    def provenance(object_id, **fields):
+        record = {"stage": "cloud", "object_id": object_id, "cloud": snakemake.params.cloud,
+                  "units": snakemake.params.units, "code": code, **fields}
+        return "cloudsig " + json.dumps(record, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+    def exclude(object_id, reason):
+        write_ply_points(outputs[object_id], np.empty((0, 3)), comments=[provenance(object_id, excluded=reason)])
+
+    def compute(object_id):
+        if object_id in excluded:
+            exclude(object_id, excluded[object_id])
+            return
+        row = rows[object_id]
+        points = make_cloud(row, snakemake.params.cloud, snakemake.params.units)
+        comment = provenance(object_id, source=row["source"], seed=str(row["seed"]))
+        write_ply_points(outputs[object_id], points, comments=[comment])
+
+    run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
 
 
 run(snakemake, main)  # noqa: F821

@@ -1,40 +1,58 @@
-"""Rule features: one object's per-object feature JSON (Chapter 4), descriptors cached."""
+"""Rule features (one per batch): each object's feature JSON (Chapter 4), all in this one
+process, descriptors cached."""
 
 from _glue import run
 
 
 def main(snakemake):
     import json
+    import sys
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.errors import BadInputError
+    from cloudsig.batches import run_batch
     from cloudsig.features import extract_features
-    from cloudsig.io import read_ply_points
+    from cloudsig.io import read_ply_comments, read_ply_points
     from cloudsig.provenance import code_version
 
-    row = snakemake.params.row
-    document = {
-        "object_id": row["object_id"],
-        "label": row["class"],
-        "split": row["split"],
-        "source": row["source"],
-        "parameters": snakemake.params.features,
-        "code": code_version(),
-    }
-    points = read_ply_points(snakemake.input.cloud)
-    try:
-        document["features"] = extract_features(
+    rows = {row["object_id"]: row for row in snakemake.params.rows}
+    clouds = dict(zip(snakemake.params.objects, snakemake.input.clouds))
+    outputs = dict(zip(snakemake.params.objects, snakemake.output.features))
+    code = code_version()
+
+    def document(object_id, provenance):
+        row = rows[object_id]
+        return {"object_id": object_id, "label": row["class"], "split": row["split"],
+                "source": provenance.get("source", ""), "parameters": snakemake.params.features, "code": code}
+
+    def write(object_id, doc):
+        atomic_write_text(outputs[object_id], json.dumps(doc, indent=1))
+
+    def cloud_provenance(object_id):
+        for comment in read_ply_comments(clouds[object_id]):
+            if comment.startswith("cloudsig "):
+                return json.loads(comment[len("cloudsig "):])
+        return {}
+
+    def exclude(object_id, reason):
+        write(object_id, {**document(object_id, cloud_provenance(object_id)), "excluded": reason})
+
+    def compute(object_id):
+        provenance = cloud_provenance(object_id)
+        if "excluded" in provenance:
+            exclude(object_id, provenance["excluded"])
+            return
+        doc = document(object_id, provenance)
+        points = read_ply_points(clouds[object_id])
+        doc["features"] = extract_features(
             points,
             snakemake.params.features,
-            int(row["seed"]),
-            cache_dir=snakemake.params.cache_dir,
-            source=f"{row['object_id']} ({snakemake.input.cloud})",
+            int(rows[object_id]["seed"]),
+            cache_dir=f"{snakemake.params.cache_root}/{object_id}",
+            source=f"{object_id} ({clouds[object_id]})",
         )
-    except BadInputError as error:
-        if snakemake.params.on_bad_object == "fail":
-            raise
-        document["excluded"] = error.reason
-    atomic_write_text(snakemake.output.features, json.dumps(document, indent=1))
+        write(object_id, doc)
+
+    run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
 
 
 run(snakemake, main)  # noqa: F821

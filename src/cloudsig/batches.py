@@ -1,0 +1,122 @@
+"""Stable batches of objects: the unit of one per-object workflow job.
+
+A process start costs more than a few objects' features, so the per-object stages compute
+objects in batches, one process per batch, each object still getting its own output files.
+Batches must be *stable*: adding or removing one object must change one batch (occasionally
+two), never shift the membership of every later batch the way fixed-size chunks of a sorted
+list would.
+
+The partition is content-defined, as in content-defined chunking of files (rsync, Borg): the
+objects are sorted, and a batch ends after an object whose id hashes to a boundary. Whether an
+id is a boundary depends only on the id itself, so an insertion or a deletion moves no
+boundary except, through the size limits, the ones of its own batch. A batch holds at least
+``m = ceil(n / 2)`` objects (unless the list ends) and at most ``2 n``; from the ``m``-th on,
+each object ends its batch with probability ``1 / (n - m + 1)``, so batches average about ``n``
+objects.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import time
+from collections import Counter
+from collections.abc import Callable, Iterable, Sequence
+from typing import TextIO
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class ObjectBatch:
+    """One batch: its name (a valid rule-name suffix, stable while its first object stays) and
+    its object ids, sorted."""
+
+    name: str
+    objects: tuple[str, ...]
+
+
+def _boundary_draw(object_id: str) -> int:
+    """A uniform 64-bit integer fixed by the id alone (not by Python's salted ``hash``)."""
+    return int.from_bytes(hashlib.blake2b(object_id.encode("utf-8"), digest_size=8).digest(), "big")
+
+
+def _ends_batch(object_id: str, size: int, objects_per_job: int) -> bool:
+    minimum = -(-objects_per_job // 2)
+    if size >= 2 * objects_per_job:
+        return True
+    if size < minimum:
+        return False
+    chance = 1.0 / (objects_per_job - minimum + 1)
+    return _boundary_draw(object_id) < chance * 2**64
+
+
+def batch_name(first_object: str) -> str:
+    """``b_<first object>``, with characters other than letters, digits and ``_`` replaced."""
+    return "b_" + re.sub(r"[^A-Za-z0-9_]", "_", first_object)
+
+
+def batch_objects(object_ids: Iterable[str], objects_per_job: int) -> list[ObjectBatch]:
+    """Partition ``object_ids`` into stable batches of about ``objects_per_job`` objects.
+
+    ``objects_per_job = 1`` gives one batch per object. Names are unique: a name that two
+    batches would share (ids that differ only in replaced characters) gets its batch's position.
+    """
+    if objects_per_job < 1:
+        raise ValueError(f"objects_per_job must be at least 1, got {objects_per_job}")
+    groups: list[list[str]] = []
+    current: list[str] = []
+    for object_id in sorted(set(object_ids)):
+        current.append(object_id)
+        if objects_per_job == 1 or _ends_batch(object_id, len(current), objects_per_job):
+            groups.append(current)
+            current = []
+    if current:
+        groups.append(current)
+    names = [batch_name(group[0]) for group in groups]
+    clashes = {name for name, count in Counter(names).items() if count > 1}
+    return [
+        ObjectBatch(f"{name}_{position}" if name in clashes else name, tuple(group))
+        for position, (name, group) in enumerate(zip(names, groups))
+    ]
+
+
+def run_batch(
+    object_ids: Sequence[str],
+    compute: Callable[[str], None],
+    exclude: Callable[[str, str], None],
+    on_bad_object: str,
+    log: TextIO | None = None,
+) -> list[str]:
+    """Compute every object of a batch in this process, each on its own.
+
+    ``compute(object_id)`` writes the object's outputs; a :class:`BadInputError` it raises
+    concerns that object only. With ``on_bad_object="skip"`` the object is handed to
+    ``exclude(object_id, reason)`` (which writes its excluded record) and the batch goes on. With
+    ``"fail"`` the batch still computes its other objects (their cached work survives the failed
+    job), then raises :class:`BadObjectsError` naming every bad object. Each object's line in
+    ``log`` says its place, its time and the estimated time left. Returns the excluded ids.
+    """
+    from cloudsig.errors import BadInputError, BadObjectsError
+
+    failures: list[tuple[str, str]] = []
+    start = time.perf_counter()
+    total = len(object_ids)
+    for done, object_id in enumerate(object_ids, 1):
+        began = time.perf_counter()
+        status = "done"
+        try:
+            compute(object_id)
+        except BadInputError as error:
+            failures.append((object_id, str(error)))
+            status = "bad"
+            if on_bad_object == "skip":
+                exclude(object_id, error.reason)
+                status = f"excluded ({error.reason})"
+        now = time.perf_counter()
+        left = (now - start) / done * (total - done)
+        if log is not None:
+            print(f"[{done}/{total}] {object_id}: {status} in {now - began:.2f} s; about {left:.0f} s left",
+                  file=log, flush=True)
+    if failures and on_bad_object == "fail":
+        raise BadObjectsError(failures)
+    return [object_id for object_id, _ in failures]
