@@ -4,11 +4,12 @@ Three runs of the small configuration in temporary copies of the repository:
 
 * ``j2``: ``snakemake -j2`` up to both feature matrices and the learning summary;
 * ``j1``: the same with ``-j1`` and an overlay that restates the default seed (keeping it);
-* ``seed7``: ``-j2`` up to the matrices with the overlay ``seed: 7``.
+* ``seed7``: ``-j2`` up to the matrices with the overlay ``seed: 7``;
+* ``batch1``: ``-j2`` up to the matrices with one object a job (``execution.objects_per_job: 1``).
 
 ``j1`` and ``j2`` give byte-identical Parquet (and ARFF) matrices and identical learning
 summaries except the timing columns (:data:`cloudsig.study.TIMING_COLUMNS`); ``seed7`` gives
-different matrices.
+different matrices; ``batch1`` gives byte-identical matrices to ``j2``'s default batches.
 """
 
 from __future__ import annotations
@@ -54,12 +55,19 @@ def runs(repo_root, tmp_path_factory) -> dict[str, Path]:
         "j2": run_copy(repo_root, base / "j2", 2, [*MATRICES, SUMMARY]),
         "j1": run_copy(repo_root, base / "j1", 1, [*MATRICES, SUMMARY], overlay=f"seed: {default_seed}\n"),
         "seed7": run_copy(repo_root, base / "seed7", 2, MATRICES, overlay="seed: 7\n"),
+        "batch1": run_copy(repo_root, base / "batch1", 2, MATRICES, overlay="execution: {objects_per_job: 1}\n"),
     }
 
 
 @pytest.mark.parametrize("path", MATRICES)
 def test_matrices_are_byte_identical_for_j1_and_j2(runs, path):
     assert (runs["j1"] / path).read_bytes() == (runs["j2"] / path).read_bytes()
+
+
+@pytest.mark.parametrize("path", MATRICES)
+def test_matrices_are_byte_identical_for_any_batch_size(runs, path):
+    """One object a job (24 jobs per stage) against the default batches (2 per stage)."""
+    assert (runs["batch1"] / path).read_bytes() == (runs["j2"] / path).read_bytes()
 
 
 def test_learning_summary_is_identical_except_timings(runs):

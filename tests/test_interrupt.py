@@ -34,10 +34,13 @@ MATRICES = [
     "results/matrices/gaussian_sinusoid_polynomial.parquet",
 ]
 N_OBJECTS = 24  # 6 classes x 4 objects in tests/configs/small.yaml
+#: Small batches (about 2 objects a job), so some feature jobs finish before the kill.
+OVERLAY = "tests/configs/interrupt.yaml"
+CONFIGS = (SMALL, OVERLAY)
 
 
 def snakemake(workdir: Path, *args: str, timeout: int = 900) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "snakemake", "-j2", *args, "--configfile", SMALL]
+    command = [sys.executable, "-m", "snakemake", "-j2", *args, "--configfile", *CONFIGS]
     result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=timeout)
     assert result.returncode == 0, f"snakemake {' '.join(args)} failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}"
     return result
@@ -61,13 +64,23 @@ def feature_jsons(workdir: Path) -> dict[str, int]:
     return {p.name: p.stat().st_mtime_ns for p in sorted((workdir / "results/features").glob("*.json"))}
 
 
+def batches_of(workdir: Path) -> list[set[str]]:
+    """The feature batches, as sets of JSON file names."""
+    from cloudsig.batches import batch_objects
+
+    ids = [p.stem for p in (workdir / "results/clouds").glob("*.ply")]
+    return [{f"{o}.json" for o in batch.objects} for batch in batch_objects(ids, 2)]
+
+
 @pytest.fixture(scope="module")
 def clouds(repo_root, tmp_path_factory) -> Path:
     """A copy of the repository whose cloud stage is done (the features stage not started)."""
     target = tmp_path_factory.mktemp("interrupt") / "clouds"
     target.mkdir()
     copy_workflow(target)
-    snakemake(target, *MATRICES, "--until", "cloud")
+    (target / OVERLAY).write_text("execution: {objects_per_job: 2}\n")
+    cloud_rules = [rule for rule in snakemake(target, "--list-rules").stdout.split() if rule.startswith("cloud_")]
+    snakemake(target, *MATRICES, "--until", *cloud_rules)
     assert len(list((target / "results/clouds").glob("*.ply"))) == N_OBJECTS
     assert not (target / "results/features").exists()
     return target
@@ -93,11 +106,11 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def interrupt_during_features(workdir: Path, sig: int, after: int = 5) -> subprocess.Popen:
+def interrupt_during_features(workdir: Path, sig: int, after: int = 8) -> subprocess.Popen:
     """Start the run up to the matrices; send ``sig`` to its process group once ``after`` feature
-    JSONs exist (part-way through the 24 feature jobs)."""
+    JSONs exist (part-way through the feature jobs, a dozen batches of about 2 objects)."""
     log = open(workdir / "interrupted.log", "w")
-    command = [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--configfile", SMALL]
+    command = [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--configfile", *CONFIGS]
     process = subprocess.Popen(command, cwd=workdir, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
                                preexec_fn=_default_sigint)
     deadline = time.monotonic() + 600
@@ -145,7 +158,7 @@ def test_interrupted_run_resumes_to_identical_matrices(clouds, reference, sig):
         # A killed Snakemake cannot release its lock on the working directory: the next run
         # refuses to start and says so; `--unlock` (Snakemake's documented recovery) releases it.
         locked = subprocess.run(
-            [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--rerun-incomplete", "--configfile", SMALL],
+            [sys.executable, "-m", "snakemake", "-j2", *MATRICES, "--rerun-incomplete", "--configfile", *CONFIGS],
             cwd=workdir, capture_output=True, text=True, timeout=300,
         )
         assert locked.returncode != 0 and "--unlock" in locked.stdout + locked.stderr
@@ -155,8 +168,11 @@ def test_interrupted_run_resumes_to_identical_matrices(clouds, reference, sig):
     assert len(after) == N_OBJECTS
     recomputed = sorted(name for name, mtime in finished.items() if after[name] != mtime)
     assert recomputed == [], f"finished before the kill but recomputed: {recomputed}"
-    stats = re.findall(r"^features\s+(\d+)$", result.stdout + result.stderr, flags=re.M)
-    assert stats and int(stats[0]) == N_OBJECTS - len(finished), stats
+    # only the batches with an unfinished object ran again
+    stats = re.findall(r"^features_b_\w+\s+(\d+)$", result.stdout + result.stderr, flags=re.M)
+    unfinished = {name for name in after if name not in finished}
+    assert 0 < len(stats) < len(batches_of(workdir)), stats
+    assert len(stats) == sum(1 for batch in batches_of(workdir) if batch & unfinished), stats
     for path in MATRICES:
         assert (workdir / path).read_bytes() == (reference / path).read_bytes(), path
     assert incomplete_outputs(workdir) == set()

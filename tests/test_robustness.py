@@ -476,3 +476,62 @@ def test_config_errors_stop_snakemake_before_any_job(repo_root, tmp_path, overla
     assert result.returncode != 0
     assert says in output, output[-2000:]
     assert "Building DAG of jobs" not in output and not (workdir / "results").exists()
+
+
+# --------------------------------------------------------------------------------------------
+# a bad object inside a batch: it passes the manifest's checks (a valid cloud file) but its
+# features cannot be computed; its batch-mates are computed in the same job
+# --------------------------------------------------------------------------------------------
+
+
+def _nearly_identical(path: Path) -> None:
+    """497 copies of one point and 3 others: a valid cloud, but no valid angle triple."""
+    _xyz(path, np.r_[np.zeros((497, 3)), np.eye(3) * 1e-3])
+
+
+MATES = {"wine_glass": (11, 12), "mug": (21,)}
+BAD_IN_BATCH = "mug__nearly_identical"
+
+
+def batch_run(tmp_path: Path, on_bad_object: str) -> tuple[Path, subprocess.CompletedProcess]:
+    root = make_dataset(tmp_path / "data", MATES)
+    _place(root, b"mug/nearly_identical.xyz", _nearly_identical)
+    workdir = copy_workflow(tmp_path / "work")
+    overlay = write_overlay(workdir, root, on_bad_object)
+    with overlay.open("a") as handle:
+        handle.write("execution: {objects_per_job: 50}\n")  # the four objects make one batch
+    return workdir, snakemake(workdir, ["results/matrices/fourier_polynomial.parquet"], overlay)
+
+
+def mates(workdir: Path) -> list[str]:
+    return sorted(p.stem for p in (workdir / "results/clouds").glob("*.ply") if p.stem != BAD_IN_BATCH)
+
+
+@pytest.mark.slow
+def test_skip_mode_excludes_a_bad_object_inside_its_batch(tmp_path):
+    workdir, result = batch_run(tmp_path, "skip")
+    assert result.returncode == 0, (result.stdout + result.stderr)[-4000:]
+    document = json.loads((workdir / f"results/features/{BAD_IN_BATCH}.json").read_text())
+    assert re.search(r"no valid sample", document["excluded"]) and "features" not in document
+    frame = pd.read_parquet(workdir / "results/matrices/fourier_polynomial.parquet")
+    assert sorted(frame["object_id"]) == mates(workdir) and len(mates(workdir)) == 3
+    excluded = pd.read_csv(workdir / "results/matrices/fourier_polynomial.excluded.tsv", sep="\t")
+    assert list(excluded["object_id"]) == [BAD_IN_BATCH]
+    assert temp_files(workdir / "results") == []
+
+
+@pytest.mark.slow
+def test_fail_mode_names_the_bad_object_and_keeps_its_batch_mates_work(tmp_path):
+    workdir, result = batch_run(tmp_path, "fail")
+    output = result.stdout + result.stderr
+    assert result.returncode != 0
+    lines = [line for line in output.splitlines() if line.startswith("cloudsig error in rule features_b_")]
+    assert len(lines) == 1, output[-3000:]
+    assert f"1 bad object(s): {BAD_IN_BATCH}: {BAD_IN_BATCH} (results/clouds/{BAD_IN_BATCH}.ply)" in lines[0]
+    assert re.search(r"no valid sample", lines[0]) and "Traceback" not in output
+    # the failed job's outputs are gone (no partial batch) ...
+    assert not (workdir / "results/features").exists() or not list((workdir / "results/features").glob("*.json"))
+    assert temp_files(workdir / "results") == []
+    # ... but every batch-mate's descriptors were computed and cached: a re-run reuses them
+    for object_id in mates(workdir):
+        assert len(list((workdir / "results/cache/descriptors" / object_id).glob("*.json"))) == 10, object_id

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow
@@ -37,16 +38,31 @@ def workdir(tmp_path_factory, repo_root) -> Path:
     return target
 
 
-def test_default_dry_run_lists_300_cloud_jobs(repo_root, tmp_path):
+def job_counts(stdout: str) -> dict[str, int]:
+    """``rule -> jobs`` from ``snakemake -n --quiet rules``."""
+    return {line.split()[0]: int(line.split()[1]) for line in stdout.splitlines()
+            if len(line.split()) == 2 and line.split()[1].isdigit()}
+
+
+def test_default_dry_run_plans_300_objects_in_batches(repo_root, tmp_path):
+    from cloudsig.batches import batch_objects
+    from cloudsig.generator import dataset_plan
+
     copy_workflow(tmp_path, with_tests=False)
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules"],
         cwd=tmp_path, capture_output=True, text=True, timeout=300,
     )
     assert result.returncode == 0, result.stderr
-    counts = {line.split()[0]: int(line.split()[1]) for line in result.stdout.splitlines()
-              if len(line.split()) == 2 and line.split()[1].isdigit()}
-    assert counts["cloud"] == 300 and counts["features"] == 300
+    counts = job_counts(result.stdout)
+    config = yaml.safe_load((repo_root / "config.yaml").read_text())
+    plan = dataset_plan(config["seed"], scan_fraction=config["dataset"]["scan_fraction"])
+    batches = batch_objects([spec.object_id for spec in plan], config["execution"]["objects_per_job"])
+    assert len(plan) == 300 and 6 <= len(batches) <= 24
+    for stage in ("cloud", "features"):
+        assert {rule: n for rule, n in counts.items() if rule.startswith(f"{stage}_b_")} == {
+            f"{stage}_{batch.name}": 1 for batch in batches
+        }
     assert counts["model_run"] == 24
     assert counts["stacking_base_layer"] == 2  # one per vector, shared by its 3 stacking runs
 
@@ -129,6 +145,43 @@ def test_style_change_redraws_only_figures(workdir):
     assert planned and all(rule.startswith(("fig_", "table_", "config_used", "reproduction")) for rule in planned), planned
 
 
+def dry_run_rules(workdir: Path, env: dict) -> set[str]:
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules", "--configfile", SMALL],
+        cwd=workdir, capture_output=True, text=True, timeout=300, env=env,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    return set(job_counts(result.stdout)) - {"total", "all"}
+
+
+def test_an_edit_to_the_fitting_code_reruns_the_features_and_a_figure_edit_only_figures(workdir):
+    """Snakemake sees the code: each rule carries the digest of the modules it runs
+    (cloudsig.provenance.code_digest). Checked with a copy of the package on PYTHONPATH."""
+    import os
+    import shutil
+
+    source = Path(__file__).resolve().parents[1] / "src"
+    package = workdir / "src"
+    shutil.copytree(source, package, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    env = {**os.environ, "PYTHONPATH": str(package)}
+    try:
+        assert dry_run_rules(workdir, env) == set()  # the same code, byte for byte
+        fitting = package / "cloudsig/fitting.py"
+        original = fitting.read_text()
+        fitting.write_text(original.replace("INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2"))
+        planned = dry_run_rules(workdir, env)
+        assert {r for r in planned if r.startswith("features_b_")} and not {r for r in planned if r.startswith("cloud_")}
+        assert "matrix" in planned and "model_run" in planned
+        fitting.write_text(original)
+        with (package / "cloudsig/figures/style.py").open("a") as handle:
+            handle.write("\nEXTRA_MARGIN = 0.1\n")
+        planned = dry_run_rules(workdir, env)
+        assert planned and all(r.startswith(("fig_", "table_", "contact_sheet", "reproduction", "config_used"))
+                               for r in planned), planned
+    finally:
+        shutil.rmtree(package)
+
+
 def test_second_run_has_nothing_to_do(workdir):
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "-j2", "--configfile", SMALL],
@@ -156,3 +209,18 @@ def test_partial_rerun_after_one_descriptor_change(workdir):
     others = [c for c in new_matrix.columns if c.startswith(("D1.", "T1.", "V2.", "poly."))]
     pd.testing.assert_frame_equal(new_matrix[others], old_matrix[others])
     assert not new_matrix[a2].equals(old_matrix[a2])
+
+
+def test_one_objects_json_is_a_target_and_runs_only_its_batch(workdir):
+    from cloudsig.batches import batch_objects
+
+    ids = pd.read_csv(workdir / "results/dataset/manifest.tsv", sep="\t")["object_id"]
+    (batch,) = [b for b in batch_objects(ids, 25) if "chair_001" in b.objects]
+    target = workdir / "results/features/chair_001.json"
+    target.unlink()
+    planned = job_counts(snakemake(workdir, "-n", "results/features/chair_001.json", "--quiet", "rules").stdout)
+    assert planned == {f"features_{batch.name}": 1, "total": 1}
+    snakemake(workdir, "results/features/chair_001.json")
+    document = json.loads(target.read_text())
+    assert document["object_id"] == "chair_001"
+    assert not any(entry["computed"] for entry in document["features"]["descriptors"].values())

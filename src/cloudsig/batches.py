@@ -2,14 +2,15 @@
 
 A process start costs more than a few objects' features, so the per-object stages compute
 objects in batches, one process per batch, each object still getting its own output files.
-Batches must be *stable*: adding or removing one object must change one batch (occasionally
-two), never shift the membership of every later batch the way fixed-size chunks of a sorted
-list would.
+Batches must be *stable*: adding or removing one object must change the batch it falls in (and
+rarely a neighbour or two), never shift the membership of every later batch the way fixed-size
+chunks of a sorted list would.
 
 The partition is content-defined, as in content-defined chunking of files (rsync, Borg): the
 objects are sorted, and a batch ends after an object whose id hashes to a boundary. Whether an
-id is a boundary depends only on the id itself, so an insertion or a deletion moves no
-boundary except, through the size limits, the ones of its own batch. A batch holds at least
+id is a boundary depends only on the id itself, so an insertion or a deletion moves no boundary
+except, through the size limits, those of the next few batches (measured on 4 800 ids at
+``n = 25``: one changed batch in 85 % of edits, at most four). A batch holds at least
 ``m = ceil(n / 2)`` objects (unless the list ends) and at most ``2 n``; from the ``m``-th on,
 each object ends its batch with probability ``1 / (n - m + 1)``, so batches average about ``n``
 objects.

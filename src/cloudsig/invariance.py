@@ -92,12 +92,20 @@ def invariance_rows(
     n_trials: int,
     seed: int,
     align: str,
+    reference_features: Mapping[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
-    """Rows ``(object, align, transform, trial, group, change)`` for one object."""
+    """Rows ``(object, align, transform, trial, group, change)`` for one object.
+
+    ``reference_features``, if given, are the object's features of the untransformed cloud with
+    these parameters and this ``align`` (the workflow's per-object feature document, when the
+    configured alignment is ``align``): the reference is then not computed a second time.
+    """
     from cloudsig.features import extract_features
 
     run_params = {**params, "normalization": {**params["normalization"], "align": align}}
-    reference = feature_groups(extract_features(points, run_params, object_seed))
+    if reference_features is None:
+        reference_features = extract_features(points, run_params, object_seed)
+    reference = feature_groups(reference_features)
     rng = np.random.default_rng([int(seed), 4000, int(object_seed) % (2**32)])
     rows = []
     for trial in range(n_trials):

@@ -135,8 +135,8 @@ def feature_jsons(wildcards):
     return expand("results/features/{object}.json", object=sorted(OBJECTS))
 
 
-def invariance_clouds(wildcards):
-    """A deterministic sample of objects (spread over classes) for the invariance report."""
+def invariance_rows(wildcards):
+    """The rows of a deterministic sample of objects (spread over classes), one file each."""
     from cloudsig.invariance import pick_objects
 
     rows = manifest()
@@ -145,7 +145,12 @@ def invariance_clouds(wildcards):
         config["invariance"]["n_objects"],
         config["seed"],
     )
-    return expand("results/clouds/{object}.ply", object=picked)
+    return expand("results/reports/invariance/{object}.json", object=picked)
+
+
+def invariance_object_seed(wildcards):
+    """The object's seed, as its features were computed with (the shared reference)."""
+    return OBJECTS[wildcards.object]["seed"]
 
 
 def feature_params():

@@ -59,6 +59,7 @@ rule contact_sheet:
         png="results/dataset/contact_sheet.png",
         pdf="results/dataset/contact_sheet.pdf",
     params:
+        code=code_digest("figures"),
         units=config["dataset"]["units"],
         seed=config["seed"],
     log:

@@ -35,15 +35,43 @@ for batch in BATCHES:
             "../scripts/features.py"
 
 
-rule invariance:
+# The invariance report (4.2, 5.2.2): one job per sampled object, so the transforms' feature
+# extractions spread over the cores; the report only gathers their rows.
+
+
+rule invariance_object:
     input:
-        clouds=invariance_clouds,
+        cloud="results/clouds/{object}.ply",
+        features="results/features/{object}.json",
     output:
-        report="results/reports/invariance.csv",
+        rows="results/reports/invariance/{object}.json",
     params:
+        code=code_digest("invariance"),
         features=feature_params(),
         invariance=config["invariance"],
         seed=config["seed"],
+        object_seed=invariance_object_seed,
+    log:
+        log_path("invariance", "{object}"),
+    benchmark:
+        "results/benchmarks/rules/invariance_object/{object}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    conda:
+        "../../envs/cloudsig.yaml"
+    script:
+        "../scripts/invariance_object.py"
+
+
+rule invariance:
+    input:
+        rows=invariance_rows,
+    output:
+        report="results/reports/invariance.csv",
+    params:
+        code=code_digest("invariance"),
     log:
         log_path("features", "invariance"),
     benchmark:
@@ -51,7 +79,7 @@ rule invariance:
     threads: 1
     resources:
         mem_mb=1000,
-        runtime=60,
+        runtime=10,
     conda:
         "../../envs/cloudsig.yaml"
     script:

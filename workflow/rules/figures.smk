@@ -28,6 +28,7 @@ rule fig_dataset:
                             category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.3"}),
         symmetry_pdf=f"{FIG}/fig_3_3_instances_per_symmetry.pdf",
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         synthetic=SYNTHETIC,
         thresholds=config["size_classes"]["thresholds_cm3"],
@@ -51,6 +52,7 @@ rule fig_views:
     output:
         **_example_outputs("views", "fig_4_views", "Figures 4.2-4.6: views and bounding box"),
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         examples=fig_example_params,
     log:
@@ -71,6 +73,7 @@ rule fig_distributions:
         **_example_outputs("distribution", "fig_4_distributions", "Figures 4.8-4.58: shape distributions",
                            FIG_DESCRIPTORS),
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         examples=fig_example_params,
         descriptors=list(FIG_DESCRIPTORS),
@@ -91,6 +94,7 @@ rule fig_poly:
     output:
         **_example_outputs("poly", "fig_4_poly", "Figures 4.59-4.63: Poly(5,5) surfaces"),
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         examples=fig_example_params,
     log:
@@ -122,6 +126,7 @@ rule fig_symmetry:
                                 labels={"figure": "4.66"}),
         nonsymmetric_pdf=f"{FIG}/fig_4_66_nonsymmetric_direction.pdf",
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         title=lambda w: f"{manifest()[fig_symmetry_object()]['class'].replace('_', ' ')} ({fig_symmetry_object()})",
     log:
@@ -150,6 +155,7 @@ rule fig_models:
         ],
         pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_MODEL_SPECS],
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         specs=FIG_MODEL_SPECS,
         vectors=VECTORS,
@@ -177,6 +183,7 @@ rule fig_impact:
         ],
         pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_IMPACT_SPECS],
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         specs=FIG_IMPACT_SPECS,
     log:
@@ -203,6 +210,7 @@ rule fig_confusion:
         ],
         pdf=[f"{FIG}/fig_X_1_confusion_{v}.pdf" for v in VECTORS],
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
         vectors=VECTORS,
         synthetic=SYNTHETIC,
@@ -225,6 +233,7 @@ rule fig_invariance:
                    category="Beyond the dissertation", subcategory="Invariance", labels={"figure": "X.2"}),
         pdf=f"{FIG}/fig_X_2_invariance.pdf",
     params:
+        code=code_digest("figures"),
         style=FIG_STYLE,
     log:
         log_path("figures", "fig_invariance"),
@@ -246,6 +255,7 @@ rule table_classes:
     output:
         **_table("table_3_1_classes", "table_3_1", "3.1"),
     params:
+        code=code_digest("figures"),
         synthetic=SYNTHETIC,
     log:
         log_path("figures", "table_classes"),
@@ -264,6 +274,7 @@ rule table_bounding_boxes:
     output:
         **_table("table_4_1_bounding_boxes", "table_4_1", "4.1"),
     params:
+        code=code_digest("figures"),
         examples=fig_example_params,
     log:
         log_path("figures", "table_bounding_boxes"),
@@ -282,6 +293,7 @@ rule table_size_classes:
     output:
         **_table("table_4_2_size_classes", "table_4_2", "4.2"),
     params:
+        code=code_digest("figures"),
         thresholds=config["size_classes"]["thresholds_cm3"],
         preferred=lambda w: list(fig_example_objects().values()),
     log:
@@ -301,6 +313,7 @@ rule table_feature_vectors:
     output:
         **_table("table_4_3_feature_vectors", "table_4_3", "4.3"),
     params:
+        code=code_digest("figures"),
         vectors=VECTORS,
     log:
         log_path("figures", "table_feature_vectors"),
@@ -319,6 +332,7 @@ rule table_decision_trees:
     output:
         **_table("table_5_1_decision_trees", "table_5_1", "5.1"),
     params:
+        code=code_digest("figures"),
         vectors=VECTORS,
     log:
         log_path("figures", "table_decision_trees"),

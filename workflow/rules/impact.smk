@@ -8,6 +8,7 @@ rule best_models:
     output:
         best="results/impact/best_models.json",
     params:
+        code=code_digest("learning"),
         rule=config["impact"]["selection_rule"],
     log:
         log_path("impact", "best_models"),
@@ -31,6 +32,7 @@ rule attribute_selection:
         ranking="results/impact/{vector}/info_gain.csv",
         groups="results/impact/{vector}/info_gain_groups.csv",
     params:
+        code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
         seed=config["seed"],
     log:
@@ -57,6 +59,7 @@ rule impact_analysis:
     wildcard_constraints:
         analysis="subtraction|singleton",
     params:
+        code=code_digest("learning"),
         groups=GROUPS,
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
@@ -82,6 +85,7 @@ rule final_model:
     output:
         model="results/models/{vector}.skops",
     params:
+        code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
         seed=config["seed"],
         features=feature_params(),

@@ -8,6 +8,7 @@ rule stacking_base_layer:
     output:
         layers="results/learning/stacking_base/{vector}.parquet",
     params:
+        code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
         seed=config["seed"],
@@ -32,6 +33,7 @@ rule model_run:
         metrics="results/learning/runs/{vector}/{model}.json",
         predictions="results/learning/runs/{vector}/{model}.parquet",
     params:
+        code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
         seed=config["seed"],
@@ -54,6 +56,8 @@ rule learning_summary:
         runs=expand("results/learning/runs/{vector}/{model}.json", vector=VECTORS, model=MODELS),
     output:
         summary="results/learning/summary.csv",
+    params:
+        code=code_digest("learning"),
     log:
         log_path("learning", "summary"),
     benchmark:

@@ -10,6 +10,7 @@ rule matrix:
         arff="results/matrices/{vector}.arff",
         excluded="results/matrices/{vector}.excluded.tsv",
     params:
+        code=code_digest("matrix"),
         on_bad_object=config["dataset"]["on_bad_object"],
         seed=config["seed"],
         features=feature_params(),

@@ -12,6 +12,7 @@ rule reproduction_summary:
         html=report("results/report/summary.html", caption="../report/summary.rst",
                     category="Reproduction summary", labels={"file": "summary (HTML)"}),
     params:
+        code=code_digest("figures"),
         synthetic=SYNTHETIC,
     log:
         log_path("figures", "reproduction_summary"),
@@ -29,6 +30,7 @@ rule config_used:
         config=report("results/report/config_used.yaml", caption="../report/config_used.rst",
                       category="Reproduction summary", labels={"file": "configuration used"}),
     params:
+        code=code_digest("figures"),
         config=config,
     log:
         log_path("figures", "config_used"),

@@ -1,30 +1,19 @@
-"""Rule invariance: the measured invariance report of every feature group."""
+"""Rule invariance: the measured invariance report of every feature group, from the rows of
+the sampled objects (rule invariance_object, one job per object)."""
 
 from _glue import run
 
 
 def main(snakemake):
-    from pathlib import Path
+    import json
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.generator import object_seed
-    from cloudsig.invariance import invariance_rows, summarize
-    from cloudsig.io import read_ply_points
+    from cloudsig.invariance import summarize
 
     rows = []
-    for cloud in snakemake.input.clouds:
-        object_id = Path(cloud).stem
-        points = read_ply_points(cloud)
-        for align in ("none", "pca"):
-            rows += invariance_rows(
-                object_id,
-                points,
-                snakemake.params.features,
-                object_seed(snakemake.params.seed, object_id),
-                snakemake.params.invariance["n_trials"],
-                snakemake.params.seed,
-                align,
-            )
+    for path in sorted(snakemake.input.rows):
+        with open(path, encoding="utf-8") as handle:
+            rows += json.load(handle)
     atomic_write_text(snakemake.output.report, summarize(rows).to_csv(index=False, float_format="%.6g"))
 
 
