@@ -4,8 +4,8 @@
 # one object), which go 50 objects to a job.
 executor: slurm
 jobs: 100                        # SLURM jobs queued or running at once
-cores: 2                         # the most CPUs one SLURM job asks for (a group of 50 objects
-                                 # runs 2 at a time); rules ask for their own `threads`
+cores: 2                         # the most CPUs one SLURM job asks for (a group of two batches
+                                 # runs both at once); rules ask for their own `threads`
 latency-wait: 60                 # shared file systems can be slow to show a job's outputs
 max-status-checks-per-second: 1
 local-cores: 1                   # the checkpoint / localrules that run on the login node
@@ -14,10 +14,10 @@ printshellcmds: true
 show-failed-logs: true
 retries: 1                       # one retry (a node failure, a pre-empted job)
 
-# Per-object jobs: 50 objects (100 jobs: cloud + features) to one SLURM job, two objects at a
-# time (`cores: 2`); 300 objects -> 6 SLURM jobs instead of 600.
+# Per-object jobs: two batches (4 jobs: 2 x cloud + features, ~50 objects) to one SLURM job, the
+# two batches at once (`cores: 2`); 300 objects in 12 batches -> 6 SLURM jobs.
 group-components:
-  per_object: 50
+  per_object: 2
 
 # Cluster-wide defaults. '' = the cluster's default partition / your default account; set
 # yours here or on the command line (--default-resources slurm_partition=... slurm_account=...
@@ -31,8 +31,9 @@ default-resources:
 # Per rule, what differs on a cluster from the rule's own resources (workflow/rules/*.smk,
 # set from the benchmarks on the 2-core reference machine, docs/performance.md): twice the time
 # limit for the long single jobs, since cluster nodes are often slower or shared and a job
-# killed at its limit has to start over. The per-object rules ask for 1 minute each (at the
-# default 10 000 points), so a group of 50 objects run 2 at a time asks for 25 x 2 = 50 minutes.
+# killed at its limit has to start over. A batch job asks for 5 minutes plus 2 s an object (at the
+# default 10 000 points; rules/common.smk batch_runtime), so a group of two batches of 25 run at
+# once asks for about 2 x (5 + 1) minutes.
 set-resources:
   invariance:
     runtime: 120

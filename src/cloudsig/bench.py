@@ -459,6 +459,24 @@ def recorded_compute(results: str | Path) -> dict[str, dict[str, float]]:
     return out
 
 
+def per_batch(per_object: Mapping[str, float], batch_jobs: Sequence[str]) -> dict[str, float]:
+    """Per-object computing (``features/<object>``) summed into the batch jobs that computed it
+    (``features/b_<first object>``, :mod:`cloudsig.batches`): a batch holds the sorted objects
+    from its first object up to the next batch's first."""
+    from cloudsig.batches import batch_name
+
+    folder = "features/"
+    starts = {str(job)[len(folder):]: str(job) for job in batch_jobs}
+    totals: dict[str, float] = {}
+    current = None
+    for key in sorted(per_object):
+        object_id = key[len(folder):]
+        current = starts.get(batch_name(object_id), current)
+        if current is not None:
+            totals[current] = totals.get(current, 0.0) + per_object[key]
+    return totals
+
+
 def null_job_seconds(n_jobs: int = 12, python: str | None = None) -> dict[str, float]:
     """Start-up cost of one ``script:`` job that does nothing but import what a per-object job imports.
 
@@ -517,6 +535,7 @@ def workflow_summary(
     if jobs.empty:
         raise FileNotFoundError(f"no benchmark files under {Path(results) / 'benchmarks' / 'rules'}")
     recorded = recorded_compute(results)
+    recorded["features"] = per_batch(recorded["features"], jobs.loc[jobs["rule"] == "features", "job"])
     # Start-up of one job under this run's own conditions (load, file system): the median of
     # benchmark wall minus recorded computing over the per-object feature jobs (the shortest
     # jobs that record their computing); without those, the null job's.
