@@ -22,9 +22,9 @@ import hashlib
 import re
 import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Sequence
-from typing import TextIO
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TextIO
 
 
 @dataclass(frozen=True)
@@ -121,3 +121,28 @@ def run_batch(
     if failures and on_bad_object == "fail":
         raise BadObjectsError(failures)
     return [object_id for object_id, _ in failures]
+
+
+def write_batch_index(path: str, batch: str, outputs: Mapping[str, str]) -> None:
+    """Write a batch's index: its name and, per object in order, the file it wrote.
+
+    Rules that read every object's file of a large dataset take the indexes as input (one file a
+    batch, not one an object), which keeps Snakemake's DAG small: tens of thousands of objects
+    plan in seconds.
+    """
+    import json
+
+    from cloudsig.atomic import atomic_write_text
+
+    atomic_write_text(path, json.dumps({"batch": batch, "objects": dict(outputs)}, indent=1))
+
+
+def indexed_files(index_paths: Iterable[str]) -> list[str]:
+    """The per-object files the batch indexes list, in the indexes' order (objects sorted)."""
+    import json
+
+    files: list[str] = []
+    for path in index_paths:
+        with open(path, encoding="utf-8") as handle:
+            files += list(json.load(handle)["objects"].values())
+    return files

@@ -96,7 +96,7 @@ def module_closure(roots: tuple[str, ...], root: Path | None = None) -> dict[str
     return files
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _cached_digest(roots: tuple[str, ...], root: str) -> str:
     files = module_closure(roots, Path(root))
     hasher = hashlib.blake2b(digest_size=10)

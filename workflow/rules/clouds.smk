@@ -1,6 +1,8 @@
 # Phase 1b (Sections 3.2-3.4): one point cloud per object, sampled or scanned and registered.
 # One job per batch of objects (cloudsig.batches), one process for the whole batch; each object
-# still gets its own file, so one object's cloud can be asked for as a target.
+# still gets its own file, so one object's cloud can be asked for as a target. The batch's
+# index (its objects' files) is what the features job of the batch takes as input: one input a
+# batch keeps the DAG of a large dataset small (cloudsig.batches.write_batch_index).
 # The manifest is an `ancient` input: it orders the jobs after validation, but its rewrite when
 # one object is added does not re-run every batch (a batch re-runs when its own objects change).
 
@@ -15,8 +17,10 @@ for batch in BATCHES:
             excluded=ancient("results/dataset/excluded.tsv"),
             raw=[OBJECTS[o]["path"] for o in batch.objects],
         output:
+            index=f"results/clouds/batches/{batch.name}.json",
             clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
         params:
+            batch=batch.name,
             objects=list(batch.objects),
             cloud=config["cloud"],
             units=config["dataset"]["units"],

@@ -130,9 +130,11 @@ def listing_digest():
     return hashlib.blake2b(text.encode("utf-8", "surrogateescape"), digest_size=10).hexdigest()
 
 
-def feature_jsons(wildcards):
-    """Every listed object's feature JSON (an excluded object's says why it was excluded)."""
-    return expand("results/features/{object}.json", object=sorted(OBJECTS))
+def feature_batch_indexes():
+    """The index of every feature batch (each lists its objects' JSONs; an excluded object's
+    says why it was excluded). Rules that read every object's JSON take these, one file a
+    batch: a DAG of one input per object costs Snakemake seconds per thousand objects."""
+    return [f"results/features/batches/{batch.name}.json" for batch in BATCHES]
 
 
 def invariance_rows(wildcards):

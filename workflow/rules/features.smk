@@ -9,10 +9,12 @@ for batch in BATCHES:
         name:
             f"features_{batch.name}"
         input:
-            clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
+            clouds=f"results/clouds/batches/{batch.name}.json",
         output:
+            index=f"results/features/batches/{batch.name}.json",
             features=[f"results/features/{o}.json" for o in batch.objects],
         params:
+            batch=batch.name,
             objects=list(batch.objects),
             rows=batch_rows(batch),
             features=feature_params(),

@@ -16,7 +16,7 @@
 rule fig_dataset:
     input:
         manifest="results/dataset/manifest.tsv",
-        features=feature_jsons,
+        feature_batches=feature_batch_indexes(),
     output:
         class_png=report(f"{FIG}/fig_3_1_instances_per_class.png", caption=_caption("fig_3_1"),
                          category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.1"}),
@@ -289,7 +289,8 @@ rule table_bounding_boxes:
 
 rule table_size_classes:
     input:
-        features=feature_jsons,
+        manifest="results/dataset/manifest.tsv",
+        feature_batches=feature_batch_indexes(),
     output:
         **_table("table_4_2_size_classes", "table_4_2", "4.2"),
     params:

@@ -4,7 +4,7 @@
 rule matrix:
     input:
         manifest="results/dataset/manifest.tsv",
-        features=feature_jsons,
+        feature_batches=feature_batch_indexes(),
     output:
         parquet="results/matrices/{vector}.parquet",
         arff="results/matrices/{vector}.arff",

@@ -15,7 +15,7 @@ def main(snakemake):
 
     import numpy as np
 
-    from cloudsig.batches import run_batch
+    from cloudsig.batches import run_batch, write_batch_index
     from cloudsig.clouds import make_cloud
     from cloudsig.dataset import read_table
     from cloudsig.io import write_ply_points
@@ -44,6 +44,7 @@ def main(snakemake):
         write_ply_points(outputs[object_id], points, comments=[comment])
 
     run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
+    write_batch_index(snakemake.output.index, snakemake.params.batch, outputs)
 
 
 run(snakemake, main)  # noqa: F821

@@ -9,13 +9,14 @@ def main(snakemake):
     import sys
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.batches import run_batch
+    from cloudsig.batches import run_batch, write_batch_index
     from cloudsig.features import extract_features
     from cloudsig.io import read_ply_comments, read_ply_points
     from cloudsig.provenance import code_version
 
     rows = {row["object_id"]: row for row in snakemake.params.rows}
-    clouds = dict(zip(snakemake.params.objects, snakemake.input.clouds))
+    with open(snakemake.input.clouds, encoding="utf-8") as handle:
+        clouds = json.load(handle)["objects"]
     outputs = dict(zip(snakemake.params.objects, snakemake.output.features))
     code = code_version()
 
@@ -53,6 +54,7 @@ def main(snakemake):
         write(object_id, doc)
 
     run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
+    write_batch_index(snakemake.output.index, snakemake.params.batch, outputs)
 
 
 run(snakemake, main)  # noqa: F821

@@ -7,8 +7,13 @@ def main(snakemake):
     import json
     from pathlib import Path
 
+    from cloudsig.batches import indexed_files
     from cloudsig.dataset import read_table
-    from cloudsig.figures.dataset import plot_class_counts, plot_size_classes, plot_symmetry_histogram
+    from cloudsig.figures.dataset import (
+        plot_class_counts,
+        plot_size_classes,
+        plot_symmetry_histogram,
+    )
     from cloudsig.generator import CLASS_COUNTS
 
     rows = read_table(snakemake.input.manifest)
@@ -21,7 +26,7 @@ def main(snakemake):
     out = snakemake.output
     plot_class_counts({c: counts[c] for c in order}, [out.class_png, out.class_pdf], style, number="3.1")
     sizes, symmetry = [], []
-    for path in snakemake.input.features:
+    for path in indexed_files(snakemake.input.feature_batches):
         document = json.loads(Path(path).read_text(encoding="utf-8"))
         if "features" in document:
             sizes.append(document["features"]["size_class"])

@@ -12,7 +12,8 @@ def main(snakemake):
     from cloudsig.invariance import invariance_rows
     from cloudsig.io import read_ply_points
 
-    document = json.loads(open(snakemake.input.features, encoding="utf-8").read())
+    with open(snakemake.input.features, encoding="utf-8") as handle:
+        document = json.load(handle)
     params = snakemake.params.features
     points = read_ply_points(snakemake.input.cloud)
     rows = []

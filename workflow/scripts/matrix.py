@@ -6,12 +6,13 @@ from _glue import run
 def main(snakemake):
     import json
 
+    from cloudsig.batches import indexed_files
     from cloudsig.dataset import write_table
     from cloudsig.matrices import build_matrix, write_arff, write_parquet
     from cloudsig.provenance import code_version
 
     documents, excluded = [], []
-    for path in snakemake.input.features:
+    for path in indexed_files(snakemake.input.feature_batches):
         with open(path, encoding="utf-8") as handle:
             document = json.load(handle)
         if "excluded" in document:

@@ -7,10 +7,11 @@ def main(snakemake):
     import json
     from pathlib import Path
 
+    from cloudsig.batches import indexed_files
     from cloudsig.figures.tables import size_class_table, write_table
 
     objects = []
-    for path in snakemake.input.features:
+    for path in indexed_files(snakemake.input.feature_batches):
         document = json.loads(Path(path).read_text(encoding="utf-8"))
         if "features" in document:
             f = document["features"]
