@@ -80,10 +80,12 @@ def test_jobs_ran_through_slurm_grouped(runs):
     log = runs["log"]
     submitted = log.count("has been submitted with SLURM jobid")
     assert submitted > 0, log[-3000:]
-    # the 48 per-object jobs (cloud + features of 24 objects) went as one SLURM job
+    # the per-object jobs (cloud + features of the 24 objects' 2 batches) went as one SLURM job
     assert "group_per_object" in log
     total = int(re.search(r"^total\s+(\d+)$", log, re.M).group(1))
-    assert submitted <= total - 47, f"{submitted} SLURM jobs for {total} jobs"
+    per_object = sum(int(n) for n in re.findall(r"^(?:cloud|features)_b_\w+\s+(\d+)$", log, re.M))
+    assert per_object == 4, per_object
+    assert submitted <= total - per_object + 1, f"{submitted} SLURM jobs for {total} jobs"
 
 
 @pytest.mark.parametrize("vector", VECTORS)
