@@ -35,8 +35,8 @@ default-resources:
 # default 10 000 points; rules/common.smk batch_runtime), so a group of two batches of 25 run at
 # once asks for about 2 x (5 + 1) minutes.
 set-resources:
-  invariance:
-    runtime: 120
+  invariance_object:
+    runtime: 60
   model_run:
     runtime: 120
   impact_analysis:

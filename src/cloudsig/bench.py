@@ -565,7 +565,8 @@ def workflow_summary(
              compute_source=("compute_source", lambda s: "/".join(sorted(set(s)))))
         .reset_index()
     )
-    order = ["manifest", "contact_sheet", "cloud", "features", "matrix", "invariance", "model_run",
+    order = ["manifest", "contact_sheet", "cloud", "features", "matrix", "invariance_object", "invariance",
+             "stacking_base_layer", "model_run",
              "learning_summary", "best_models", "attribute_selection", "impact_analysis", "final_model"]
     stages["_order"] = [order.index(r) if r in order else len(order) for r in stages["rule"]]
     stages = stages.sort_values(["_order", "rule"]).drop(columns="_order").reset_index(drop=True)

@@ -3,8 +3,7 @@
 # still gets its own file, so one object's cloud can be asked for as a target. The batch's
 # index (its objects' files) is what the features job of the batch takes as input: one input a
 # batch keeps the DAG of a large dataset small (cloudsig.batches.write_batch_index).
-# The manifest is an `ancient` input: it orders the jobs after validation, but its rewrite when
-# one object is added does not re-run every batch (a batch re-runs when its own objects change).
+# Inputs and the tracking of a folder dataset's files: common.smk, cloud_batch_inputs.
 
 
 for batch in BATCHES:
@@ -13,15 +12,15 @@ for batch in BATCHES:
         name:
             f"cloud_{batch.name}"
         input:
-            manifest=ancient("results/dataset/manifest.tsv"),
-            excluded=ancient("results/dataset/excluded.tsv"),
-            raw=[OBJECTS[o]["path"] for o in batch.objects],
+            **cloud_batch_inputs(batch),
         output:
             index=f"results/clouds/batches/{batch.name}.json",
             clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
         params:
             batch=batch.name,
             objects=list(batch.objects),
+            rows=cloud_batch_rows(batch),
+            raw_files=raw_files_digest(batch),
             cloud=config["cloud"],
             units=config["dataset"]["units"],
             on_bad_object=config["dataset"]["on_bad_object"],

@@ -110,6 +110,44 @@ def mesh_outputs():
     return [row["path"] for row in PLAN.values()] if SYNTHETIC else []
 
 
+def cloud_batch_inputs(batch):
+    """A cloud batch's inputs: the manifest (``ancient``: it orders the jobs after validation,
+    but its rewrite when one object is added does not re-run every batch) and, for the
+    embedded dataset, the meshes the manifest job writes. A folder dataset's files are not
+    inputs: with tens of thousands of them, Snakemake would stat every one on every job
+    selection. They are tracked by :func:`raw_files_digest` instead."""
+    inputs = {
+        "manifest": ancient("results/dataset/manifest.tsv"),
+        "excluded": ancient("results/dataset/excluded.tsv"),
+    }
+    if SYNTHETIC:
+        inputs["raw"] = [OBJECTS[o]["path"] for o in batch.objects]
+    return inputs
+
+
+def raw_files_digest(batch):
+    """A hash of the path, size and modification time of a folder dataset batch's files (the
+    params re-run trigger then re-runs the batch when one of its files changes, as an input's
+    mtime would); None for the embedded dataset, whose meshes are inputs."""
+    if SYNTHETIC:
+        return None
+    import hashlib
+    import os
+
+    hasher = hashlib.blake2b(digest_size=10)
+    for object_id in batch.objects:
+        path = OBJECTS[object_id]["path"]
+        status = os.stat(path)
+        hasher.update(f"{path}\0{status.st_size}\0{status.st_mtime_ns}\n".encode("utf-8", "surrogateescape"))
+    return hasher.hexdigest()
+
+
+def cloud_batch_rows(batch):
+    """The parse-time rows of a batch's objects (the params re-run trigger sees a changed seed,
+    source or path); the job itself reads the validated rows from the manifest."""
+    return [dict(OBJECTS[o]) for o in batch.objects]
+
+
 def batch_rows(batch):
     """The rows the features stage needs of a batch's objects (label, split, seed)."""
     return [{key: OBJECTS[o][key] for key in ("object_id", "class", "split", "seed")} for o in batch.objects]
