@@ -1,4 +1,4 @@
-# SLURM profile: `snakemake --profile profiles/slurm` (snakemake-executor-plugin-slurm 2.8).
+# SLURM profile: `snakemake --workflow-profile profiles/slurm` (snakemake-executor-plugin-slurm 2.8).
 # docs/cluster.md explains every key. Run Snakemake itself on the login node; it submits one
 # SLURM job per rule job, except the per-object jobs (group "per_object": cloud + features of
 # one object), which go 50 objects to a job.
@@ -8,6 +8,7 @@ cores: 2                         # the most CPUs one SLURM job asks for (a group
                                  # runs both at once); rules ask for their own `threads`
 latency-wait: 60                 # shared file systems can be slow to show a job's outputs
 max-status-checks-per-second: 1
+max-jobs-per-timespan: "60000/10m" # see profiles/default: Snakemake's 1-second rate-limit timers pile up
 local-cores: 1                   # the checkpoint / localrules that run on the login node
 rerun-incomplete: true
 printshellcmds: true

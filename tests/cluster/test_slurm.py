@@ -1,7 +1,7 @@
 """The small end-to-end configuration on a real (one-node, localhost) SLURM cluster.
 
 Runs ``tests/configs/small.yaml`` twice in temporary copies of the repository: once locally
-(``--profile profiles/local``) and once through ``--profile profiles/slurm`` (per-object jobs
+(``--workflow-profile profiles/default``) and once through ``--workflow-profile profiles/slurm`` (per-object jobs
 grouped), and checks that both give the same feature matrices and learning summary (timing
 columns aside) and that the work really went through SLURM.
 """
@@ -55,13 +55,13 @@ def runs(slurm_cluster, repo_root, tmp_path_factory):
     local = _copy_repo(repo_root, base / "local")
     slurm = _copy_repo(repo_root, base / "slurm")
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ.get('PATH', '')}"}
-    _snakemake(local, ["--profile", "profiles/local", *TARGETS], env, timeout=900)
+    _snakemake(local, ["--workflow-profile", "profiles/default", *TARGETS], env, timeout=900)
     slurm_env = {**env, "SLURM_CONF": slurm_cluster["SLURM_CONF"],
                  "PATH": f"{slurm_cluster['bin']}:{env['PATH']}"}
     result = _snakemake(
         slurm,
         [
-            "--profile", "profiles/slurm",
+            "--workflow-profile", "profiles/slurm",
             # the test cluster: partition "debug", no accounting database (job status from
             # squeue, which MinJobAge=600 keeps answering), quick status checks
             "--default-resources", "slurm_partition=debug", "mem_mb=1000", "runtime=30",
@@ -106,5 +106,5 @@ def test_learning_summary_equals_local_run(runs):
 
 
 def test_every_target_built_and_nothing_left(runs):
-    result = _snakemake(runs["slurm"], ["-n", "--profile", "profiles/slurm", *TARGETS], runs["env"], timeout=300)
+    result = _snakemake(runs["slurm"], ["-n", "--workflow-profile", "profiles/slurm", *TARGETS], runs["env"], timeout=300)
     assert "Nothing to be done" in result.stdout + result.stderr
