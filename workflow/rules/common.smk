@@ -125,6 +125,7 @@ def cloud_batch_inputs(batch):
     return inputs
 
 
+@functools.cache
 def raw_files_digest(batch):
     """A hash of the path, size and modification time of a folder dataset batch's files (the
     params re-run trigger then re-runs the batch when one of its files changes, as an input's
@@ -161,10 +162,11 @@ def batch_runtime(batch):
 
 
 def listing_digest():
-    """A hash of the folder listing (ids and paths): the manifest re-runs when a file comes or goes."""
+    """A hash of the folder listing (ids, paths, sizes, mtimes): the manifest re-validates when
+    a file comes, goes or changes."""
     import hashlib
 
-    text = "\n".join(f"{oid}\t{OBJECTS[oid]['path']}" for oid in sorted(OBJECTS))
+    text = "\n".join(f"{batch.objects}\t{raw_files_digest(batch)}" for batch in BATCHES)
     return hashlib.blake2b(text.encode("utf-8", "surrogateescape"), digest_size=10).hexdigest()
 
 
