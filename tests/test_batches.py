@@ -104,3 +104,23 @@ def test_other_errors_are_not_taken_for_bad_objects():
 
     with pytest.raises(RuntimeError, match="a bug"):
         run_batch(["a"], compute, lambda o, r: None, "skip")
+
+
+def test_the_parse_time_listing_agrees_with_the_manifest(tmp_path):
+    """Batches are planned from a directory listing (no file read); its rows must be the
+    manifest's for every object the manifest keeps, and a bad file is still listed."""
+    from cloudsig.dataset import folder_manifest, folder_objects
+    from cloudsig.generator import generate_object
+    from cloudsig.io import write_ply_mesh
+
+    for class_name, split in (("chair", "train"), ("chair", "test"), ("mug", "train")):
+        (tmp_path / class_name / split).mkdir(parents=True, exist_ok=True)
+        write_ply_mesh(tmp_path / class_name / split / f"{class_name}_{split}.ply", generate_object(class_name, 3))
+    (tmp_path / "mug" / "train" / "broken.ply").write_bytes(b"not a ply")
+    dataset = {"root": str(tmp_path), "units": "m", "on_bad_object": "skip"}
+    listed = {row["object_id"]: row for row in folder_objects(dataset, 5)}
+    rows, excluded = folder_manifest(dataset, 5)
+    assert [e["object_id"] for e in excluded] == ["mug__broken"] and "mug__broken" in listed
+    assert len(listed) == len(rows) + 1
+    for row in rows:
+        assert {key: row[key] for key in listed[row["object_id"]]} == listed[row["object_id"]]
