@@ -26,6 +26,10 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 
 
+onstart:
+    release_default_job_rate_limit(workflow)
+
+
 rule all:
     default_target: True
     input:

@@ -8,7 +8,6 @@ cores: 2                         # the most CPUs one SLURM job asks for (a group
                                  # runs both at once); rules ask for their own `threads`
 latency-wait: 60                 # shared file systems can be slow to show a job's outputs
 max-status-checks-per-second: 1
-max-jobs-per-timespan: "60000/10m" # see profiles/default: Snakemake's 1-second rate-limit timers pile up
 local-cores: 1                   # the checkpoint / localrules that run on the login node
 rerun-incomplete: true
 printshellcmds: true

@@ -83,6 +83,25 @@ wildcard_constraints:
     group="|".join(GROUPS),
 
 
+def release_default_job_rate_limit(workflow):
+    """Drop Snakemake's default job-rate limiter (100 jobs a second) before scheduling starts.
+
+    Snakemake 9.27 re-arms a 1-second timer at every scheduler pass while a limiter exists,
+    and every finished job adds one more timer: after a few hundred jobs its process ran hundreds
+    of passes a second (33 % of a core on ModelNet10; upstream: snakemake PR #3744), and raising
+    the window instead keeps the process alive until its last timer fires. Without a limiter
+    the scheduler passes when a job finishes. A limit the user sets
+    (``--max-jobs-per-timespan``) is kept; so is everything on Snakemake versions without these
+    attributes.
+    """
+    scheduler = getattr(workflow, "scheduler", None)
+    limit = getattr(getattr(workflow, "scheduling_settings", None), "max_jobs_per_timespan", None)
+    if getattr(scheduler, "job_rate_limiter", None) is None or limit is None:
+        return
+    if (getattr(limit, "max_jobs", None), getattr(limit, "timespan", None)) == (100, 1):
+        scheduler.job_rate_limiter = None
+
+
 def log_path(stage, name):
     return f"results/logs/{stage}/{name}.log"
 
