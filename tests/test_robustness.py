@@ -541,3 +541,24 @@ def test_fail_mode_names_the_bad_object_and_keeps_its_batch_mates_work(tmp_path)
     # ... but every batch-mate's descriptors were computed and cached: a re-run reuses them
     for object_id in mates(workdir):
         assert len(list((workdir / "results/cache/descriptors" / object_id).glob("*.json"))) == 10, object_id
+
+
+@pytest.mark.slow
+def test_an_added_file_runs_only_its_own_batch_and_reaches_the_matrix(tmp_path):
+    """Batches are planned from the folder listing: a new file must get its batch run (its
+    index has a new name, so the matrix asks for it) while the other batches are kept."""
+    root = make_dataset(tmp_path / "data", {"wine_glass": (11, 12), "mug": (21,)})
+    workdir = copy_workflow(tmp_path / "work")
+    overlay = write_overlay(workdir, root, "skip")
+    with overlay.open("a") as handle:
+        handle.write("execution: {objects_per_job: 1}\n")  # one object a batch
+    target = ["results/matrices/fourier_polynomial.parquet"]
+    assert snakemake(workdir, target, overlay).returncode == 0
+    before = {p.name: p.stat().st_mtime_ns for p in (workdir / "results/features").glob("*.json")}
+    _place(root, b"mug/mug_22.ply", lambda p: write_ply_mesh(p, generate_object("mug", 22)))
+    rerun = snakemake(workdir, target, overlay)
+    assert rerun.returncode == 0, (rerun.stdout + rerun.stderr)[-3000:]
+    frame = pd.read_parquet(workdir / target[0])
+    assert "mug__mug_22" in set(frame["object_id"]) and len(frame) == 4
+    after = {p.name: p.stat().st_mtime_ns for p in (workdir / "results/features").glob("*.json")}
+    assert {name for name in before if after[name] != before[name]} == set()

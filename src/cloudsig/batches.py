@@ -35,6 +35,13 @@ class ObjectBatch:
     name: str
     objects: tuple[str, ...]
 
+    @property
+    def membership(self) -> str:
+        """A short hash of the batch's object ids: the batch's index files carry it in their
+        name, so a batch that gains or loses an object has a new index that someone asks for
+        (Snakemake does not re-run a job for a new output that no rule requests)."""
+        return hashlib.blake2b("\n".join(self.objects).encode("utf-8"), digest_size=4).hexdigest()
+
 
 def _boundary_draw(object_id: str) -> int:
     """A uniform 64-bit integer fixed by the id alone (not by Python's salted ``hash``)."""

@@ -14,7 +14,7 @@ for batch in BATCHES:
         input:
             **cloud_batch_inputs(batch),
         output:
-            index=f"results/clouds/batches/{batch.name}.json",
+            index=batch_index("clouds", batch),
             clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
         params:
             batch=batch.name,

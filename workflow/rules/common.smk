@@ -189,11 +189,16 @@ def listing_digest():
     return hashlib.blake2b(text.encode("utf-8", "surrogateescape"), digest_size=10).hexdigest()
 
 
+def batch_index(stage, batch):
+    """The index file of a batch's cloud or features job (named by its membership)."""
+    return f"results/{stage}/batches/{batch.name}.{batch.membership}.json"
+
+
 def feature_batch_indexes():
     """The index of every feature batch (each lists its objects' JSONs; an excluded object's
     says why it was excluded). Rules that read every object's JSON take these, one file a
     batch: a DAG of one input per object costs Snakemake seconds per thousand objects."""
-    return [f"results/features/batches/{batch.name}.json" for batch in BATCHES]
+    return [batch_index("features", batch) for batch in BATCHES]
 
 
 def invariance_rows(wildcards):

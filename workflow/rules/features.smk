@@ -9,9 +9,9 @@ for batch in BATCHES:
         name:
             f"features_{batch.name}"
         input:
-            clouds=f"results/clouds/batches/{batch.name}.json",
+            clouds=batch_index("clouds", batch),
         output:
-            index=f"results/features/batches/{batch.name}.json",
+            index=batch_index("features", batch),
             features=[f"results/features/{o}.json" for o in batch.objects],
         params:
             batch=batch.name,
