@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
 pytestmark = [pytest.mark.cluster, pytest.mark.slow]
 
@@ -101,7 +102,8 @@ def test_learning_summary_equals_local_run(runs):
     local = pd.read_csv(runs["local"] / "results/learning/summary.csv")
     slurm = pd.read_csv(runs["slurm"] / "results/learning/summary.csv")
     drop = [c for c in TIMING_COLUMNS if c in local.columns]
-    assert len(local) == 8
+    models = yaml.safe_load((runs["local"] / SMALL).read_text())["learning"]["models"]
+    assert len(local) == len(VECTORS) * len(models)
     pd.testing.assert_frame_equal(local.drop(columns=drop), slurm.drop(columns=drop))
 
 
