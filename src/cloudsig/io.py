@@ -22,7 +22,7 @@ import hashlib
 import io
 import os
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -271,6 +271,27 @@ def read_ply_comments(path: str | os.PathLike[str]) -> list[str]:
             head += block
     lines, _ = _ply_header_lines(head, str(path))
     return [line[len("comment "):] for line in lines if line.startswith("comment ")]
+
+
+#: The prefix of the PLY header comment that holds a cloud's provenance (one line of JSON).
+PROVENANCE_PREFIX = "cloudsig "
+
+
+def provenance_comment(record: Mapping[str, Any]) -> str:
+    """A provenance record as one ASCII header comment for :func:`write_ply_points`."""
+    import json
+
+    return PROVENANCE_PREFIX + json.dumps(record, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def read_ply_provenance(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The provenance record of a cloud written with :func:`provenance_comment` ({} if none)."""
+    import json
+
+    for comment in read_ply_comments(path):
+        if comment.startswith(PROVENANCE_PREFIX):
+            return json.loads(comment[len(PROVENANCE_PREFIX):])
+    return {}
 
 
 def read_ply_points(path: str | os.PathLike[str]) -> NDArray[np.float64]:

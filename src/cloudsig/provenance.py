@@ -26,6 +26,7 @@ def code_version() -> dict[str, str]:
 
 #: The modules whose code decides each stage's numbers (the roots of :func:`code_digest`).
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
+    "dataset": ("cloudsig.dataset",),
     "cloud": ("cloudsig.clouds",),
     "features": ("cloudsig.features",),
     "invariance": ("cloudsig.invariance",),

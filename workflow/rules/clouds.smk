@@ -19,7 +19,7 @@ for batch in BATCHES:
         params:
             batch=batch.name,
             objects=list(batch.objects),
-            rows=cloud_batch_rows(batch),
+            rows=batch_rows(batch),
             raw_files=raw_files_digest(batch),
             cloud=config["cloud"],
             units=config["dataset"]["units"],

@@ -162,15 +162,11 @@ def raw_files_digest(batch):
     return hasher.hexdigest()
 
 
-def cloud_batch_rows(batch):
-    """The parse-time rows of a batch's objects (the params re-run trigger sees a changed seed,
-    source or path); the job itself reads the validated rows from the manifest."""
-    return [dict(OBJECTS[o]) for o in batch.objects]
-
-
 def batch_rows(batch):
-    """The rows the features stage needs of a batch's objects (label, split, seed)."""
-    return [{key: OBJECTS[o][key] for key in ("object_id", "class", "split", "seed")} for o in batch.objects]
+    """The parse-time rows of a batch's objects (class, split, seed, path): the features jobs
+    take label, split and seed from them, and the params re-run trigger sees a changed row.
+    The cloud jobs read the validated rows from the manifest."""
+    return [dict(OBJECTS[o]) for o in batch.objects]
 
 
 def batch_runtime(batch):

@@ -12,6 +12,7 @@ if SYNTHETIC:
             excluded="results/dataset/excluded.tsv",
             meshes=mesh_outputs(),
         params:
+            code=code_digest("dataset"),
             dataset=config["dataset"],
             seed=config["seed"],
         log:
@@ -37,7 +38,7 @@ else:
             dataset=config["dataset"],
             seed=config["seed"],
             listing=listing_digest(),
-            code=code_digest("cloud"),
+            code=code_digest("dataset"),
         log:
             log_path("dataset", "manifest"),
         benchmark:

@@ -10,7 +10,6 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
     import sys
 
     import numpy as np
@@ -18,7 +17,7 @@ def main(snakemake):
     from cloudsig.batches import run_batch, write_batch_index
     from cloudsig.clouds import make_cloud
     from cloudsig.dataset import read_table
-    from cloudsig.io import write_ply_points
+    from cloudsig.io import provenance_comment, write_ply_points
     from cloudsig.provenance import code_version
 
     rows = {row["object_id"]: row for row in read_table(snakemake.input.manifest)}
@@ -27,9 +26,8 @@ def main(snakemake):
     code = code_version()
 
     def provenance(object_id, **fields):
-        record = {"stage": "cloud", "object_id": object_id, "cloud": snakemake.params.cloud,
-                  "units": snakemake.params.units, "code": code, **fields}
-        return "cloudsig " + json.dumps(record, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+        return provenance_comment({"stage": "cloud", "object_id": object_id, "cloud": snakemake.params.cloud,
+                                   "units": snakemake.params.units, "code": code, **fields})
 
     def exclude(object_id, reason):
         write_ply_points(outputs[object_id], np.empty((0, 3)), comments=[provenance(object_id, excluded=reason)])

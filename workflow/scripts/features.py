@@ -11,7 +11,7 @@ def main(snakemake):
     from cloudsig.atomic import atomic_write_text
     from cloudsig.batches import run_batch, write_batch_index
     from cloudsig.features import extract_features
-    from cloudsig.io import read_ply_comments, read_ply_points
+    from cloudsig.io import read_ply_points, read_ply_provenance
     from cloudsig.provenance import code_version
 
     rows = {row["object_id"]: row for row in snakemake.params.rows}
@@ -28,17 +28,11 @@ def main(snakemake):
     def write(object_id, doc):
         atomic_write_text(outputs[object_id], json.dumps(doc, indent=1))
 
-    def cloud_provenance(object_id):
-        for comment in read_ply_comments(clouds[object_id]):
-            if comment.startswith("cloudsig "):
-                return json.loads(comment[len("cloudsig "):])
-        return {}
-
     def exclude(object_id, reason):
-        write(object_id, {**document(object_id, cloud_provenance(object_id)), "excluded": reason})
+        write(object_id, {**document(object_id, read_ply_provenance(clouds[object_id])), "excluded": reason})
 
     def compute(object_id):
-        provenance = cloud_provenance(object_id)
+        provenance = read_ply_provenance(clouds[object_id])
         if "excluded" in provenance:
             exclude(object_id, provenance["excluded"])
             return
