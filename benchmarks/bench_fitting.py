@@ -15,7 +15,7 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from cloudsig import fitting
+from cloudsig.features import fitting
 
 BINS = 64
 

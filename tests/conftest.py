@@ -25,7 +25,7 @@ def default_config() -> dict:
 @pytest.fixture()
 def feature_params(default_config) -> dict:
     """Feature parameters of config.yaml with fewer bins (fast, same code paths)."""
-    from cloudsig.features import feature_params as sections
+    from cloudsig.features.extraction import feature_params as sections
 
     params = sections(default_config)
     for entry in params["descriptors"].values():
@@ -35,8 +35,8 @@ def feature_params(default_config) -> dict:
 
 @pytest.fixture(scope="session")
 def chair_points() -> np.ndarray:
-    from cloudsig.generator import generate_object
-    from cloudsig.sampling import sample_surface
+    from cloudsig.data.generator import generate_object
+    from cloudsig.data.sampling import sample_surface
 
     return sample_surface(generate_object("chair", 7), 2000, np.random.default_rng(7))
 

@@ -109,9 +109,9 @@ def test_other_errors_are_not_taken_for_bad_objects():
 def test_the_parse_time_listing_agrees_with_the_manifest(tmp_path):
     """Batches are planned from a directory listing (no file read); its rows must be the
     manifest's for every object the manifest keeps, and a bad file is still listed."""
-    from cloudsig.dataset import folder_manifest, folder_objects
-    from cloudsig.generator import generate_object
-    from cloudsig.io import write_ply_mesh
+    from cloudsig.data.dataset import folder_manifest, folder_objects
+    from cloudsig.data.generator import generate_object
+    from cloudsig.data.io import write_ply_mesh
 
     for class_name, split in (("chair", "train"), ("chair", "test"), ("mug", "train")):
         (tmp_path / class_name / split).mkdir(parents=True, exist_ok=True)

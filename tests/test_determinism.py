@@ -8,7 +8,7 @@ Three runs of the small configuration in temporary copies of the repository:
 * ``batch1``: ``-j2`` up to the matrices with one object a job (``execution.objects_per_job: 1``).
 
 ``j1`` and ``j2`` give byte-identical Parquet (and ARFF) matrices and identical learning
-summaries except the timing columns (:data:`cloudsig.study.TIMING_COLUMNS`); ``seed7`` gives
+summaries except the timing columns (:data:`cloudsig.learning.study.TIMING_COLUMNS`); ``seed7`` gives
 different matrices; ``batch1`` gives byte-identical matrices to ``j2``'s default batches.
 """
 
@@ -23,7 +23,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from cloudsig.study import TIMING_COLUMNS
+from cloudsig.learning.study import TIMING_COLUMNS
 from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow

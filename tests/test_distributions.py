@@ -1,4 +1,4 @@
-"""Tests of cloudsig.distributions: the ten shape distributions of 4.3.5."""
+"""Tests of cloudsig.features.distributions: the ten shape distributions of 4.3.5."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cloudsig.distributions import (
+from cloudsig.features.distributions import (
     DESCRIPTORS,
     POINTS_PER_TUPLE,
     Histogram,
@@ -17,8 +17,8 @@ from cloudsig.distributions import (
     support,
 )
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.geometry import normalize
-from cloudsig.symmetry import rotation_matrix
+from cloudsig.features.geometry import normalize
+from cloudsig.features.symmetry import rotation_matrix
 
 REGULAR_TETRAHEDRON = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float)
 
@@ -116,7 +116,7 @@ def test_regular_tetrahedron_angles_and_dihedral() -> None:
 
 def test_hand_computed_dihedral_sign() -> None:
     """(1,0,0), (0,0,0), (0,1,0), (0,1,1) about the edge (0,0,0)-(0,1,0): -pi/2 (IUPAC)."""
-    from cloudsig.distributions import _dihedral
+    from cloudsig.features.distributions import _dihedral
 
     p = np.array([[1.0, 0, 0], [0, 0, 0], [0, 1, 0], [0, 1, 1]])
     b = [p[1] - p[0], p[2] - p[1], p[3] - p[2]]
@@ -231,7 +231,7 @@ def test_rotation_and_translation_invariance(name: str) -> None:
 
 
 def test_large_population_is_chunked_consistently() -> None:
-    from cloudsig.distributions import _CHUNK
+    from cloudsig.features.distributions import _CHUNK
 
     pts = _blob(500, 2)
     big = measure_samples(pts, "V1", 2 * _CHUNK + 17, np.random.default_rng(4))

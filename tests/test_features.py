@@ -7,10 +7,10 @@ import copy
 import numpy as np
 import pytest
 
-from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.errors import CloudsigError
-from cloudsig.features import CURVE_MODELS, VECTORS, extract_features
-from cloudsig.matrices import attribute_names, build_matrix, write_arff, write_parquet
+from cloudsig.features.extraction import CURVE_MODELS, VECTORS, extract_features
+from cloudsig.features.matrices import attribute_names, build_matrix, write_arff, write_parquet
 
 
 def test_curve_models_follow_the_dissertation():

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.figures import catalog
 from cloudsig.learning.models import MODEL_NAMES
 from workflow_copy import copy_workflow
@@ -74,7 +74,7 @@ def _outs(tmp_path, name):
 
 @pytest.fixture(scope="module")
 def tiny_features(chair_points):
-    from cloudsig.features import extract_features
+    from cloudsig.features.extraction import extract_features
 
     params = {
         "normalization": {"cube_side": 1.0, "align": "none"},
@@ -98,7 +98,7 @@ def test_dataset_figures(tmp_path):
 
 def test_object_figures(tmp_path, chair_points, tiny_features):
     from cloudsig.figures.objects import plot_distribution, plot_poly_surface, plot_views
-    from cloudsig.geometry import normalize
+    from cloudsig.features.geometry import normalize
 
     plot_views(chair_points, "chair", _outs(tmp_path, "v"), STYLE)
     plot_distribution("A1", tiny_features["descriptors"]["A1"], "chair", _outs(tmp_path, "d"), STYLE)
@@ -109,8 +109,8 @@ def test_object_figures(tmp_path, chair_points, tiny_features):
 
 def test_symmetry_figures(tmp_path, chair_points):
     from cloudsig.figures.symmetry import choose_directions, plot_direction, plot_directions
-    from cloudsig.geometry import normalize
-    from cloudsig.symmetry import symmetry_details
+    from cloudsig.features.geometry import normalize
+    from cloudsig.features.symmetry import symmetry_details
 
     plot_directions(_outs(tmp_path, "dirs"), STYLE)
     points = normalize(chair_points)

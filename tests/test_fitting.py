@@ -1,4 +1,4 @@
-"""Tests of cloudsig.fitting: the Appendix A approximation functions (gauss8, sin8, fourier8,
+"""Tests of cloudsig.features.fitting: the Appendix A approximation functions (gauss8, sin8, fourier8,
 poly55) fitted MATLAB's way (variable projection, MATLAB start points, canonical order)."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from cloudsig import fitting
-from cloudsig.fitting import (
+from cloudsig.features import fitting
+from cloudsig.features.fitting import (
     FitResult,
     coefficient_names,
     evaluate,
@@ -325,7 +325,7 @@ def test_variable_projection_jacobian_matches_finite_differences(make, theta):
 
 def test_chunked_poly_fit_equals_the_one_shot_solve(monkeypatch):
     """Large clouds are fitted in chunks (bounded memory) with the same solution and rank."""
-    import cloudsig.fitting as fitting
+    import cloudsig.features.fitting as fitting
 
     rng = np.random.default_rng(5)
     xy = rng.uniform(-0.5, 0.5, size=(3000, 2))

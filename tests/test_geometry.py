@@ -1,4 +1,4 @@
-"""Tests of cloudsig.geometry: bounding box (4.3.2), size class (4.3.3), normalization (4.3.4)."""
+"""Tests of cloudsig.features.geometry: bounding box (4.3.2), size class (4.3.3), normalization (4.3.4)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.geometry import (
+from cloudsig.features.geometry import (
     DEFAULT_SIZE_THRESHOLDS_CM3,
     SIZE_CLASSES,
     bbox_volume_cm3,
@@ -15,7 +15,7 @@ from cloudsig.geometry import (
     principal_axes,
     size_class,
 )
-from cloudsig.symmetry import rotation_matrix
+from cloudsig.features.symmetry import rotation_matrix
 
 
 def _random_rotation(rng: np.random.Generator) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Tests of cloudsig.io: PLY round trips, loaders, validation, ids and dataset scanning."""
+"""Tests of cloudsig.data.io: PLY round trips, loaders, validation, ids and dataset scanning."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.io import (
+from cloudsig.data.io import (
     PointCloud,
     load_geometry,
     object_id_from_path,
@@ -24,7 +24,7 @@ from cloudsig.io import (
     write_ply_mesh,
     write_ply_points,
 )
-from cloudsig.mesh import Mesh
+from cloudsig.data.mesh import Mesh
 
 DATA = Path(__file__).parent / "data"
 MODELNET = Path("/work/shared/datasets/modelnet10-pcd1024")
@@ -234,7 +234,7 @@ def test_units_conversion(tmp_path: Path) -> None:
 
 
 def test_io_import_does_not_load_open3d_or_scipy() -> None:
-    code = "import sys, cloudsig.io, cloudsig.sampling; "
+    code = "import sys, cloudsig.data.io, cloudsig.data.sampling; "
     code += "print('open3d' in sys.modules, 'scipy' in sys.modules)"
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cloudsig.features import feature_params
+from cloudsig.features.extraction import feature_params
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
 from cloudsig.learning.persistence import METADATA_ENTRY, save_model
 from workflow_copy import copy_workflow
@@ -215,11 +215,11 @@ def small_run(repo_root, tmp_path_factory) -> Path:
 
 
 def train(run: Path, out: Path, model: str = "forest", leave_out: str | None = None) -> Path:
-    """A cloudsig model file trained by cloudsig.study.train_final_model on the run's matrix
+    """A cloudsig model file trained by cloudsig.learning.study.train_final_model on the run's matrix
     (optionally without one object), with the run's own pipeline parameters."""
     import yaml
 
-    from cloudsig.study import train_final_model
+    from cloudsig.learning.study import train_final_model
 
     config = yaml.safe_load((run / "config.yaml").read_text())
     small = yaml.safe_load((run / SMALL).read_text())

@@ -37,8 +37,8 @@ def edit(path: Path, old: str, new: str) -> None:
 
 def test_closure_follows_imports_inside_functions():
     # features.py imports fitting and symmetry only inside functions
-    closure = module_closure(("cloudsig.features",))
-    assert {"cloudsig.features", "cloudsig.fitting", "cloudsig.symmetry", "cloudsig.distributions"} <= set(closure)
+    closure = module_closure(("cloudsig.features.extraction",))
+    assert {"cloudsig.features.extraction", "cloudsig.features.fitting", "cloudsig.features.symmetry", "cloudsig.features.distributions"} <= set(closure)
     assert not any(name.startswith("cloudsig.figures") for name in closure)
     assert not any(name.startswith("cloudsig.learning") for name in closure)
 
@@ -55,7 +55,7 @@ def test_digest_of_a_copy_equals_the_installed_one(package_copy):
 
 def test_an_edited_fit_changes_the_feature_digest_not_the_cloud_digest(package_copy):
     before = {stage: code_digest(stage, package_copy) for stage in ("cloud", "features")}
-    edit(package_copy / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
+    edit(package_copy / "features" / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
     from cloudsig import provenance
 
     provenance._cached_digest.cache_clear()
@@ -78,7 +78,7 @@ EXTRACT = textwrap.dedent(
     """
     import json, sys
     import numpy as np
-    from cloudsig.features import extract_features
+    from cloudsig.features.extraction import extract_features
     params = json.loads(sys.argv[1])
     points = np.random.default_rng(4).normal(size=(400, 3))
     document = extract_features(points, params, 11, cache_dir=sys.argv[2])
@@ -107,5 +107,5 @@ def test_the_descriptor_cache_is_invalidated_by_a_fit_edit_only(package_copy, fe
     with (package_copy / "figures" / "style.py").open("a", encoding="utf-8") as handle:
         handle.write("\nEXTRA_MARGIN = 0.1\n")
     assert computed_descriptors(package_copy, feature_params, cache) == []
-    edit(package_copy / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
+    edit(package_copy / "features" / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
     assert computed_descriptors(package_copy, feature_params, cache) == everything

@@ -29,9 +29,9 @@ import pandas as pd
 import pytest
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.generator import generate_object
-from cloudsig.io import PointCloud, load_geometry, validate_points, write_ply_mesh, write_ply_points
-from cloudsig.mesh import Mesh
+from cloudsig.data.generator import generate_object
+from cloudsig.data.io import PointCloud, load_geometry, validate_points, write_ply_mesh, write_ply_points
+from cloudsig.data.mesh import Mesh
 from workflow_copy import copy_workflow
 
 SMALL = "tests/configs/small.yaml"
@@ -84,7 +84,7 @@ def _coplanar(path: Path) -> None:
 
 
 def _duplicates(path: Path) -> None:
-    from cloudsig.sampling import sample_surface
+    from cloudsig.data.sampling import sample_surface
 
     half = sample_surface(generate_object("mug", 23), 200, np.random.default_rng(4))
     _xyz(path, np.concatenate([half, half]))  # every point twice: 50 % duplicates
@@ -210,7 +210,7 @@ def temp_files(results: Path) -> list[Path]:
 
 @pytest.mark.parametrize("case", list(BAD))
 def test_bad_file_gives_one_line_error_naming_it(tmp_path, case):
-    from cloudsig.dataset import folder_manifest
+    from cloudsig.data.dataset import folder_manifest
 
     relative, writer, object_id, reason = BAD[case]
     root = make_dataset(tmp_path / "data", {"wine_glass": (11,)})
@@ -247,9 +247,9 @@ def test_nan_in_a_binary_ply_cloud(tmp_path):
 
 
 def test_usable_odd_files_give_finite_features(tmp_path, feature_params):
-    from cloudsig.clouds import make_cloud
-    from cloudsig.features import VECTORS, extract_features, failed_fits
-    from cloudsig.matrices import attribute_values
+    from cloudsig.data.clouds import make_cloud
+    from cloudsig.features.extraction import VECTORS, extract_features, failed_fits
+    from cloudsig.features.matrices import attribute_values
 
     for case, (relative, writer, _) in USABLE.items():
         path = _place(tmp_path, relative, writer)
@@ -323,8 +323,8 @@ def test_five_million_point_cloud_within_memory(tmp_path):
     path = tmp_path / "big.npy"
     generate = (
         "import sys, numpy as np\n"
-        "from cloudsig.generator import generate_object\n"
-        "from cloudsig.sampling import sample_surface\n"
+        "from cloudsig.data.generator import generate_object\n"
+        "from cloudsig.data.sampling import sample_surface\n"
         "np.save(sys.argv[1], sample_surface(generate_object('chair', 3), 5_000_000, np.random.default_rng(1)))\n"
     )
     subprocess.run([sys.executable, "-c", generate, str(path)], check=True, timeout=300)
@@ -335,8 +335,8 @@ def test_five_million_point_cloud_within_memory(tmp_path):
             f"""\
             import copy, json, resource
             import yaml
-            from cloudsig.clouds import make_cloud
-            from cloudsig.features import VECTORS, extract_features, failed_fits
+            from cloudsig.data.clouds import make_cloud
+            from cloudsig.features.extraction import VECTORS, extract_features, failed_fits
             config = yaml.safe_load(open({str(Path(__file__).resolve().parents[1] / "config.yaml")!r}))
             params = {{k: copy.deepcopy(config[k]) for k in ("normalization", "size_classes", "descriptors", "fits", "symmetry")}}
             points = make_cloud({{"path": {str(path)!r}, "source": "cloud", "seed": 3}}, config["cloud"], "m")

@@ -1,4 +1,4 @@
-"""Tests of cloudsig.sampling and cloudsig.scan (Sections 3.2-3.6)."""
+"""Tests of cloudsig.data.sampling and cloudsig.data.scan (Sections 3.2-3.6)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import pytest
 from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 
-from cloudsig.mesh import Mesh
-from cloudsig.sampling import resample_points, sample_surface
-from cloudsig.scan import (
+from cloudsig.data.mesh import Mesh
+from cloudsig.data.sampling import resample_points, sample_surface
+from cloudsig.data.scan import (
     ScanView,
     global_to_local,
     local_to_global,

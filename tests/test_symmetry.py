@@ -1,4 +1,4 @@
-"""Tests of cloudsig.symmetry: spherical ray-based degree of symmetry (4.3.5)."""
+"""Tests of cloudsig.features.symmetry: spherical ray-based degree of symmetry (4.3.5)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.geometry import normalize
-from cloudsig.symmetry import (
+from cloudsig.features.geometry import normalize
+from cloudsig.features.symmetry import (
     CRITICAL_DIRECTIONS,
     ROTATION_AXIS,
     SymmetryDetails,

@@ -46,7 +46,7 @@ def job_counts(stdout: str) -> dict[str, int]:
 
 def test_default_dry_run_plans_300_objects_in_batches(repo_root, tmp_path):
     from cloudsig.batches import batch_objects
-    from cloudsig.generator import dataset_plan
+    from cloudsig.data.generator import dataset_plan
 
     copy_workflow(tmp_path, with_tests=False)
     result = subprocess.run(
@@ -82,7 +82,7 @@ def test_stages_produce_their_outputs(workdir):
     assert (manifest["source"] == "scan").sum() == 6
     assert (results / "dataset/contact_sheet.png").stat().st_size > 10_000
     assert len(list((results / "clouds").glob("*.ply"))) == 24
-    from cloudsig.io import read_ply_comments
+    from cloudsig.data.io import read_ply_comments
 
     (provenance,) = [c for c in read_ply_comments(results / "clouds/chair_001.ply") if c.startswith("cloudsig ")]
     provenance = json.loads(provenance[len("cloudsig "):])
@@ -166,7 +166,7 @@ def test_an_edit_to_the_fitting_code_reruns_the_features_and_a_figure_edit_only_
     env = {**os.environ, "PYTHONPATH": str(package)}
     try:
         assert dry_run_rules(workdir, env) == set()  # the same code, byte for byte
-        fitting = package / "cloudsig/fitting.py"
+        fitting = package / "cloudsig/features/fitting.py"
         original = fitting.read_text()
         fitting.write_text(original.replace("INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2"))
         planned = dry_run_rules(workdir, env)

@@ -19,7 +19,7 @@ def _printable(text: str) -> str:
 
 def _predict(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
-    from cloudsig.predict import predict_files
+    from cloudsig.learning.predict import predict_files
 
     try:
         results = predict_files(args.model, args.files, top=args.top)
@@ -41,8 +41,8 @@ def _features(args: argparse.Namespace) -> int:
     import yaml
 
     from cloudsig.errors import CloudsigError
-    from cloudsig.features import feature_params
-    from cloudsig.predict import file_features
+    from cloudsig.features.extraction import feature_params
+    from cloudsig.learning.predict import file_features
 
     with open(args.config, encoding="utf-8") as handle:
         config = yaml.safe_load(handle)
@@ -67,7 +67,7 @@ def _features(args: argparse.Namespace) -> int:
 
 
 def _plot(args: argparse.Namespace) -> int:
-    from cloudsig.plots import plot_distributions
+    from cloudsig.figures.plots import plot_distributions
 
     with open(args.features, encoding="utf-8") as handle:
         document = json.load(handle)

@@ -53,7 +53,7 @@ def check_config(config: Mapping[str, Any]) -> None:
         if not Path(root).is_dir():
             raise ConfigError("dataset.root", f"folder {root!r} does not exist")
     elif dataset.get("classes"):
-        from cloudsig.generator import CLASS_COUNTS
+        from cloudsig.data.generator import CLASS_COUNTS
 
         unknown = sorted(set(dataset["classes"]) - set(CLASS_COUNTS))
         if unknown:

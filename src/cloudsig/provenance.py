@@ -26,13 +26,13 @@ def code_version() -> dict[str, str]:
 
 #: The modules whose code decides each stage's numbers (the roots of :func:`code_digest`).
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "dataset": ("cloudsig.dataset",),
-    "cloud": ("cloudsig.clouds",),
-    "features": ("cloudsig.features",),
-    "invariance": ("cloudsig.invariance",),
-    "matrix": ("cloudsig.matrices",),
-    "learning": ("cloudsig.study",),
-    "figures": ("cloudsig.figures", "cloudsig.plots", "cloudsig.contact_sheet"),
+    "dataset": ("cloudsig.data.dataset",),
+    "cloud": ("cloudsig.data.clouds",),
+    "features": ("cloudsig.features.extraction",),
+    "invariance": ("cloudsig.features.invariance",),
+    "matrix": ("cloudsig.features.matrices",),
+    "learning": ("cloudsig.learning.study",),
+    "figures": ("cloudsig.figures", "cloudsig.figures.plots", "cloudsig.figures.contact_sheet"),
 }
 
 

@@ -7,8 +7,8 @@ from snakemake.utils import validate
 
 from cloudsig.batches import batch_objects
 from cloudsig.config import check_config, validate_schema
-from cloudsig.distributions import DESCRIPTORS as FIG_DESCRIPTORS
-from cloudsig.features import feature_params as features_of_config
+from cloudsig.features.distributions import DESCRIPTORS as FIG_DESCRIPTORS
+from cloudsig.features.extraction import feature_params as features_of_config
 from cloudsig.figures import catalog as figcat
 from cloudsig.provenance import code_digest
 
@@ -37,7 +37,7 @@ SYNTHETIC = config["dataset"]["kind"] == "synthetic"
 
 def _synthetic_plan():
     """The embedded dataset's objects, known when the Snakefile is parsed (no checkpoint)."""
-    from cloudsig.generator import dataset_plan
+    from cloudsig.data.generator import dataset_plan
 
     dataset = config["dataset"]
     plan = dataset_plan(
@@ -64,7 +64,7 @@ def _listed_objects():
     or a folder dataset's directory listing (no file is read: the manifest validates them)."""
     if SYNTHETIC:
         return PLAN
-    from cloudsig.dataset import folder_objects
+    from cloudsig.data.dataset import folder_objects
 
     return {row["object_id"]: row for row in folder_objects(config["dataset"], config["seed"])}
 
@@ -199,7 +199,7 @@ def feature_batch_indexes():
 
 def invariance_rows(wildcards):
     """The rows of a deterministic sample of objects (spread over classes), one file each."""
-    from cloudsig.invariance import pick_objects
+    from cloudsig.features.invariance import pick_objects
 
     rows = manifest()
     picked = pick_objects(

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.study import attribute_selection
+    from cloudsig.learning.study import attribute_selection
 
     attribute_selection(
         snakemake.input.matrix,

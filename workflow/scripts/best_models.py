@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.study import write_best_models
+    from cloudsig.learning.study import write_best_models
 
     write_best_models(snakemake.input.summary, snakemake.output.best, snakemake.params.rule)
 

@@ -15,9 +15,9 @@ def main(snakemake):
     import numpy as np
 
     from cloudsig.batches import run_batch, write_batch_index
-    from cloudsig.clouds import make_cloud
-    from cloudsig.dataset import read_table
-    from cloudsig.io import provenance_comment, write_ply_points
+    from cloudsig.data.clouds import make_cloud
+    from cloudsig.data.dataset import read_table
+    from cloudsig.data.io import provenance_comment, write_ply_points
     from cloudsig.provenance import code_version
 
     rows = {row["object_id"]: row for row in read_table(snakemake.input.manifest)}

@@ -4,9 +4,9 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.contact_sheet import contact_sheet
-    from cloudsig.dataset import read_table
-    from cloudsig.io import PointCloud, load_geometry
+    from cloudsig.figures.contact_sheet import contact_sheet
+    from cloudsig.data.dataset import read_table
+    from cloudsig.data.io import PointCloud, load_geometry
 
     first_per_class = {}
     for row in read_table(snakemake.input.manifest):

@@ -9,9 +9,9 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.figures.symmetry import choose_directions, closest_direction, plot_direction, plot_directions
-    from cloudsig.geometry import normalize
-    from cloudsig.io import read_ply_points
-    from cloudsig.symmetry import symmetry_details
+    from cloudsig.features.geometry import normalize
+    from cloudsig.data.io import read_ply_points
+    from cloudsig.features.symmetry import symmetry_details
 
     out, style = snakemake.output, snakemake.params.style
     plot_directions([out.directions_png, out.directions_pdf], style,

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.study import impact_analysis
+    from cloudsig.learning.study import impact_analysis
 
     impact_analysis(
         matrix_path=snakemake.input.matrix,

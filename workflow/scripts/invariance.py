@@ -8,7 +8,7 @@ def main(snakemake):
     import json
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.invariance import summarize
+    from cloudsig.features.invariance import summarize
 
     rows = []
     for path in sorted(snakemake.input.rows):

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.study import write_summary
+    from cloudsig.learning.study import write_summary
 
     write_summary(snakemake.input.runs, snakemake.output.summary)
 

@@ -7,8 +7,8 @@ def main(snakemake):
     import json
 
     from cloudsig.batches import indexed_files
-    from cloudsig.dataset import write_table
-    from cloudsig.matrices import build_matrix, write_arff, write_parquet
+    from cloudsig.data.dataset import write_table
+    from cloudsig.features.matrices import build_matrix, write_arff, write_parquet
     from cloudsig.provenance import code_version
 
     documents, excluded = [], []

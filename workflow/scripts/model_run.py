@@ -5,7 +5,7 @@ from _glue import run
 
 def main(snakemake):
     from cloudsig.provenance import code_version
-    from cloudsig.study import run_and_write
+    from cloudsig.learning.study import run_and_write
 
     run_and_write(
         matrix_path=snakemake.input.matrix,

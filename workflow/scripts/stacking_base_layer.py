@@ -5,7 +5,7 @@ from _glue import run
 
 def main(snakemake):
     from cloudsig.provenance import code_version
-    from cloudsig.study import write_base_layers
+    from cloudsig.learning.study import write_base_layers
 
     write_base_layers(
         matrix_path=snakemake.input.matrix,

@@ -4,9 +4,9 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.dataset import read_table
+    from cloudsig.data.dataset import read_table
     from cloudsig.figures.tables import class_table, write_table
-    from cloudsig.generator import CLASS_COUNTS
+    from cloudsig.data.generator import CLASS_COUNTS
 
     classes = [row["class"] for row in read_table(snakemake.input.manifest)]
     frame = class_table(classes, order=list(CLASS_COUNTS) if snakemake.params.synthetic else None)

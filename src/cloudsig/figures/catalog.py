@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 
-from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features.distributions import DESCRIPTORS
 
 __all__ = [
     "CLASS_FAMILIES",
@@ -73,7 +73,7 @@ GROUP_LABELS: dict[str, str] = {
     "polynomial": "Poly(5,5) surface",
 }
 
-#: The generator's families of confusable classes (cloudsig.generator), in display order.
+#: The generator's families of confusable classes (cloudsig.data.generator), in display order.
 CLASS_FAMILIES: dict[str, tuple[str, ...]] = {
     "vehicles": ("car", "sport_car", "truck", "mixer_truck"),
     "seating": ("chair", "armchair", "office_chair", "sofa", "lounge", "ottoman", "bench"),

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from cloudsig.figures.style import colors, pyplot, save_figure
-from cloudsig.geometry import SIZE_CLASSES
+from cloudsig.features.geometry import SIZE_CLASSES
 
 __all__ = ["plot_class_counts", "plot_size_classes", "plot_symmetry_histogram"]
 

@@ -213,7 +213,7 @@ def plot_invariance(report: Any, outputs: Paths, style: Mapping[str, Any] | None
 
 
 def _group_key(group: str) -> tuple[int, str]:
-    from cloudsig.distributions import DESCRIPTORS
+    from cloudsig.features.distributions import DESCRIPTORS
 
     head = group.split(".")[0]
     fixed = ["bounding_box", "size_class", "symmetry", "poly_surface"]

@@ -76,8 +76,8 @@ def plot_views(points_m: ArrayLike, title: str, outputs: Paths, style: Mapping[s
 def plot_distribution(descriptor: str, entry: Mapping[str, Any], title: str, outputs: Paths,
                       style: Mapping[str, Any] | None = None, number: str = "") -> None:
     """One descriptor of one object: histogram as dots, the Gaussian or Sinusoid fit and the
-    Fourier fit as curves with R² in the legend (Figures 4.8-4.58; :func:`cloudsig.plots.draw_distribution`)."""
-    from cloudsig.plots import draw_distribution
+    Fourier fit as curves with R² in the legend (Figures 4.8-4.58; :func:`cloudsig.figures.plots.draw_distribution`)."""
+    from cloudsig.figures.plots import draw_distribution
 
     plt = pyplot(style)
     fig, ax = plt.subplots(figsize=(5.6, 3.8), constrained_layout=True)
@@ -114,7 +114,7 @@ def plot_poly_surface(normalized: ArrayLike, coefficients: Sequence[float | None
     cells) and masked where it leaves the cloud's z-range by more than a quarter of that range
     (a degree-5 polynomial grows fast away from the data).
     """
-    from cloudsig.fitting import evaluate_poly
+    from cloudsig.features.fitting import evaluate_poly
 
     plt = pyplot(style)
     p = np.asarray(normalized, dtype=np.float64)

@@ -1,6 +1,6 @@
 """The reproduction summary: every published number and claim beside this run's value.
 
-The published side comes from ``cloudsig/data/dissertation_numbers.yaml`` (transcribed once);
+The published side comes from ``cloudsig/catalog/dissertation_numbers.yaml`` (transcribed once);
 this run's side is computed here from the run's result files, never copied from the YAML. Each
 claim id has one rule in :data:`RULES`; a claim whose inputs are missing (a model or vector not
 in the configuration) is reported as ``not tested``.
@@ -38,7 +38,7 @@ VECTORS = (FP, GSP)
 #: Columns of ``summary.csv`` / ``summary.md``.
 COLUMNS = ("section", "claim", "dissertation", "this_run", "holds", "rule", "id")
 
-NUMBERS_PATH = Path(__file__).resolve().parents[1] / "data" / "dissertation_numbers.yaml"
+NUMBERS_PATH = Path(__file__).resolve().parents[1] / "catalog" / "dissertation_numbers.yaml"
 
 HEADER = (
     "# Reproduction summary\n\n"

@@ -24,7 +24,7 @@ def plot_directions(outputs: Paths, style: Mapping[str, Any] | None = None,
                     title: str = "13 critical directions (solid) and their 13 mirrors (dashed)") -> None:
     """Figure 4.64: the 13 critical directions (solid arrows) and their mirrors (dashed) of a
     cube: 3 face normals, 6 edge diagonals, 4 body diagonals (``CRITICAL_DIRECTIONS``)."""
-    from cloudsig.symmetry import CRITICAL_DIRECTIONS
+    from cloudsig.features.symmetry import CRITICAL_DIRECTIONS
 
     plt = pyplot(style)
     fig = plt.figure(figsize=(6.4, 6.0), constrained_layout=True)
@@ -61,8 +61,8 @@ def plot_directions(outputs: Paths, style: Mapping[str, Any] | None = None,
 
 def ray_direction(details: Any, rotation: int, direction: int) -> NDArray[np.float64]:
     """Unit ray ``u`` of critical direction ``direction`` in rotation ``rotation`` of
-    :func:`cloudsig.symmetry.symmetry_details` (rotating the cloud equals rotating the rays back)."""
-    from cloudsig.symmetry import CRITICAL_DIRECTIONS, ROTATION_AXIS, rotation_matrix
+    :func:`cloudsig.features.symmetry.symmetry_details` (rotating the cloud equals rotating the rays back)."""
+    from cloudsig.features.symmetry import CRITICAL_DIRECTIONS, ROTATION_AXIS, rotation_matrix
 
     return CRITICAL_DIRECTIONS[direction] @ rotation_matrix(ROTATION_AXIS, float(details.angles_rad[rotation]))
 

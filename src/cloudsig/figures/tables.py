@@ -112,7 +112,7 @@ def size_class_table(objects: Sequence[Mapping[str, Any]], thresholds_cm3: Seque
     """
     import pandas as pd
 
-    from cloudsig.geometry import SIZE_CLASSES
+    from cloudsig.features.geometry import SIZE_CLASSES
 
     bounds = [0.0, *[float(t) for t in thresholds_cm3], math.inf]
     rows = []

@@ -87,7 +87,7 @@ META_COLUMNS: tuple[str, ...] = ("object_id", "label", "split")
 #: Attributes that are nominal in the dissertation's data (Weka would treat them as such).
 NOMINAL_COLUMNS: tuple[str, ...] = ("size_class",)
 
-#: Order of the size classes (Section 4.2; same as ``cloudsig.geometry.SIZE_CLASSES``).
+#: Order of the size classes (Section 4.2; same as ``cloudsig.features.geometry.SIZE_CLASSES``).
 SIZE_CLASS_ORDER: tuple[str, ...] = ("very_small", "small", "medium", "large", "very_large")
 
 #: Weka defaults as the dissertation used them (Section 5.2); config.yaml copies these.

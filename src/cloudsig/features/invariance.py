@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig.geometry import SIZE_CLASSES
-from cloudsig.primitives import random_rotation
+from cloudsig.features.geometry import SIZE_CLASSES
+from cloudsig.data.primitives import random_rotation
 
 TRANSFORMS = ("shuffle", "translation", "scaling", "rotation")
 
@@ -100,7 +100,7 @@ def invariance_rows(
     these parameters and this ``align`` (the workflow's per-object feature document, when the
     configured alignment is ``align``): the reference is then not computed a second time.
     """
-    from cloudsig.features import extract_features
+    from cloudsig.features.extraction import extract_features
 
     run_params = {**params, "normalization": {**params["normalization"], "align": align}}
     if reference_features is None:

@@ -27,7 +27,7 @@ def descriptor_family(descriptor: str) -> str:
 
 def draw_distribution(ax: Any, descriptor: str, entry: Mapping[str, Any]) -> None:
     """One descriptor on ``ax``: histogram as blue dots, each fit as a curve with R² in the legend."""
-    from cloudsig.fitting import evaluate
+    from cloudsig.features.fitting import evaluate
 
     edges = np.asarray(entry["histogram"]["edges"])
     centers = 0.5 * (edges[:-1] + edges[1:])

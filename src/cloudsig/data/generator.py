@@ -3,7 +3,7 @@
 The dissertation's dataset is 300 objects of 50 classes, "with different orientations,
 translations and scales", scaled to real-world size in metres, from paper clips to trucks
 (Section 3.5, Table 3.1). Those models are not public, so this module builds a stand-in: every
-class is a parametric *assembly* of primitives (:mod:`cloudsig.primitives`) whose shape
+class is a parametric *assembly* of primitives (:mod:`cloudsig.data.primitives`) whose shape
 parameters are drawn from uniform ranges, in real-world metres, then randomly rotated
 (uniform on SO(3)), translated and isotropically jittered by up to +-15 %.
 
@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig import primitives as P
-from cloudsig.mesh import Mesh
+from cloudsig.data import primitives as P
+from cloudsig.data.mesh import Mesh
 
 __all__ = [
     "CLASS_COUNTS",

@@ -19,8 +19,8 @@ def make_cloud(row: Mapping[str, Any], cloud: Mapping[str, Any], units: str = "m
     ``row`` holds ``path``, ``source`` (cad, scan, mesh or cloud) and ``seed``; ``cloud`` is the
     ``cloud`` section of the configuration.
     """
-    from cloudsig.io import PointCloud, load_geometry, validate_points
-    from cloudsig.sampling import resample_points, sample_surface
+    from cloudsig.data.io import PointCloud, load_geometry, validate_points
+    from cloudsig.data.sampling import resample_points, sample_surface
 
     rng = np.random.default_rng([int(row["seed"]), CLOUD_STREAM])
     path = str(row["path"])
@@ -31,7 +31,7 @@ def make_cloud(row: Mapping[str, Any], cloud: Mapping[str, Any], units: str = "m
         if cloud.get("resample_point_clouds", False):
             points = resample_points(points, n_points, rng)
     elif row["source"] == "scan":
-        from cloudsig.scan import scan_object
+        from cloudsig.data.scan import scan_object
 
         points = scan_object(geometry, rng, n_points, **dict(cloud.get("scan", {})))
     else:

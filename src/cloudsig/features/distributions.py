@@ -3,7 +3,7 @@
 Every descriptor is the probability distribution of one geometric measure over a population
 of tuples of points drawn uniformly at random from the *normalized* cloud (centre of
 geometry ``O`` at the origin, cloud inside the ball of radius ``l/2``, see
-:func:`cloudsig.geometry.normalize`):
+:func:`cloudsig.features.geometry.normalize`):
 
 ====  ===========================================================  ==============
 name  measure                                                      random points
@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.geometry import as_points
+from cloudsig.features.geometry import as_points
 
 __all__ = [
     "DESCRIPTORS",
@@ -338,7 +338,7 @@ def shape_distribution(
         raise BadInputError(
             source,
             f"{descriptor}: cloud radius {radius:.6g} exceeds cube_side/2 = {0.5 * cube_side:.6g}; "
-            "normalize it first (cloudsig.geometry.normalize)",
+            "normalize it first (cloudsig.features.geometry.normalize)",
         )
     lo, hi = support(descriptor, cube_side)
     counts = np.zeros(int(bins), dtype=np.int64)

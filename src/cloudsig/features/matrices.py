@@ -3,7 +3,7 @@
 Columns: ``object_id``, ``label``, ``split`` (identification, not attributes), then the
 attributes: ``size_class`` (ordered nominal), ``symmetry``, one column per fitted coefficient
 named ``<descriptor>.<model>.<coefficient>`` (e.g. ``D2.fourier.a3``, ``A1.sin.b2``) in the
-order of :data:`cloudsig.distributions.DESCRIPTORS`, and the 21 ``poly.pij`` coefficients in
+order of :data:`cloudsig.features.distributions.DESCRIPTORS`, and the 21 ``poly.pij`` coefficients in
 MATLAB's poly55 order. Fourier–Polynomial has 203 attributes, Gaussian–Sinusoid–Polynomial 263.
 """
 
@@ -16,10 +16,10 @@ from pathlib import Path
 from typing import Any
 
 from cloudsig.atomic import atomic_write, atomic_write_text
-from cloudsig.distributions import DESCRIPTORS
+from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.errors import CloudsigError
-from cloudsig.features import VECTORS, failed_fits
-from cloudsig.geometry import SIZE_CLASSES
+from cloudsig.features.extraction import VECTORS, failed_fits
+from cloudsig.features.geometry import SIZE_CLASSES
 
 ID_COLUMNS = ("object_id", "label", "split")
 

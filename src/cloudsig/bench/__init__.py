@@ -58,9 +58,9 @@ def default_feature_params() -> dict[str, Any]:
     """The feature parameters of the repository's ``config.yaml``."""
     import yaml
 
-    config_path = Path(__file__).resolve().parents[2] / "config.yaml"
+    config_path = Path(__file__).resolve().parents[3] / "config.yaml"
     config = yaml.safe_load(config_path.read_text(encoding="utf-8"))
-    from cloudsig.features import feature_params
+    from cloudsig.features.extraction import feature_params
 
     return feature_params(config)
 
@@ -162,10 +162,10 @@ def loglog_slope(x: Sequence[float], y: Sequence[float]) -> float:
 
 
 def bench_objects(n_points: int = 10_000, classes: tuple[str, ...] = DEFAULT_CLASSES) -> list[dict[str, Any]]:
-    """Per-object, per-step timings of :func:`cloudsig.features.extract_features`."""
-    from cloudsig.features import extract_features
-    from cloudsig.generator import generate_object, object_seed
-    from cloudsig.sampling import sample_surface
+    """Per-object, per-step timings of :func:`cloudsig.features.extraction.extract_features`."""
+    from cloudsig.features.extraction import extract_features
+    from cloudsig.data.generator import generate_object, object_seed
+    from cloudsig.data.sampling import sample_surface
 
     from threadpoolctl import threadpool_limits
 
@@ -194,15 +194,15 @@ def measure_features(
 ) -> dict[str, Any]:
     """Time and peak memory of one object's features: the whole extraction and every step.
 
-    ``total`` runs :func:`cloudsig.features.extract_features` once (time, CPU time, peak RSS);
+    ``total`` runs :func:`cloudsig.features.extraction.extract_features` once (time, CPU time, peak RSS);
     ``steps`` then runs its steps one by one (normalization, each descriptor's distribution and
     fits, the Poly(5,5) surface, the symmetry), each with its own peak. Meant to run in a fresh
     process (:func:`measure_in_subprocess`) so peaks of different sizes do not mix.
     """
-    from cloudsig.features import CURVE_MODELS, compute_descriptor, extract_features
-    from cloudsig.fitting import fit_poly_surface
-    from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
-    from cloudsig.symmetry import degree_of_symmetry
+    from cloudsig.features.extraction import CURVE_MODELS, compute_descriptor, extract_features
+    from cloudsig.features.fitting import fit_poly_surface
+    from cloudsig.features.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
+    from cloudsig.features.symmetry import degree_of_symmetry
 
     out: dict[str, Any] = {"n_points": int(len(points)), "baseline_rss_mb": _status_mb("VmRSS")}
     rates = {d: float(p["sampling_rate"]) for d, p in params["descriptors"].items()}
@@ -260,7 +260,7 @@ def _child(argv: Sequence[str]) -> int:
     params = json.loads(Path(argv[3]).read_text(encoding="utf-8")) if len(argv) > 3 else default_feature_params()
     for entry in params["descriptors"].values():
         entry["sampling_rate"] = rate
-    import cloudsig.features  # noqa: F401  (import cost counted in start-up, not in the steps)
+    import cloudsig.features.extraction  # noqa: F401  (import cost counted in start-up, not in the steps)
 
     startup = time.perf_counter() - started
     result = measure_features(points, params, total=mode in ("total", "both"), steps=mode in ("steps", "both"))
@@ -305,8 +305,8 @@ def measure_in_subprocess(points: np.ndarray, sampling_rate: float = 0.5, mode: 
 
 
 def _bench_cloud(n_points: int, class_name: str = "chair", instance: int = 1) -> np.ndarray:
-    from cloudsig.generator import generate_object
-    from cloudsig.sampling import sample_surface
+    from cloudsig.data.generator import generate_object
+    from cloudsig.data.sampling import sample_surface
 
     return sample_surface(generate_object(class_name, instance), n_points, np.random.default_rng(n_points))
 
@@ -497,7 +497,7 @@ def null_job_seconds(n_jobs: int = 12, python: str | None = None) -> dict[str, f
             encoding="utf-8",
         )
         (root / "null.py").write_text(
-            "import cloudsig.features, cloudsig.io, cloudsig.fitting  # what a per-object job imports\n"
+            "import cloudsig.features.extraction, cloudsig.data.io, cloudsig.features.fitting  # what a per-object job imports\n"
             "open(snakemake.output[0], 'w').write('ok\\n')\n",
             encoding="utf-8",
         )

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.errors import BadInputError
-from cloudsig.mesh import Mesh
+from cloudsig.data.mesh import Mesh
 
 __all__ = ["SAMPLING_METHODS", "resample_points", "sample_surface"]
 

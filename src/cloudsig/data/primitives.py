@@ -1,10 +1,10 @@
 """Triangle-mesh building blocks for the procedural default dataset (dissertation Section 3.5).
 
 The dissertation collects 300 objects of 50 classes from CAD models and scans (Section 3.5,
-Table 3.1). We cannot redistribute those models, so :mod:`cloudsig.generator` assembles every
+Table 3.1). We cannot redistribute those models, so :mod:`cloudsig.data.generator` assembles every
 object from the primitives of this module: boxes, frusta, spheres, tori, surfaces of revolution,
 extruded outlines and tubes swept along polylines. Every builder returns a
-:class:`cloudsig.mesh.Mesh` in metres whose faces are oriented outwards (counter-clockwise seen
+:class:`cloudsig.data.mesh.Mesh` in metres whose faces are oriented outwards (counter-clockwise seen
 from outside), so closed parts enclose a positive signed volume. Index arrays are built with
 vectorized numpy; the only Python loops run over a polygon's ears (ear clipping) or, for a
 non-planar tube, over the polyline's points (parallel transport), both a few dozen at most.
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cloudsig.mesh import Mesh
+from cloudsig.data.mesh import Mesh
 
 __all__ = [
     "box",

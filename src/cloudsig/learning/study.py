@@ -24,7 +24,7 @@ TIMING_COLUMNS = ("build_time_s", "cv_time_s")
 
 
 def read_matrix(path: str | Path) -> "pd.DataFrame":  # noqa: F821
-    """A feature matrix written by :func:`cloudsig.matrices.write_parquet`."""
+    """A feature matrix written by :func:`cloudsig.features.matrices.write_parquet`."""
     import pandas as pd
 
     return pd.read_parquet(path)
@@ -67,7 +67,7 @@ def write_base_layers(
     Parquet, with its provenance in the schema metadata; the three stacking runs read it."""
     from cloudsig.learning.evaluation import compute_base_layers
     from cloudsig.learning.stacking import layers_to_frame
-    from cloudsig.matrices import write_parquet
+    from cloudsig.features.matrices import write_parquet
 
     frame = read_matrix(matrix_path)
     layers = compute_base_layers(frame, hyperparameters, _evaluation(evaluation, seed), n_threads=threads)

@@ -2,7 +2,7 @@
 shape distributions, their fits, the Poly(5,5) surface and the degree of symmetry.
 
 Every descriptor draws from its own random stream, seeded by the object seed and the
-descriptor's position in :data:`cloudsig.distributions.DESCRIPTORS`, so a descriptor computed
+descriptor's position in :data:`cloudsig.features.distributions.DESCRIPTORS`, so a descriptor computed
 alone (a partial re-run after one descriptor's parameters changed) is identical to the same
 descriptor computed in a full run. Computed descriptors are cached under a key that hashes
 everything they depend on (cloud content, normalization, their own parameters, the seed and a
@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write_text
-from cloudsig.distributions import DESCRIPTORS, population_size, shape_distribution
-from cloudsig.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
+from cloudsig.features.distributions import DESCRIPTORS, population_size, shape_distribution
+from cloudsig.features.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
 from cloudsig.provenance import code_digest
 
 #: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
@@ -82,7 +82,7 @@ def compute_descriptor(
     x of every fit is the bin centre in the descriptor's own units (cube sides for D, Ar, V;
     radians for A, T); y is the probability per bin.
     """
-    from cloudsig import fitting
+    from cloudsig.features import fitting
 
     fitters = {"gauss": fitting.fit_gauss, "sin": fitting.fit_sin, "fourier": fitting.fit_fourier}
     start = time.perf_counter()
@@ -136,8 +136,8 @@ def extract_features(
     ``descriptors`` (per descriptor: sampling_rate, bins), ``fits`` (order, poly_degree) and
     ``symmetry`` (sphere_fraction, rotation_deg, n_rotations). ``points`` are in metres.
     """
-    from cloudsig.fitting import fit_poly_surface
-    from cloudsig.symmetry import degree_of_symmetry
+    from cloudsig.features.fitting import fit_poly_surface
+    from cloudsig.features.symmetry import degree_of_symmetry
 
     timings: dict[str, float] = {}
     t0 = time.perf_counter()

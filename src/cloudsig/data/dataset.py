@@ -26,8 +26,8 @@ def synthetic_manifest(
     dataset: Mapping[str, Any], global_seed: int, mesh_dir: str | Path
 ) -> list[dict[str, Any]]:
     """Generate the embedded dataset's meshes into ``mesh_dir`` and return the manifest rows."""
-    from cloudsig.generator import dataset_plan, generate_object
-    from cloudsig.io import validate_mesh, write_ply_mesh
+    from cloudsig.data.generator import dataset_plan, generate_object
+    from cloudsig.data.io import validate_mesh, write_ply_mesh
 
     plan = dataset_plan(
         global_seed,
@@ -63,8 +63,8 @@ def folder_manifest(
 
     With ``on_bad_object: fail`` the first bad file raises :class:`BadInputError` naming it.
     """
-    from cloudsig.generator import object_seed
-    from cloudsig.io import PointCloud, load_geometry, validate_mesh, validate_points
+    from cloudsig.data.generator import object_seed
+    from cloudsig.data.io import PointCloud, load_geometry, validate_mesh, validate_points
 
     entries = _chosen_entries(dataset)
     rows: list[dict[str, Any]] = []
@@ -105,7 +105,7 @@ def folder_manifest(
 
 def _chosen_entries(dataset: Mapping[str, Any]) -> list[Any]:
     """The files of a folder dataset that its configuration selects, in the scan's order."""
-    from cloudsig.io import DEFAULT_EXTENSIONS, scan_dataset
+    from cloudsig.data.io import DEFAULT_EXTENSIONS, scan_dataset
 
     entries = scan_dataset(dataset["root"], tuple(dataset.get("extensions") or DEFAULT_EXTENSIONS))
     return _filter_entries(entries, dataset.get("classes"), dataset.get("max_per_class"))
@@ -119,7 +119,7 @@ def folder_objects(dataset: Mapping[str, Any], global_seed: int) -> list[dict[st
     manifest's for every object the manifest keeps. A file whose name is not valid UTF-8 is
     left out here; the manifest lists it as excluded (or, in ``fail`` mode, stops on it).
     """
-    from cloudsig.generator import object_seed
+    from cloudsig.data.generator import object_seed
 
     rows = []
     for entry in _chosen_entries(dataset):

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write
-from cloudsig.mesh import Mesh
+from cloudsig.data.mesh import Mesh
 
 __all__ = ["contact_sheet"]
 
@@ -62,7 +62,7 @@ def contact_sheet(
 ) -> None:
     """Draw one 3-D scatter panel per class (equal axis aspect, title = class and bbox size).
 
-    ``meshes_by_class`` maps a class to a :class:`~cloudsig.mesh.Mesh` or a point cloud (any
+    ``meshes_by_class`` maps a class to a :class:`~cloudsig.data.mesh.Mesh` or a point cloud (any
     object with ``points``). Mesh points are sampled area-weighted with ``default_rng(seed)``. Writes the PNG
     (110 dpi) and, if given, a PDF, each atomically. Uses the Agg backend; nothing is shown.
     """

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.geometry import as_points
+from cloudsig.features.geometry import as_points
 
 __all__ = [
     "CRITICAL_DIRECTIONS",

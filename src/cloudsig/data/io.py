@@ -2,7 +2,7 @@
 
 Section 3.2 lists three resources of 3D point clouds: laser scanners (which give clouds), other
 scanners and 3D modelling packages (which give meshes). Section 3.5 says every object is brought
-to metres. This module turns any of those files into a :class:`~cloudsig.mesh.Mesh` or a
+to metres. This module turns any of those files into a :class:`~cloudsig.data.mesh.Mesh` or a
 :class:`PointCloud` in metres, and rejects unusable inputs with a
 :class:`~cloudsig.errors.BadInputError` that names the file and the reason.
 
@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write
 from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.mesh import Mesh
+from cloudsig.data.mesh import Mesh
 
 __all__ = [
     "DEFAULT_EXTENSIONS",
@@ -672,7 +672,7 @@ def validate_mesh(mesh: Mesh, source: str) -> None:
 
 
 #: Points within this fraction of the cloud's extent from one line count as collinear (the
-#: same tolerance as the dihedral's collinearity test in :mod:`cloudsig.distributions`).
+#: same tolerance as the dihedral's collinearity test in :mod:`cloudsig.features.distributions`).
 _COLLINEAR_TOLERANCE = 1e-10
 
 

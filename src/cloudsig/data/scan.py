@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cloudsig.mesh import Mesh
-from cloudsig.sampling import resample_points, sample_surface
+from cloudsig.data.mesh import Mesh
+from cloudsig.data.sampling import resample_points, sample_surface
 
 __all__ = [
     "ICP_METHODS",

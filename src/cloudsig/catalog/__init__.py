@@ -1,0 +1,1 @@
+"""The study catalog: the single source of the study's vocabulary."""
