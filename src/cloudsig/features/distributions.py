@@ -37,6 +37,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cloudsig.data.io.validate import has_distinct_points
+from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES
+from cloudsig.catalog.descriptors import DESCRIPTORS as _CATALOG
 from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.geometry import as_points
 
@@ -52,13 +55,11 @@ __all__ = [
     "shape_distribution",
 ]
 
-#: The ten descriptors, in the order of 4.3.5.
-DESCRIPTORS: tuple[str, ...] = ("D1", "D2", "A1", "A2", "T1", "T2", "Ar1", "Ar2", "V1", "V2")
+#: The ten descriptors, in the order of 4.3.5 (named in :mod:`cloudsig.catalog.descriptors`).
+DESCRIPTORS: tuple[str, ...] = DESCRIPTOR_NAMES
 
 #: How many random cloud points one sample of each descriptor needs (O is not counted).
-POINTS_PER_TUPLE: dict[str, int] = {
-    "D1": 2, "D2": 1, "A1": 3, "A2": 2, "T1": 4, "T2": 3, "Ar1": 3, "Ar2": 2, "V1": 4, "V2": 3,
-}  # fmt: skip
+POINTS_PER_TUPLE: dict[str, int] = {name: d.points for name, d in _CATALOG.items()}
 
 #: Sampling rate of 4.3.5: the population is 50 % of the number of points.
 DEFAULT_SAMPLING_RATE = 0.5
@@ -66,9 +67,6 @@ DEFAULT_SAMPLING_RATE = 0.5
 #: Samples processed per chunk; bounds memory for large populations. Fixed, so a seed gives
 #: the same samples whatever the population.
 _CHUNK = 1 << 16
-
-#: Rows of the cloud that :func:`_distinct_at_least` looks at before scanning all of it.
-_DISTINCT_PREFIX = 1024
 
 #: A vector shorter than this fraction of the cloud radius counts as zero-length.
 _ZERO_LENGTH = 1e-12
@@ -131,25 +129,6 @@ def sample_tuples(n_points: int, k: int, size: int, rng: np.random.Generator) ->
                 r += r >= s
         out[:, j] = r
     return out
-
-
-def _distinct_at_least(p: NDArray[np.float64], k: int) -> bool:
-    """Whether the cloud holds at least ``k`` distinct points (k small; O(k n)).
-
-    A prefix of the cloud is tried first: ``k`` distinct points in it are ``k`` in the cloud,
-    which settles the usual case without copying the whole cloud ``k`` times.
-    """
-
-    def count_at_least(rest: NDArray[np.float64]) -> bool:
-        for _ in range(k):
-            if len(rest) == 0:
-                return False
-            rest = rest[np.any(rest != rest[0], axis=1)]
-        return True
-
-    if len(p) > _DISTINCT_PREFIX and count_at_least(p[:_DISTINCT_PREFIX]):
-        return True
-    return count_at_least(p)
 
 
 def _dot(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -235,7 +214,7 @@ def _prepare(
         raise ConfigError("population", f"must be a positive integer, got {population!r}")
     k = POINTS_PER_TUPLE[descriptor]
     p = as_points(points, source, min_points=k)
-    if not _distinct_at_least(p, k):
+    if not has_distinct_points(p, k):
         raise BadInputError(source, f"{descriptor}: needs at least {k} distinct point(s)")
     radius = float(np.sqrt(np.einsum("ij,ij->i", p, p).max()))
     return p, radius
