@@ -246,8 +246,9 @@ def test_failed_fit_has_nan_coefficients_and_none_in_dict(monkeypatch):
 
 
 def test_not_converged_keeps_best_coefficients(monkeypatch):
-    monkeypatch.setattr(fitting, "MAX_NFEV", 2)
-    monkeypatch.setattr(fitting, "STALL_WINDOW", 0)
+    # the solver reads its budgets from cloudsig.features.fitting.solver at call time
+    monkeypatch.setattr(fitting.solver, "MAX_NFEV", 2)
+    monkeypatch.setattr(fitting.solver, "STALL_WINDOW", 0)
     x, y = _box_d1_histogram()
     res = fit_gauss(x, y)
     assert res.status == "not_converged" and res.n_starts == 4
@@ -304,15 +305,15 @@ def test_realistic_d1_histogram_fits_well(model):
 @pytest.mark.parametrize(
     "make, theta",
     [
-        (lambda u: fitting._gauss_basis(u, 4), np.array([0.2, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])),
-        (lambda u: fitting._sin_basis(u, 3), np.array([3.0, 7.0, 12.0])),
-        (lambda u: fitting._fourier_basis(u, 4), np.array([3.3])),
+        (lambda u: fitting.gaussian._gauss_basis(u, 4), np.array([0.2, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])),
+        (lambda u: fitting.sinusoid._sin_basis(u, 3), np.array([3.0, 7.0, 12.0])),
+        (lambda u: fitting.fourier._fourier_basis(u, 4), np.array([3.3])),
     ],
 )
 def test_variable_projection_jacobian_matches_finite_differences(make, theta):
     u = np.linspace(0.0, 1.0, 40)
     v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
-    problem = fitting._VarPro(v, *make(u))
+    problem = fitting.solver._VarPro(v, *make(u))
     jac = problem.jac(theta)
     h = 1e-6
     num = np.empty_like(jac)
@@ -332,7 +333,7 @@ def test_chunked_poly_fit_equals_the_one_shot_solve(monkeypatch):
     z = np.sin(3 * xy[:, 0]) * xy[:, 1] + 0.01 * rng.normal(size=3000)
     pts = np.column_stack([xy, z])
     one_shot = fitting.fit_poly_surface(pts)
-    monkeypatch.setattr(fitting, "POLY_CHUNK_ROWS", 700)
+    monkeypatch.setattr(fitting.polynomial, "POLY_CHUNK_ROWS", 700)  # read there at call time
     chunked = fitting.fit_poly_surface(pts)
     np.testing.assert_allclose(chunked.coefficients, one_shot.coefficients, rtol=1e-9, atol=1e-12)
     assert chunked.rank == one_shot.rank == 21

@@ -55,7 +55,7 @@ def test_digest_of_a_copy_equals_the_installed_one(package_copy):
 
 def test_an_edited_fit_changes_the_feature_digest_not_the_cloud_digest(package_copy):
     before = {stage: code_digest(stage, package_copy) for stage in ("cloud", "features")}
-    edit(package_copy / "features" / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
+    edit(package_copy / "features" / "fitting" / "solver.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
     from cloudsig import provenance
 
     provenance._cached_digest.cache_clear()
@@ -107,5 +107,5 @@ def test_the_descriptor_cache_is_invalidated_by_a_fit_edit_only(package_copy, fe
     with (package_copy / "figures" / "style.py").open("a", encoding="utf-8") as handle:
         handle.write("\nEXTRA_MARGIN = 0.1\n")
     assert computed_descriptors(package_copy, feature_params, cache) == []
-    edit(package_copy / "features" / "fitting.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
+    edit(package_copy / "features" / "fitting" / "solver.py", "INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2")
     assert computed_descriptors(package_copy, feature_params, cache) == everything

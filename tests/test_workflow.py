@@ -166,7 +166,7 @@ def test_an_edit_to_the_fitting_code_reruns_the_features_and_a_figure_edit_only_
     env = {**os.environ, "PYTHONPATH": str(package)}
     try:
         assert dry_run_rules(workdir, env) == set()  # the same code, byte for byte
-        fitting = package / "cloudsig/features/fitting.py"
+        fitting = package / "cloudsig/features/fitting/solver.py"
         original = fitting.read_text()
         fitting.write_text(original.replace("INNER_RCOND: float | None = 1e-6", "INNER_RCOND: float | None = 1e-2"))
         planned = dry_run_rules(workdir, env)

@@ -1,0 +1,73 @@
+"""Approximation functions of Appendix A: gauss8, sin8, fourier8 curve fits and the poly55 surface.
+
+The dissertation names its models after MATLAB's Curve Fitting Toolbox library models
+(``gauss8``, ``sin8``, ``fourier8``, ``poly55``; Appendix A.1-A.4).  This package reproduces what
+MATLAB's ``fit`` does with them (see ``REFERENCE-NOTES.md``, "Curve fitting"):
+
+* **Separable least squares (variable projection).**  Only the nonlinear coefficients are
+  optimized (gauss: centres ``b`` and widths ``c``; sin: frequencies ``b``; fourier: ``w``); the
+  linear ones (amplitudes, Fourier ``a_i``/``b_i``) are the linear least-squares solution for the
+  current nonlinear ones (truncated SVD: singular values at most ``solver.INNER_RCOND`` = 1e-6
+  times the largest are dropped).  The nonlinear problem is solved with
+  :func:`scipy.optimize.least_squares` (trust-region reflective, MATLAB's default family) with
+  the analytic Golub-Pereyra Jacobian of the projected residual.
+* **MATLAB's start-point heuristics** (gauss: peak peeling; sin: repeated FFT peak of the
+  residual; fourier: FFT peak ``w_peak`` and the best of ``w_peak / k``, ranked together with
+  a log grid of ``w``), followed by alternative start points when an attempt fails (raises,
+  goes non-finite, or exhausts its evaluation budget).
+* **Canonical coefficient order** (MATLAB's is whatever its heuristic found): Gaussians sorted
+  by centre with ``c > 0``; sinusoids sorted by frequency with ``a >= 0`` and the phase wrapped
+  to ``(-pi, pi]``; Fourier ``w > 0``.
+
+Units.  ``x`` is whatever the caller passes, normally the histogram bin centres in the
+descriptor's units (cube sides for distances, radians for angles); ``y`` is the probability
+per bin.  Both rescale the coefficients, so callers must keep them fixed across objects.
+Internally ``x`` is divided by its range and ``y`` by its largest magnitude (exact change of
+variables; results are reported in the caller's units).
+
+Modules, by model family:
+
+* :mod:`.results`: :class:`FitResult`, coefficient names, evaluation, goodness of fit;
+* :mod:`.solver`: scaling, variable projection, the multi-start driver, tolerances and budgets;
+* :mod:`.gaussian` (A.1), :mod:`.sinusoid` (A.2), :mod:`.fourier` (A.3), :mod:`.polynomial`
+  (A.4): each family's basis, start points and fit function.
+
+This package re-exports the public API.  The tuning constants (``INNER_RCOND``, ``MAX_NFEV``,
+``FOURIER_MIN_PERIODS``, ``POLY_CHUNK_ROWS``, ...) are not re-exported: the code reads each one
+from the module that defines it, at call time, so set or monkeypatch it there
+(``cloudsig.features.fitting.solver.INNER_RCOND``); a copy on the package would have no effect.
+
+Only numpy is imported at module level; scipy is imported inside the fitting functions.
+Departures from the text and from MATLAB are listed in ``docs/deviations.d/fitting.md``.
+"""
+
+from __future__ import annotations
+
+from .fourier import fit_fourier
+from .gaussian import fit_gauss
+from .polynomial import fit_poly_surface
+from .results import (
+    CURVE_MODELS,
+    MODELS,
+    STATUSES,  # noqa: F401  (not in __all__, as before; kept importable)
+    FitResult,
+    coefficient_names,
+    evaluate,
+    evaluate_poly,
+    goodness_of_fit,
+)
+from .sinusoid import fit_sin
+
+__all__ = [
+    "CURVE_MODELS",
+    "MODELS",
+    "FitResult",
+    "coefficient_names",
+    "evaluate",
+    "evaluate_poly",
+    "fit_fourier",
+    "fit_gauss",
+    "fit_poly_surface",
+    "fit_sin",
+    "goodness_of_fit",
+]

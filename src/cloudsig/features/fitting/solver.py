@@ -1,0 +1,324 @@
+"""The fitting machinery shared by the curve models (Appendix A.1-A.3): MATLAB ``fit``-like
+separable least squares (``REFERENCE-NOTES.md``, "Curve fitting").
+
+* the tolerances and budgets (``FTOL``, ``XTOL``, ``GTOL``, ``MAX_NFEV``, ``TOTAL_NFEV``,
+  ``STALL_WINDOW``, ``STALL_RTOL``), the inner solve's cut-off ``INNER_RCOND`` and the
+  cancellation flag ``CANCEL_RATIO``. The code reads them from this module at call time: to
+  change one, set it here (``cloudsig.features.fitting.solver.MAX_NFEV = ...``), not on the
+  package;
+* input checks and the internal scaling ``u = x / (x range)``, ``v = y / max |y|``
+  (``_Scaled``, ``_prepare``);
+* variable projection (``_VarPro``: the projected residual and its Golub-Pereyra Jacobian);
+* the multi-start driver (``_run_starts``) with its stall monitor (``_StallMonitor``);
+* ``_finish``: the attempt kept, converted to a :class:`~.results.FitResult` with its status
+  and message.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .results import FitResult, _failed, coefficient_names, evaluate, goodness_of_fit
+
+#: MATLAB ``fit`` defaults are TolFun = TolX = 1e-6, MaxIter 400, MaxFunEvals 600.
+FTOL = 1e-6
+XTOL = 1e-6
+GTOL = 1e-8
+MAX_NFEV = 400
+#: Residual evaluations allowed for all start points of one fit together (time budget).
+TOTAL_NFEV = 1000
+#: Stall test (a windowed TolFun): stop when the cost fell by less than STALL_RTOL (relative)
+#: over the last STALL_WINDOW iterations.  Counts as converged ("stalled").
+STALL_WINDOW = 50
+STALL_RTOL = 1e-3
+
+_EPS = float(np.finfo(np.float64).eps)
+#: Relative singular-value cut-off of the inner linear solves of the curve fits (``_VarPro``):
+#: singular values at most INNER_RCOND times the largest are dropped (truncated SVD). 1e-6 drops
+#: near-collinear component pairs whose huge, cancelling amplitudes would make unstable
+#: features (measured: the largest |a| shrinks by 1e3-1e6 for a loss of ~5e-4 in mean R^2);
+#: None would be numpy.linalg.lstsq's default eps * max(m, n), no regularization (as MATLAB).
+INNER_RCOND: float | None = 1e-6
+#: A fit whose largest |amplitude| exceeds this multiple of max |y| is flagged in its message
+#: (cancelling near-collinear components, the classic gauss8 / sin8 pathology).
+CANCEL_RATIO = 100.0
+
+
+# --------------------------------------------------------------------------------------------
+# Input handling
+# --------------------------------------------------------------------------------------------
+def _check_xy(x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    xv = np.asarray(x, dtype=np.float64)
+    yv = np.asarray(y, dtype=np.float64)
+    if xv.ndim != 1 or yv.ndim != 1:
+        raise ValueError(f"x and y must be 1-D, got shapes {xv.shape} and {yv.shape}")
+    if xv.size != yv.size:
+        raise ValueError(f"x and y differ in length ({xv.size} vs {yv.size})")
+    if xv.size < 3:
+        raise ValueError(f"need at least 3 points to fit a curve, got {xv.size}")
+    if not (np.isfinite(xv).all() and np.isfinite(yv).all()):
+        raise ValueError("x and y must be finite")
+    if not float(xv.max() - xv.min()) > 0.0:
+        raise ValueError("x has zero range (all values equal)")
+    return xv, yv
+
+
+@dataclass
+class _Scaled:
+    """Sorted data with ``u = x / R`` (R = x range) and ``v = y / s`` (s = max |y|)."""
+
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
+    u: NDArray[np.float64]
+    v: NDArray[np.float64]
+    xrange: float
+    yscale: float
+
+    @property
+    def m(self) -> int:
+        return int(self.u.size)
+
+    @property
+    def spacing(self) -> float:
+        """Mean sample spacing in u."""
+        return float(self.u[-1] - self.u[0]) / (self.m - 1)
+
+    def uniform(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(u, v) on a uniform grid of the same size (interpolated if the input is not)."""
+        grid = np.linspace(self.u[0], self.u[-1], self.m)
+        if np.allclose(self.u, grid, rtol=0.0, atol=1e-9 * (self.u[-1] - self.u[0])):
+            return self.u, self.v
+        return grid, np.interp(grid, self.u, self.v)
+
+
+def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
+    xv, yv = _check_xy(x, y)
+    order = np.argsort(xv, kind="stable")
+    xs, ys = xv[order], yv[order]
+    xrange = float(xs[-1] - xs[0])
+    yscale = float(np.abs(ys).max())
+    if yscale == 0.0:
+        yscale = 1.0
+    return _Scaled(x=xs, y=ys, u=xs / xrange, v=ys / yscale, xrange=xrange, yscale=yscale)
+
+
+# --------------------------------------------------------------------------------------------
+# Variable projection core
+# --------------------------------------------------------------------------------------------
+BasisFn = Callable[[NDArray[np.float64]], NDArray[np.float64]]
+#: Derivative of the basis: ``(G, cols)`` with ``G[:, k, q] = dPhi[:, cols[k, q]] / dtheta_k``
+#: (shape (m, K, q)); every other column of ``dPhi/dtheta_k`` is zero.
+DBasisFn = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.intp]]]
+
+
+class _VarPro:
+    """Projected residual ``f(theta) = Phi(theta) lin(theta) - v`` and its Jacobian.
+
+    ``lin(theta) = Phi(theta)^+ v`` is the minimum-norm linear least-squares solution of the
+    truncated SVD: singular values at most ``INNER_RCOND`` (1e-6) times the largest are dropped
+    (``INNER_RCOND = None``: numpy.linalg.lstsq's default cut-off ``eps * max(m, n)``), so
+    rank-deficient and near-collinear bases (collinear components) are handled.
+    The Jacobian is the full Golub-Pereyra form
+    ``J_k = P_perp D_k lin - (Phi^+)^T D_k^T f`` with ``D_k = dPhi/dtheta_k``, evaluated with
+    the sparsity of ``D_k`` (each nonlinear parameter moves only a few columns).
+    """
+
+    def __init__(self, v: NDArray[np.float64], basis: BasisFn, dbasis: DBasisFn) -> None:
+        self.v = v
+        self.basis = basis
+        self.dbasis = dbasis
+        self.n_solves = 0
+        self._key: bytes | None = None
+
+    def _solve(self, theta: NDArray[np.float64]) -> None:
+        key = theta.tobytes()
+        if key == self._key:
+            return
+        self.n_solves += 1
+        phi = self.basis(theta)
+        u_, s, vt = np.linalg.svd(phi, full_matrices=False)
+        rcond = max(phi.shape) * _EPS if INNER_RCOND is None else INNER_RCOND
+        tol = (s[0] if s.size else 0.0) * rcond
+        r = int(np.count_nonzero(s > tol)) if s.size and s[0] > 0.0 else 0
+        ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
+        lin = vr @ ((ur.T @ self.v) / sr)
+        self.f = phi @ lin - self.v
+        self.lin, self.ur, self.sr, self.vr, self.rank = lin, ur, sr, vr, r
+        self.n_lin = phi.shape[1]
+        self._key = key
+
+    def fun(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        self._solve(theta)
+        return self.f
+
+    def jac(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        self._solve(theta)
+        g, cols = self.dbasis(theta)  # (m, K, q), (K, q)
+        da = np.einsum("mkq,kq->mk", g, self.lin[cols])  # D_k lin, (m, K)
+        jac = da - self.ur @ (self.ur.T @ da)
+        gtf = np.einsum("mkq,m->kq", g, self.f)  # D_k^T f, nonzero entries only
+        pinv_t = (self.ur / self.sr) @ self.vr.T  # (Phi^+)^T, (m, p)
+        jac -= np.einsum("mkq,kq->mk", pinv_t[:, cols], gtf)
+        return jac
+
+    def linear(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, int]:
+        """Linear coefficients, cost 0.5*||f||^2 and rank of the basis at ``theta``."""
+        self._solve(theta)
+        return self.lin.copy(), 0.5 * float(self.f @ self.f), self.rank
+
+
+@dataclass
+class _Attempt:
+    theta: NDArray[np.float64]
+    lin: NDArray[np.float64]
+    cost: float
+    converged: bool
+    rank: int
+    n_lin: int
+    info: str
+
+
+_LSQ_STATUS = {
+    -2: f"stalled (cost fell < {STALL_RTOL:g} over {STALL_WINDOW} iterations)",
+    -1: "improper input",
+    0: "max_nfev reached",
+    1: "gtol satisfied",
+    2: "ftol satisfied",
+    3: "xtol satisfied",
+    4: "ftol and xtol satisfied",
+}
+
+
+class _StallMonitor:
+    """``least_squares`` callback: stop (status -2) when the cost has stalled.
+
+    Stalled means the cost fell by at most ``STALL_RTOL`` (relative) over the last
+    ``STALL_WINDOW`` iterations, a windowed form of MATLAB's TolFun that ends the slow crawl
+    along the valleys that near-collinear component pairs create.
+    """
+
+    def __init__(self) -> None:
+        self.history: list[float] = []
+
+    def __call__(self, intermediate_result: Any) -> None:
+        h = self.history
+        h.append(float(intermediate_result.cost))
+        if len(h) > STALL_WINDOW and h[-STALL_WINDOW - 1] - h[-1] <= STALL_RTOL * h[-1]:
+            raise StopIteration
+
+
+def _clip_inside(theta: NDArray, lb: NDArray, ub: NDArray) -> NDArray:
+    """Clip a start point into the box, a hair inside so ``least_squares`` accepts it."""
+    span = ub - lb
+    return np.clip(theta, lb + 1e-10 * span, ub - 1e-10 * span)
+
+
+def _run_starts(
+    problem: _VarPro,
+    starts: Sequence[tuple[str, NDArray[np.float64]]],
+    lb: NDArray[np.float64],
+    ub: NDArray[np.float64],
+) -> tuple[_Attempt | None, int, list[str]]:
+    """Optimize from each start in turn until one converges with finite values.
+
+    Each attempt may use ``MAX_NFEV`` residual evaluations and all attempts together
+    ``TOTAL_NFEV``; an attempt that raises, goes non-finite or exhausts its evaluations moves on
+    to the next start.  Returns the finite attempt of lowest cost (normally the converged one
+    that ended the search; an earlier unconverged attempt is kept only if it is better), the
+    number of starts tried and one log line per start.
+    """
+    from scipy.optimize import least_squares
+
+    best: _Attempt | None = None
+    log: list[str] = []
+    tried = 0
+    remaining = TOTAL_NFEV
+    for label, start in starts:
+        if remaining <= 0:
+            break
+        tried += 1
+        budget = min(MAX_NFEV, remaining)
+        theta0 = _clip_inside(np.asarray(start, dtype=np.float64), lb, ub)
+        monitor = _StallMonitor()
+        solves_before = problem.n_solves
+        try:
+            with np.errstate(all="ignore"):
+                res = least_squares(
+                    problem.fun,
+                    theta0,
+                    jac=problem.jac,
+                    bounds=(lb, ub),
+                    method="trf",
+                    ftol=FTOL,
+                    xtol=XTOL,
+                    gtol=GTOL,
+                    max_nfev=budget,
+                    x_scale="jac",
+                    callback=monitor if STALL_WINDOW > 0 else None,
+                )
+                theta = np.asarray(res.x, dtype=np.float64)
+                lin, cost, rank = problem.linear(theta)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError) as exc:
+            remaining -= max(problem.n_solves - solves_before, 1)
+            log.append(f"start {tried} ({label}): raised {type(exc).__name__}: {exc}")
+            continue
+        remaining -= int(res.nfev)
+        finite = bool(np.isfinite(theta).all() and np.isfinite(lin).all() and math.isfinite(cost))
+        why = _LSQ_STATUS.get(int(res.status), f"status {res.status}")
+        if not finite:
+            log.append(f"start {tried} ({label}): non-finite result ({why})")
+            continue
+        log.append(f"start {tried} ({label}): {why} after {res.nfev} evaluations")
+        converged = res.status > 0 or res.status == -2
+        attempt = _Attempt(
+            theta, lin, cost, converged, rank, problem.n_lin, f"start {tried} ({label})"
+        )
+        if best is None or attempt.cost < best.cost:
+            best = attempt
+        if converged:
+            break
+    return best, tried, log
+
+
+def _finish(
+    model: str,
+    order: int,
+    data: _Scaled,
+    attempt: _Attempt | None,
+    tried: int,
+    log: list[str],
+    to_coefficients: Callable[[_Attempt], NDArray[np.float64]],
+) -> FitResult:
+    names = coefficient_names(model, order)
+    if attempt is None:
+        return _failed(model, order, tried, "all start points failed: " + "; ".join(log))
+    coeffs = to_coefficients(attempt)
+    if not np.isfinite(coeffs).all():
+        return _failed(model, order, tried, "non-finite coefficients; " + "; ".join(log))
+    with np.errstate(all="ignore"):
+        r2, rmse = goodness_of_fit(data.y, evaluate(model, coeffs, data.x))
+    if not math.isfinite(r2):
+        return _failed(model, order, tried, "non-finite goodness of fit; " + "; ".join(log))
+    status = "ok" if attempt.converged else "not_converged"
+    notes = []
+    if attempt.converged:
+        notes.append(f"converged from {attempt.info}")
+    else:
+        notes.append(f"not converged; best finite attempt kept: {attempt.info}")
+    if attempt.rank < attempt.n_lin:
+        notes.append(f"rank-deficient basis: rank {attempt.rank} of {attempt.n_lin}")
+    if model in ("gauss", "sin"):
+        ratio = float(np.abs(coeffs[0::3]).max()) / max(float(np.abs(data.y).max()), 1e-300)
+        if ratio > CANCEL_RATIO:
+            notes.append(f"cancelling components: max |a| = {ratio:.3g} x max |y|")
+    if data.m < len(names):
+        notes.append(f"underdetermined: {data.m} points for {len(names)} coefficients")
+    if tried > 1:
+        notes.append("; ".join(log))
+    return FitResult(model, order, names, coeffs, r2, rmse, status, tried, "; ".join(notes))
