@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 
 from cloudsig.features.distributions import DESCRIPTORS
-from cloudsig.figures import catalog
+from cloudsig.catalog import figures as catalog
 from cloudsig.learning.models import MODEL_NAMES
 from workflow_copy import copy_workflow
 

@@ -15,7 +15,7 @@ for batch in BATCHES:
             **cloud_batch_inputs(batch),
         output:
             index=batch_index("clouds", batch),
-            clouds=[f"results/clouds/{o}.ply" for o in batch.objects],
+            clouds=[LAYOUT.cloud.format(object=o) for o in batch.objects],
         params:
             batch=batch.name,
             objects=list(batch.objects),
@@ -28,7 +28,7 @@ for batch in BATCHES:
         log:
             log_path("clouds", batch.name),
         benchmark:
-            f"results/benchmarks/rules/cloud/{batch.name}.tsv"
+            LAYOUT.benchmark("cloud", batch.name)
         group:
             "per_object"
         threads: 1

@@ -6,10 +6,12 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from cloudsig.batches import batch_objects
+from cloudsig.catalog import figures as figcat
+from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES, GROUP_NAMES, VECTOR_NAMES
+from cloudsig.catalog.layout import RESULTS as LAYOUT
+from cloudsig.catalog.models import MODEL_FAMILIES, MODELS as MODEL_CATALOG, hyperparameter_sections
 from cloudsig.config import check_config, validate_schema
-from cloudsig.features.distributions import DESCRIPTORS as FIG_DESCRIPTORS
 from cloudsig.features.extraction import feature_params as features_of_config
-from cloudsig.figures import catalog as figcat
 from cloudsig.provenance import code_digest
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -22,16 +24,7 @@ check_config(config)
 
 VECTORS = config["learning"]["vectors"]
 MODELS = config["learning"]["models"]
-GROUPS = [
-    "size_class",
-    "symmetry",
-    "distance",
-    "angle",
-    "torsion",
-    "area",
-    "volume",
-    "polynomial",
-]
+GROUPS = list(GROUP_NAMES)
 SYNTHETIC = config["dataset"]["kind"] == "synthetic"
 
 
@@ -53,7 +46,7 @@ def _synthetic_plan():
             "source": spec.source,
             "seed": spec.seed,
             "split": "all",
-            "path": f"results/dataset/meshes/{spec.object_id}.ply",
+            "path": LAYOUT.mesh.format(object=spec.object_id),
         }
         for spec in plan
     }
@@ -103,7 +96,7 @@ def release_default_job_rate_limit(workflow):
 
 
 def log_path(stage, name):
-    return f"results/logs/{stage}/{name}.log"
+    return LAYOUT.log(stage, name)
 
 
 @functools.lru_cache(maxsize=4)
@@ -136,8 +129,8 @@ def cloud_batch_inputs(batch):
     inputs: with tens of thousands of them, Snakemake would stat every one on every job
     selection. They are tracked by :func:`raw_files_digest` instead."""
     inputs = {
-        "manifest": ancient("results/dataset/manifest.tsv"),
-        "excluded": ancient("results/dataset/excluded.tsv"),
+        "manifest": ancient(LAYOUT.manifest),
+        "excluded": ancient(LAYOUT.excluded),
     }
     if SYNTHETIC:
         inputs["raw"] = [OBJECTS[o]["path"] for o in batch.objects]
@@ -185,9 +178,9 @@ def listing_digest():
     return hashlib.blake2b(text.encode("utf-8", "surrogateescape"), digest_size=10).hexdigest()
 
 
-def batch_index(stage, batch):
+def batch_index(folder, batch):
     """The index file of a batch's cloud or features job (named by its membership)."""
-    return f"results/{stage}/batches/{batch.name}.{batch.membership}.json"
+    return LAYOUT.batch_index(folder, batch.name, batch.membership)
 
 
 def feature_batch_indexes():
@@ -207,7 +200,7 @@ def invariance_rows(wildcards):
         config["invariance"]["n_objects"],
         config["seed"],
     )
-    return expand("results/reports/invariance/{object}.json", object=picked)
+    return expand(LAYOUT.invariance_object, object=picked)
 
 
 def invariance_object_seed(wildcards):
@@ -221,52 +214,58 @@ def feature_params():
 
 
 def dataset_targets():
-    return [
-        "results/dataset/manifest.tsv",
-        "results/dataset/excluded.tsv",
-        "results/dataset/contact_sheet.png",
-    ]
+    return [LAYOUT.manifest, LAYOUT.excluded, LAYOUT.contact_sheet("png")]
 
 
 def feature_targets():
-    return expand(
-        "results/matrices/{vector}.{ext}",
-        vector=["fourier_polynomial", "gaussian_sinusoid_polynomial"],
-        ext=["parquet", "arff"],
-    ) + ["results/reports/invariance.csv"]
+    """Both matrices of Table 4.3 (whatever learning.vectors says) and the invariance report."""
+    return [
+        *(LAYOUT.matrix(ext).format(vector=v) for v in VECTOR_NAMES for ext in ("parquet", "arff")),
+        LAYOUT.invariance,
+    ]
 
 
 def model_run_inputs(wildcards):
     """The vector's matrix; for a stacking model also the vector's shared base layer (5.2.2)."""
-    inputs = {"matrix": f"results/matrices/{wildcards.vector}.parquet"}
-    if wildcards.model.startswith("stacking_"):
-        inputs["base_layers"] = f"results/learning/stacking_base/{wildcards.vector}.parquet"
+    inputs = {"matrix": LAYOUT.matrix().format(vector=wildcards.vector)}
+    if MODEL_CATALOG[wildcards.model].family == "stacking":
+        inputs["base_layers"] = LAYOUT.stacking_base.format(vector=wildcards.vector)
     return inputs
+
+
+def hyperparameters_of(models):
+    """The ``learning.hyperparameters`` sections that building any of ``models`` reads: a job's
+    hyperparameter param, so that a change to one section re-runs only the jobs that read it."""
+    configured = config["learning"]["hyperparameters"]
+    return {s: configured[s] for s in hyperparameter_sections(models) if s in configured}
+
+
+def model_hyperparameters(wildcards):
+    """The hyperparameter sections of one model run's model (cloudsig.catalog.models)."""
+    return hyperparameters_of([wildcards.model])
 
 
 def learning_targets():
     return [
-        "results/learning/summary.csv",
-        "results/impact/best_models.json",
-        *expand("results/impact/{vector}/subtraction.csv", vector=VECTORS),
-        *expand("results/impact/{vector}/singleton.csv", vector=VECTORS),
-        *expand("results/impact/{vector}/attribute_selection.json", vector=VECTORS),
-        *expand("results/models/{vector}.skops", vector=VECTORS),
+        LAYOUT.learning_summary,
+        LAYOUT.best_models,
+        *expand(LAYOUT.impact_table, vector=VECTORS, analysis=["subtraction", "singleton"]),
+        *expand(LAYOUT.attribute_selection, vector=VECTORS),
+        *expand(LAYOUT.final_model, vector=VECTORS),
     ]
 
 
 # ---------------------------------------------------------------- Figures and tables (figures.smk)
+# Numbers, file stems, report categories and labels come from the figure catalogue
+# (cloudsig.catalog.figures); the rules' outputs and figure_targets() are built from the same
+# functions, so renumbering a figure is one edit there.
 
 FIG_CONFIG = config.get("figures", {}) or {}
 FIG_STYLE = dict(FIG_CONFIG.get("style", {}) or {})
-FIG_EXAMPLE_CLASSES = list(dict.fromkeys(FIG_CONFIG.get("example_objects") or ["boot", "chair", "clip", "glass_bottle", "truck"]))
-#: The classes of the dissertation's Tables 4.1 / 4.2, whatever figures.example_objects says.
-DISSERTATION_EXAMPLES = ["boot", "chair", "clip", "glass_bottle", "truck"]
+FIG_EXAMPLE_CLASSES = list(dict.fromkeys(FIG_CONFIG.get("example_objects") or figcat.DISSERTATION_EXAMPLES))
 FIG_MODEL_SPECS = figcat.model_figures(MODELS)
 FIG_IMPACT_SPECS = figcat.impact_figures(VECTORS)
-FIG = "results/figures"
-TAB = "results/tables"
-TABLE_EXTS = ("csv", "md", "html")
+FIG_DESCRIPTORS = DESCRIPTOR_NAMES
 
 
 def fig_example_slots():
@@ -285,12 +284,17 @@ def fig_example_slots():
 FIG_SLOTS = fig_example_slots()
 
 
-def fig_example_objects():
-    """Example class -> its first object in the manifest (classes present only)."""
+def _first_object_of(classes):
+    """Class -> its first object in the manifest, for the classes present."""
     first = {}
     for oid, row in sorted(manifest().items()):
         first.setdefault(row["class"], oid)
-    return {c: first[c] for _, c in FIG_SLOTS if c in first}
+    return {c: first[c] for c in classes if c in first}
+
+
+def fig_example_objects():
+    """Example class -> its first object in the manifest (classes present only)."""
+    return _first_object_of([c for _, c in FIG_SLOTS])
 
 
 def fig_example_inputs(kind):
@@ -298,9 +302,8 @@ def fig_example_inputs(kind):
     ``cloud.<class>`` / ``features.<class>``."""
 
     def inputs(wildcards):
-        folder = "results/clouds" if kind == "cloud" else "results/features"
-        ext = "ply" if kind == "cloud" else "json"
-        return {f"{kind}.{c}": f"{folder}/{oid}.{ext}" for c, oid in fig_example_objects().items()}
+        pattern = LAYOUT.cloud if kind == "cloud" else LAYOUT.features
+        return {f"{kind}.{c}": pattern.format(object=oid) for c, oid in fig_example_objects().items()}
 
     return inputs
 
@@ -324,33 +327,16 @@ def fig_symmetry_object():
     return object_ids()[0]
 
 
-def dissertation_example_ids():
-    """Class -> first object of the dissertation's five example classes present (for the summary)."""
-    first = {}
-    for oid, row in sorted(manifest().items()):
-        first.setdefault(row["class"], oid)
-    return {c: first[c] for c in DISSERTATION_EXAMPLES if c in first}
-
-
 def summary_inputs(wildcards):
     """The result files the summary reads (models and vectors of this configuration only)."""
-    inputs = {
-        "manifest": "results/dataset/manifest.tsv",
-        "summary": "results/learning/summary.csv",
-        "best_models": "results/impact/best_models.json",
-        "invariance": "results/reports/invariance.csv",
-    }
-    for vector in VECTORS:
-        inputs[f"{vector}.matrix"] = f"results/matrices/{vector}.parquet"
-        inputs[f"{vector}.attribute_selection"] = f"results/impact/{vector}/attribute_selection.json"
-        inputs[f"{vector}.info_gain"] = f"results/impact/{vector}/info_gain.csv"
-        inputs[f"{vector}.subtraction"] = f"results/impact/{vector}/subtraction.csv"
-        inputs[f"{vector}.singleton"] = f"results/impact/{vector}/singleton.csv"
-        for model in ("tree", "mlp"):
-            if model in MODELS:
-                inputs[f"{vector}.{model}"] = f"results/learning/runs/{vector}/{model}.json"
-    for class_name, object_id in dissertation_example_ids().items():
-        inputs[f"example.{class_name}"] = f"results/features/{object_id}.json"
+    paths = LAYOUT.summary_inputs(VECTORS, _first_object_of(figcat.DISSERTATION_EXAMPLES))
+    inputs = {key: paths[key] for key in ("manifest", "summary", "best_models", "invariance")}
+    for vector, files in paths["vectors"].items():
+        for what, path in files.items():
+            if what not in MODEL_CATALOG or what in MODELS:
+                inputs[f"{vector}.{what}"] = path
+    for class_name, path in paths["examples"].items():
+        inputs[f"example.{class_name}"] = path
     return inputs
 
 
@@ -358,36 +344,40 @@ def _stem_files(stem, exts=("png", "pdf")):
     return [f"{stem}.{ext}" for ext in exts]
 
 
+def example_figure_stems(family, descriptors=(None,)):
+    return [figcat.example_stem(family, p, c, d) for p, c in FIG_SLOTS for d in descriptors]
+
+
+def table_names():
+    """The tables this configuration can fill (Table 5.1 needs the decision tree)."""
+    return [key for key in figcat.TABLES if key != "decision_trees" or "tree" in MODELS]
+
+
 def figure_targets():
     """Every figure (PNG + PDF) and table (CSV, Markdown, HTML) of this run, and the summary."""
-    out = []
-    out += _stem_files(f"{FIG}/fig_3_1_instances_per_class")
-    out += _stem_files(f"{FIG}/fig_3_2_instances_per_size_class")
-    out += _stem_files(f"{FIG}/fig_3_3_instances_per_symmetry")
-    for p, c in FIG_SLOTS:
-        out += _stem_files(figcat.example_stem("views", p, c))
-        out += [f for d in FIG_DESCRIPTORS for f in _stem_files(figcat.example_stem("distribution", p, c, d))]
-        out += _stem_files(figcat.example_stem("poly", p, c))
-    for name in ("4_64_symmetry_directions", "4_65_symmetric_direction", "4_66_nonsymmetric_direction"):
-        out += _stem_files(f"{FIG}/fig_{name}")
-    for spec in FIG_MODEL_SPECS:
-        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
-    for spec in FIG_IMPACT_SPECS:
-        out += _stem_files(figcat.figure_stem(spec["number"], spec["name"]))
-    for vector in VECTORS:
-        out += _stem_files(f"{FIG}/fig_X_1_confusion_{vector}")
-    out += _stem_files(f"{FIG}/fig_X_2_invariance")
-    tables = ["table_3_1_classes", "table_4_1_bounding_boxes", "table_4_2_size_classes", "table_4_3_feature_vectors"]
-    if "tree" in MODELS:
-        tables.append("table_5_1_decision_trees")
-    out += [f"{TAB}/{t}.{ext}" for t in tables for ext in TABLE_EXTS]
-    out += [f"results/report/summary.{ext}" for ext in ("md", "csv", "html")]
-    out += ["results/report/config_used.yaml"]
+    stems = [figure.stem() for figure in figcat.FIGURES.values()]
+    stems += example_figure_stems("views") + example_figure_stems("distribution", FIG_DESCRIPTORS)
+    stems += example_figure_stems("poly")
+    stems += [figcat.figure_stem(s["number"], s["name"]) for s in FIG_MODEL_SPECS + FIG_IMPACT_SPECS]
+    stems += [figcat.confusion_stem(v) for v in VECTORS]
+    out = [f for stem in stems for f in _stem_files(stem)]
+    out += [f"{figcat.TABLES[t].stem()}.{ext}" for t in table_names() for ext in figcat.TABLE_EXTS]
+    out += [LAYOUT.summary(ext) for ext in ("md", "csv", "html")]
+    out += [LAYOUT.config_used]
     return out
 
 
-def _caption(name):
-    return f"../report/{name}.rst"
+def _caption(key):
+    """A report caption, named by the figure's or table's stable key."""
+    return f"../report/{key}.rst"
+
+
+def figure_files(key, **labels):
+    """``{"png": report(...), "pdf": ...}`` of one catalogue figure (cloudsig.catalog.figures.FIGURES)."""
+    figure = figcat.FIGURES[key]
+    png = report(f"{figure.stem()}.png", caption=_caption(key), category=figure.category,
+                 subcategory=figure.subcategory, labels={"figure": figure.number, **labels})
+    return {"png": png, "pdf": f"{figure.stem()}.pdf"}
 
 
 def _example_outputs(family, caption, subcategory, descriptors=(None,)):
@@ -408,10 +398,12 @@ def _poly_inputs(wildcards):
     return {**fig_example_inputs("cloud")(wildcards), **fig_example_inputs("features")(wildcards)}
 
 
-def _table(name, caption, number):
+def _table(key):
+    table = figcat.TABLES[key]
+    stem = table.stem()
     return {
-        ext: (report(f"{TAB}/{name}.html", caption=_caption(caption), category="Tables",
-                     subcategory=f"Table {number}", labels={"table": number, "format": "html"})
-              if ext == "html" else f"{TAB}/{name}.{ext}")
-        for ext in TABLE_EXTS
+        ext: (report(f"{stem}.html", caption=_caption(f"table_{key}"), category="Tables",
+                     subcategory=f"Table {table.number}", labels={"table": table.number, "format": "html"})
+              if ext == "html" else f"{stem}.{ext}")
+        for ext in figcat.TABLE_EXTS
     }

@@ -8,8 +8,8 @@ if SYNTHETIC:
 
     rule manifest:
         output:
-            manifest="results/dataset/manifest.tsv",
-            excluded="results/dataset/excluded.tsv",
+            manifest=LAYOUT.manifest,
+            excluded=LAYOUT.excluded,
             meshes=mesh_outputs(),
         params:
             code=code_digest("dataset"),
@@ -18,7 +18,7 @@ if SYNTHETIC:
         log:
             log_path("dataset", "manifest"),
         benchmark:
-            "results/benchmarks/rules/manifest.tsv"
+            LAYOUT.benchmark("manifest")
         threads: 1
         resources:
             mem_mb=1000,
@@ -32,8 +32,8 @@ else:
 
     checkpoint manifest:
         output:
-            manifest="results/dataset/manifest.tsv",
-            excluded="results/dataset/excluded.tsv",
+            manifest=LAYOUT.manifest,
+            excluded=LAYOUT.excluded,
         params:
             dataset=config["dataset"],
             seed=config["seed"],
@@ -42,7 +42,7 @@ else:
         log:
             log_path("dataset", "manifest"),
         benchmark:
-            "results/benchmarks/rules/manifest.tsv"
+            LAYOUT.benchmark("manifest")
         threads: 1
         resources:
             mem_mb=1000,
@@ -55,10 +55,10 @@ else:
 
 rule contact_sheet:
     input:
-        manifest="results/dataset/manifest.tsv",
+        manifest=LAYOUT.manifest,
     output:
-        png="results/dataset/contact_sheet.png",
-        pdf="results/dataset/contact_sheet.pdf",
+        png=LAYOUT.contact_sheet("png"),
+        pdf=LAYOUT.contact_sheet("pdf"),
     params:
         code=code_digest("figures"),
         units=config["dataset"]["units"],
@@ -66,7 +66,7 @@ rule contact_sheet:
     log:
         log_path("dataset", "contact_sheet"),
     benchmark:
-        "results/benchmarks/rules/contact_sheet.tsv"
+        LAYOUT.benchmark("contact_sheet")
     threads: 1
     resources:
         mem_mb=1000,

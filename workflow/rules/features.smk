@@ -12,19 +12,19 @@ for batch in BATCHES:
             clouds=batch_index("clouds", batch),
         output:
             index=batch_index("features", batch),
-            features=[f"results/features/{o}.json" for o in batch.objects],
+            features=[LAYOUT.features.format(object=o) for o in batch.objects],
         params:
             batch=batch.name,
             objects=list(batch.objects),
             rows=batch_rows(batch),
             features=feature_params(),
             on_bad_object=config["dataset"]["on_bad_object"],
-            cache_root="results/cache/descriptors",
+            cache_root=LAYOUT.descriptor_cache,
             code=code_digest("features"),
         log:
             log_path("features", batch.name),
         benchmark:
-            f"results/benchmarks/rules/features/{batch.name}.tsv"
+            LAYOUT.benchmark("features", batch.name)
         group:
             "per_object"
         threads: 1
@@ -43,10 +43,10 @@ for batch in BATCHES:
 
 rule invariance_object:
     input:
-        cloud="results/clouds/{object}.ply",
-        features="results/features/{object}.json",
+        cloud=LAYOUT.cloud,
+        features=LAYOUT.features,
     output:
-        rows="results/reports/invariance/{object}.json",
+        rows=LAYOUT.invariance_object,
     params:
         code=code_digest("invariance"),
         features=feature_params(),
@@ -56,7 +56,7 @@ rule invariance_object:
     log:
         log_path("invariance", "{object}"),
     benchmark:
-        "results/benchmarks/rules/invariance_object/{object}.tsv"
+        LAYOUT.benchmark("invariance_object", "{object}")
     threads: 1
     resources:
         mem_mb=1000,
@@ -71,13 +71,13 @@ rule invariance:
     input:
         rows=invariance_rows,
     output:
-        report="results/reports/invariance.csv",
+        report=LAYOUT.invariance,
     params:
         code=code_digest("invariance"),
     log:
         log_path("features", "invariance"),
     benchmark:
-        "results/benchmarks/rules/invariance.tsv"
+        LAYOUT.benchmark("invariance")
     threads: 1
     resources:
         mem_mb=1000,

@@ -1,4 +1,4 @@
-# Figures and tables of the dissertation, re-drawn from cached results (issue 5).
+# Figures and tables of the dissertation, re-drawn from cached results.
 #
 # Every rule here reads results of the upstream stages and recomputes nothing. The style of all
 # figures (config figures.style) reaches only these rules, through params, so changing a style
@@ -15,18 +15,15 @@
 
 rule fig_dataset:
     input:
-        manifest="results/dataset/manifest.tsv",
+        manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        class_png=report(f"{FIG}/fig_3_1_instances_per_class.png", caption=_caption("fig_3_1"),
-                         category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.1"}),
-        class_pdf=f"{FIG}/fig_3_1_instances_per_class.pdf",
-        size_png=report(f"{FIG}/fig_3_2_instances_per_size_class.png", caption=_caption("fig_3_2"),
-                        category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.2"}),
-        size_pdf=f"{FIG}/fig_3_2_instances_per_size_class.pdf",
-        symmetry_png=report(f"{FIG}/fig_3_3_instances_per_symmetry.png", caption=_caption("fig_3_3"),
-                            category="Chapter 3: dataset", subcategory="Figures 3.1-3.3", labels={"figure": "3.3"}),
-        symmetry_pdf=f"{FIG}/fig_3_3_instances_per_symmetry.pdf",
+        class_png=figure_files("instances_per_class")["png"],
+        class_pdf=figure_files("instances_per_class")["pdf"],
+        size_png=figure_files("instances_per_size_class")["png"],
+        size_pdf=figure_files("instances_per_size_class")["pdf"],
+        symmetry_png=figure_files("instances_per_symmetry")["png"],
+        symmetry_pdf=figure_files("instances_per_symmetry")["pdf"],
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -50,7 +47,7 @@ rule fig_views:
     input:
         unpack(fig_example_inputs("cloud")),
     output:
-        **_example_outputs("views", "fig_4_views", "Figures 4.2-4.6: views and bounding box"),
+        **_example_outputs("views", "views", "Figures 4.2-4.6: views and bounding box"),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -70,7 +67,7 @@ rule fig_distributions:
     input:
         unpack(fig_example_inputs("features")),
     output:
-        **_example_outputs("distribution", "fig_4_distributions", "Figures 4.8-4.58: shape distributions",
+        **_example_outputs("distribution", "distributions", "Figures 4.8-4.58: shape distributions",
                            FIG_DESCRIPTORS),
     params:
         code=code_digest("figures"),
@@ -92,7 +89,7 @@ rule fig_poly:
     input:
         unpack(_poly_inputs),
     output:
-        **_example_outputs("poly", "fig_4_poly", "Figures 4.59-4.63: Poly(5,5) surfaces"),
+        **_example_outputs("poly", "poly", "Figures 4.59-4.63: Poly(5,5) surfaces"),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -110,21 +107,15 @@ rule fig_poly:
 
 rule fig_symmetry:
     input:
-        cloud=lambda w: f"results/clouds/{fig_symmetry_object()}.ply",
-        features=lambda w: f"results/features/{fig_symmetry_object()}.json",
+        cloud=lambda w: LAYOUT.cloud.format(object=fig_symmetry_object()),
+        features=lambda w: LAYOUT.features.format(object=fig_symmetry_object()),
     output:
-        directions_png=report(f"{FIG}/fig_4_64_symmetry_directions.png", caption=_caption("fig_4_64"),
-                              category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
-                              labels={"figure": "4.64"}),
-        directions_pdf=f"{FIG}/fig_4_64_symmetry_directions.pdf",
-        symmetric_png=report(f"{FIG}/fig_4_65_symmetric_direction.png", caption=_caption("fig_4_65"),
-                             category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
-                             labels={"figure": "4.65"}),
-        symmetric_pdf=f"{FIG}/fig_4_65_symmetric_direction.pdf",
-        nonsymmetric_png=report(f"{FIG}/fig_4_66_nonsymmetric_direction.png", caption=_caption("fig_4_66"),
-                                category="Chapter 4: features", subcategory="Figures 4.64-4.66: degree of symmetry",
-                                labels={"figure": "4.66"}),
-        nonsymmetric_pdf=f"{FIG}/fig_4_66_nonsymmetric_direction.pdf",
+        directions_png=figure_files("symmetry_directions")["png"],
+        directions_pdf=figure_files("symmetry_directions")["pdf"],
+        symmetric_png=figure_files("symmetric_direction")["png"],
+        symmetric_pdf=figure_files("symmetric_direction")["pdf"],
+        nonsymmetric_png=figure_files("nonsymmetric_direction")["png"],
+        nonsymmetric_pdf=figure_files("nonsymmetric_direction")["pdf"],
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -145,10 +136,10 @@ rule fig_symmetry:
 
 rule fig_models:
     input:
-        summary="results/learning/summary.csv",
+        summary=LAYOUT.learning_summary,
     output:
         png=[
-            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("fig_5_models"),
+            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("models"),
                    category="Chapter 5: learning", subcategory="Figures 5.1-5.9: model comparison",
                    labels={"figure": s["number"], "title": s["title"]})
             for s in FIG_MODEL_SPECS
@@ -172,10 +163,10 @@ rule fig_models:
 
 rule fig_impact:
     input:
-        tables=list(dict.fromkeys(f"results/impact/{s['vector']}/{s['analysis']}.csv" for s in FIG_IMPACT_SPECS)),
+        tables=list(dict.fromkeys(LAYOUT.impact_table.format(**s) for s in FIG_IMPACT_SPECS)),
     output:
         png=[
-            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("fig_5_impact"),
+            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("impact"),
                    category="Chapter 5: learning", subcategory="Figures 5.10-5.17: feature impact",
                    labels={"figure": s["number"], "analysis": s["analysis"], "vector": s["vector"],
                            "metric": s["metric"]})
@@ -199,16 +190,16 @@ rule fig_impact:
 
 rule fig_confusion:
     input:
-        best="results/impact/best_models.json",
-        runs=expand("results/learning/runs/{vector}/{model}.json", vector=VECTORS, model=MODELS),
+        best=LAYOUT.best_models,
+        runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=MODELS),
     output:
         png=[
-            report(f"{FIG}/fig_X_1_confusion_{v}.png", caption=_caption("fig_x_confusion"),
+            report(f"{figcat.confusion_stem(v)}.png", caption=_caption("confusion"),
                    category="Beyond the dissertation", subcategory="Confusion matrices",
-                   labels={"figure": "X.1", "vector": v})
+                   labels={"figure": figcat.CONFUSION_NUMBER, "vector": v})
             for v in VECTORS
         ],
-        pdf=[f"{FIG}/fig_X_1_confusion_{v}.pdf" for v in VECTORS],
+        pdf=[f"{figcat.confusion_stem(v)}.pdf" for v in VECTORS],
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -227,11 +218,9 @@ rule fig_confusion:
 
 rule fig_invariance:
     input:
-        report="results/reports/invariance.csv",
+        report=LAYOUT.invariance,
     output:
-        png=report(f"{FIG}/fig_X_2_invariance.png", caption=_caption("fig_x_invariance"),
-                   category="Beyond the dissertation", subcategory="Invariance", labels={"figure": "X.2"}),
-        pdf=f"{FIG}/fig_X_2_invariance.pdf",
+        **figure_files("invariance"),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -251,9 +240,9 @@ rule fig_invariance:
 
 rule table_classes:
     input:
-        manifest="results/dataset/manifest.tsv",
+        manifest=LAYOUT.manifest,
     output:
-        **_table("table_3_1_classes", "table_3_1", "3.1"),
+        **_table("classes"),
     params:
         code=code_digest("figures"),
         synthetic=SYNTHETIC,
@@ -272,7 +261,7 @@ rule table_bounding_boxes:
     input:
         unpack(fig_example_inputs("features")),
     output:
-        **_table("table_4_1_bounding_boxes", "table_4_1", "4.1"),
+        **_table("bounding_boxes"),
     params:
         code=code_digest("figures"),
         examples=fig_example_params,
@@ -289,10 +278,10 @@ rule table_bounding_boxes:
 
 rule table_size_classes:
     input:
-        manifest="results/dataset/manifest.tsv",
+        manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        **_table("table_4_2_size_classes", "table_4_2", "4.2"),
+        **_table("size_classes"),
     params:
         code=code_digest("figures"),
         thresholds=config["size_classes"]["thresholds_cm3"],
@@ -310,9 +299,9 @@ rule table_size_classes:
 
 rule table_feature_vectors:
     input:
-        matrices=expand("results/matrices/{vector}.parquet", vector=VECTORS),
+        matrices=expand(LAYOUT.matrix(), vector=VECTORS),
     output:
-        **_table("table_4_3_feature_vectors", "table_4_3", "4.3"),
+        **_table("feature_vectors"),
     params:
         code=code_digest("figures"),
         vectors=VECTORS,
@@ -329,9 +318,9 @@ rule table_feature_vectors:
 
 rule table_decision_trees:
     input:
-        runs=expand("results/learning/runs/{vector}/tree.json", vector=VECTORS),
+        runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=["tree"]),
     output:
-        **_table("table_5_1_decision_trees", "table_5_1", "5.1"),
+        **_table("decision_trees"),
     params:
         code=code_digest("figures"),
         vectors=VECTORS,

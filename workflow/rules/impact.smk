@@ -1,19 +1,23 @@
 # Phase 3 (5.3): best model per vector, attribute selection, subtraction, singleton training,
-# and the retrained best model that `cloudsig predict` loads.
+# and the retrained best model that `cloudsig predict` loads. Attribute selection reads the
+# decision tree's hyperparameters only. The impact analyses and the final model train the
+# vector's best model, which is known only once best_models.json exists, so they take every
+# model section (a change to any model rewrites the summary and best_models.json, which
+# re-runs them in any case).
 
 
 rule best_models:
     input:
-        summary="results/learning/summary.csv",
+        summary=LAYOUT.learning_summary,
     output:
-        best="results/impact/best_models.json",
+        best=LAYOUT.best_models,
     params:
         code=code_digest("learning"),
         rule=config["impact"]["selection_rule"],
     log:
         log_path("impact", "best_models"),
     benchmark:
-        "results/benchmarks/rules/best_models.tsv"
+        LAYOUT.benchmark("best_models")
     threads: 1
     resources:
         mem_mb=500,
@@ -26,19 +30,19 @@ rule best_models:
 
 rule attribute_selection:
     input:
-        matrix="results/matrices/{vector}.parquet",
+        matrix=LAYOUT.matrix("parquet"),
     output:
-        selection="results/impact/{vector}/attribute_selection.json",
-        ranking="results/impact/{vector}/info_gain.csv",
-        groups="results/impact/{vector}/info_gain_groups.csv",
+        selection=LAYOUT.attribute_selection,
+        ranking=LAYOUT.info_gain,
+        groups=LAYOUT.info_gain_groups,
     params:
         code=code_digest("learning"),
-        hyperparameters=config["learning"]["hyperparameters"],
+        hyperparameters=hyperparameters_of(["tree"]),
         seed=config["seed"],
     log:
         log_path("impact", "{vector}.attribute_selection"),
     benchmark:
-        "results/benchmarks/rules/attribute_selection/{vector}.tsv"
+        LAYOUT.benchmark("attribute_selection", "{vector}")
     threads: 1
     resources:
         mem_mb=2000,
@@ -51,11 +55,11 @@ rule attribute_selection:
 
 rule impact_analysis:
     input:
-        matrix="results/matrices/{vector}.parquet",
-        best="results/impact/best_models.json",
+        matrix=LAYOUT.matrix("parquet"),
+        best=LAYOUT.best_models,
     output:
-        table="results/impact/{vector}/{analysis}.csv",
-        details="results/impact/{vector}/{analysis}.json",
+        table=LAYOUT.impact_table,
+        details=LAYOUT.impact_details,
     wildcard_constraints:
         analysis="subtraction|singleton",
     params:
@@ -67,7 +71,7 @@ rule impact_analysis:
     log:
         log_path("impact", "{vector}.{analysis}"),
     benchmark:
-        "results/benchmarks/rules/impact_analysis/{vector}.{analysis}.tsv"
+        LAYOUT.benchmark("impact_analysis", "{vector}.{analysis}")
     threads: config["learning"]["threads"]
     resources:
         mem_mb=3000,
@@ -80,10 +84,10 @@ rule impact_analysis:
 
 rule final_model:
     input:
-        matrix="results/matrices/{vector}.parquet",
-        best="results/impact/best_models.json",
+        matrix=LAYOUT.matrix("parquet"),
+        best=LAYOUT.best_models,
     output:
-        model="results/models/{vector}.skops",
+        model=LAYOUT.final_model,
     params:
         code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
@@ -94,7 +98,7 @@ rule final_model:
     log:
         log_path("impact", "{vector}.final_model"),
     benchmark:
-        "results/benchmarks/rules/final_model/{vector}.tsv"
+        LAYOUT.benchmark("final_model", "{vector}")
     threads: 1
     resources:
         mem_mb=3000,

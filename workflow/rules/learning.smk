@@ -1,21 +1,24 @@
 # Phase 3 (5.2): every model cross-validated on every feature vector, and their summary.
 # The three stacking runs of a vector share one base layer (rule stacking_base_layer).
+# Each job's hyperparameter param holds only the sections its models read
+# (cloudsig.catalog.models), so changing, say, the network's epochs re-runs the network-based
+# runs and not the tree or forest runs.
 
 
 rule stacking_base_layer:
     input:
-        matrix="results/matrices/{vector}.parquet",
+        matrix=LAYOUT.matrix("parquet"),
     output:
-        layers="results/learning/stacking_base/{vector}.parquet",
+        layers=LAYOUT.stacking_base,
     params:
         code=code_digest("learning"),
-        hyperparameters=config["learning"]["hyperparameters"],
+        hyperparameters=hyperparameters_of(MODEL_FAMILIES["stacking"]),
         evaluation=config["evaluation"],
         seed=config["seed"],
     log:
         log_path("learning", "{vector}.stacking_base_layer"),
     benchmark:
-        "results/benchmarks/rules/stacking_base_layer/{vector}.tsv"
+        LAYOUT.benchmark("stacking_base_layer", "{vector}")
     threads: config["learning"]["threads"]
     resources:
         mem_mb=1500,
@@ -30,17 +33,17 @@ rule model_run:
     input:
         unpack(model_run_inputs),
     output:
-        metrics="results/learning/runs/{vector}/{model}.json",
-        predictions="results/learning/runs/{vector}/{model}.parquet",
+        metrics=LAYOUT.run_metrics,
+        predictions=LAYOUT.run_predictions,
     params:
         code=code_digest("learning"),
-        hyperparameters=config["learning"]["hyperparameters"],
+        hyperparameters=model_hyperparameters,
         evaluation=config["evaluation"],
         seed=config["seed"],
     log:
         log_path("learning", "{vector}.{model}"),
     benchmark:
-        "results/benchmarks/rules/model_run/{vector}.{model}.tsv"
+        LAYOUT.benchmark("model_run", "{vector}.{model}")
     threads: config["learning"]["threads"]
     resources:
         mem_mb=1500,
@@ -53,15 +56,15 @@ rule model_run:
 
 rule learning_summary:
     input:
-        runs=expand("results/learning/runs/{vector}/{model}.json", vector=VECTORS, model=MODELS),
+        runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=MODELS),
     output:
-        summary="results/learning/summary.csv",
+        summary=LAYOUT.learning_summary,
     params:
         code=code_digest("learning"),
     log:
         log_path("learning", "summary"),
     benchmark:
-        "results/benchmarks/rules/learning_summary.tsv"
+        LAYOUT.benchmark("learning_summary")
     threads: 1
     resources:
         mem_mb=500,

@@ -3,12 +3,12 @@
 
 rule matrix:
     input:
-        manifest="results/dataset/manifest.tsv",
+        manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        parquet="results/matrices/{vector}.parquet",
-        arff="results/matrices/{vector}.arff",
-        excluded="results/matrices/{vector}.excluded.tsv",
+        parquet=LAYOUT.matrix("parquet"),
+        arff=LAYOUT.matrix("arff"),
+        excluded=LAYOUT.matrix_excluded,
     params:
         code=code_digest("matrix"),
         on_bad_object=config["dataset"]["on_bad_object"],
@@ -17,7 +17,7 @@ rule matrix:
     log:
         log_path("matrices", "{vector}"),
     benchmark:
-        "results/benchmarks/rules/matrix/{vector}.tsv"
+        LAYOUT.benchmark("matrix", "{vector}")
     threads: 1
     resources:
         mem_mb=1000,

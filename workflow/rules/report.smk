@@ -6,10 +6,10 @@ rule reproduction_summary:
     input:
         unpack(summary_inputs),
     output:
-        md=report("results/report/summary.md", caption="../report/summary.rst",
+        md=report(LAYOUT.summary("md"), caption="../report/summary.rst",
                   category="Reproduction summary", labels={"file": "summary (Markdown)"}),
-        csv="results/report/summary.csv",
-        html=report("results/report/summary.html", caption="../report/summary.rst",
+        csv=LAYOUT.summary("csv"),
+        html=report(LAYOUT.summary("html"), caption="../report/summary.rst",
                     category="Reproduction summary", labels={"file": "summary (HTML)"}),
     params:
         code=code_digest("figures"),
@@ -27,7 +27,7 @@ rule reproduction_summary:
 
 rule config_used:
     output:
-        config=report("results/report/config_used.yaml", caption="../report/config_used.rst",
+        config=report(LAYOUT.config_used, caption="../report/config_used.rst",
                       category="Reproduction summary", labels={"file": "configuration used"}),
     params:
         code=code_digest("figures"),

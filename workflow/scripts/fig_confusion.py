@@ -7,7 +7,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
-    from cloudsig.figures.catalog import MODEL_LABELS, VECTOR_LABELS, class_order, describe
+    from cloudsig.catalog.figures import CONFUSION_NUMBER, MODEL_LABELS, VECTOR_LABELS, class_order, describe
     from cloudsig.figures.learning import plot_confusion
 
     best = json.loads(Path(snakemake.input.best).read_text(encoding="utf-8"))["best"]
@@ -17,7 +17,7 @@ def main(snakemake):
         metrics = json.loads(Path(path).read_text(encoding="utf-8"))
         cm = metrics["confusion_matrix"]
         order = class_order(cm["labels"], synthetic=snakemake.params.synthetic)
-        title = f"Figure X.1: confusion matrix, {describe(MODEL_LABELS, model)} on {describe(VECTOR_LABELS, vector)}"
+        title = f"Figure {CONFUSION_NUMBER}: confusion matrix, {describe(MODEL_LABELS, model)} on {describe(VECTOR_LABELS, vector)}"
         plot_confusion(cm["labels"], cm["matrix"], order, title, [png, pdf], snakemake.params.style,
                        synthetic=snakemake.params.synthetic)
 

@@ -14,6 +14,7 @@ def main(snakemake):
         plot_size_classes,
         plot_symmetry_histogram,
     )
+    from cloudsig.catalog.figures import FIGURES
     from cloudsig.data.generator import CLASS_COUNTS
 
     rows = read_table(snakemake.input.manifest)
@@ -24,15 +25,18 @@ def main(snakemake):
     order += sorted(c for c in counts if c not in set(order))
     style = snakemake.params.style
     out = snakemake.output
-    plot_class_counts({c: counts[c] for c in order}, [out.class_png, out.class_pdf], style, number="3.1")
+    plot_class_counts({c: counts[c] for c in order}, [out.class_png, out.class_pdf], style,
+                      number=FIGURES["instances_per_class"].number)
     sizes, symmetry = [], []
     for path in indexed_files(snakemake.input.feature_batches):
         document = json.loads(Path(path).read_text(encoding="utf-8"))
         if "features" in document:
             sizes.append(document["features"]["size_class"])
             symmetry.append(document["features"]["symmetry"])
-    plot_size_classes(sizes, [out.size_png, out.size_pdf], snakemake.params.thresholds, style, number="3.2")
-    plot_symmetry_histogram(symmetry, [out.symmetry_png, out.symmetry_pdf], style, number="3.3")
+    plot_size_classes(sizes, [out.size_png, out.size_pdf], snakemake.params.thresholds, style,
+                      number=FIGURES["instances_per_size_class"].number)
+    plot_symmetry_histogram(symmetry, [out.symmetry_png, out.symmetry_pdf], style,
+                            number=FIGURES["instances_per_symmetry"].number)
 
 
 run(snakemake, main)  # noqa: F821

@@ -8,7 +8,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
-    from cloudsig.figures.catalog import example_number
+    from cloudsig.catalog.figures import example_number
     from cloudsig.figures.objects import plot_distribution
     from cloudsig.figures.style import plot_placeholder
 

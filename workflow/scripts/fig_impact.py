@@ -6,7 +6,7 @@ from _glue import run
 def main(snakemake):
     import pandas as pd
 
-    from cloudsig.figures.catalog import MODEL_LABELS, VECTOR_LABELS, describe
+    from cloudsig.catalog.figures import MODEL_LABELS, VECTOR_LABELS, describe
     from cloudsig.figures.learning import plot_impact
 
     for spec, png, pdf in zip(snakemake.params.specs, snakemake.output.png, snakemake.output.pdf):

@@ -7,7 +7,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
-    from cloudsig.figures.catalog import example_number
+    from cloudsig.catalog.figures import example_number
     from cloudsig.figures.objects import plot_poly_surface
     from cloudsig.figures.style import plot_placeholder
     from cloudsig.features.geometry import normalize

@@ -8,6 +8,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
+    from cloudsig.catalog.figures import FIGURES
     from cloudsig.figures.symmetry import choose_directions, closest_direction, plot_direction, plot_directions
     from cloudsig.features.geometry import normalize
     from cloudsig.data.io import read_ply_points
@@ -15,7 +16,8 @@ def main(snakemake):
 
     out, style = snakemake.output, snakemake.params.style
     plot_directions([out.directions_png, out.directions_pdf], style,
-                    title="Figure 4.64: 13 critical directions (solid) and their mirrors (dashed)")
+                    title=f"Figure {FIGURES['symmetry_directions'].number}: 13 critical directions (solid) "
+                    "and their mirrors (dashed)")
     document = json.loads(Path(snakemake.input.features).read_text(encoding="utf-8"))
     params = document["parameters"]
     norm, sym = params["normalization"], params["symmetry"]
@@ -25,8 +27,8 @@ def main(snakemake):
                                int(sym["n_rotations"]))
     symmetric, nonsymmetric = choose_directions(details)
     for choice, png, pdf, what, number in (
-        (symmetric, out.symmetric_png, out.symmetric_pdf, "symmetric", "4.65"),
-        (nonsymmetric, out.nonsymmetric_png, out.nonsymmetric_pdf, "non-symmetric", "4.66"),
+        (symmetric, out.symmetric_png, out.symmetric_pdf, "symmetric", FIGURES["symmetric_direction"].number),
+        (nonsymmetric, out.nonsymmetric_png, out.nonsymmetric_pdf, "non-symmetric", FIGURES["nonsymmetric_direction"].number),
     ):
         title = f"Figure {number}: {snakemake.params.title}"
         if choice is None:  # e.g. a cloud with no symmetric direction: show the closest one

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.figures.catalog import example_number
+    from cloudsig.catalog.figures import example_number
     from cloudsig.figures.objects import plot_views
     from cloudsig.figures.style import plot_placeholder
     from cloudsig.data.io import read_ply_points

@@ -7,6 +7,7 @@ def main(snakemake):
     import json
     from pathlib import Path
 
+    from cloudsig.catalog.figures import TABLES
     from cloudsig.figures.tables import bounding_box_table, write_table
 
     examples = []
@@ -18,7 +19,7 @@ def main(snakemake):
             examples.append({**example, "features": document["features"]})
     frame = bounding_box_table(examples)
     out = snakemake.output
-    write_table(frame, out.csv, out.md, title="Table 4.1: bounding boxes of the example objects",
+    write_table(frame, out.csv, out.md, title=TABLES["bounding_boxes"].heading,
                 note="Length, width and height are the cloud's extents along x, y and z (4.3.2), in mm.",
                 html_path=out.html)
 

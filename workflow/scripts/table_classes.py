@@ -5,13 +5,14 @@ from _glue import run
 
 def main(snakemake):
     from cloudsig.data.dataset import read_table
+    from cloudsig.catalog.figures import TABLES
     from cloudsig.figures.tables import class_table, write_table
     from cloudsig.data.generator import CLASS_COUNTS
 
     classes = [row["class"] for row in read_table(snakemake.input.manifest)]
     frame = class_table(classes, order=list(CLASS_COUNTS) if snakemake.params.synthetic else None)
     out = snakemake.output
-    write_table(frame, out.csv, out.md, title="Table 3.1: object classes and number of instances",
+    write_table(frame, out.csv, out.md, title=TABLES["classes"].heading,
                 note=f"{int(frame['instances'].sum())} objects in {len(frame)} classes (from results/dataset/manifest.tsv).",
                 html_path=out.html)
 

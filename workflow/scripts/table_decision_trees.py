@@ -7,13 +7,14 @@ def main(snakemake):
     import json
     from pathlib import Path
 
+    from cloudsig.catalog.figures import TABLES
     from cloudsig.figures.tables import decision_tree_table, write_table
 
     runs = {v: json.loads(Path(p).read_text(encoding="utf-8"))
             for v, p in zip(snakemake.params.vectors, snakemake.input.runs)}
     frame = decision_tree_table(runs)
     out = snakemake.output
-    write_table(frame, out.csv, out.md, title="Table 5.1: decision tree specifications",
+    write_table(frame, out.csv, out.md, title=TABLES["decision_trees"].heading,
                 note="From results/learning/runs/{vector}/tree.json: cross-validated accuracy and ROC area; "
                      "building time, leaves and nodes of the tree fitted on all objects.", html_path=out.html)
 

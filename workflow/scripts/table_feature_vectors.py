@@ -7,6 +7,7 @@ def main(snakemake):
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    from cloudsig.catalog.figures import TABLES
     from cloudsig.figures.tables import feature_vector_table, write_table
 
     columns, nominal = {}, {}
@@ -17,7 +18,7 @@ def main(snakemake):
         nominal[vector] = [f.name for f in fields if not (pa.types.is_floating(f.type) or pa.types.is_integer(f.type))]
     frame = feature_vector_table(columns, nominal)
     out = snakemake.output
-    write_table(frame, out.csv, out.md, title="Table 4.3: feature vector specifications",
+    write_table(frame, out.csv, out.md, title=TABLES["feature_vectors"].heading,
                 note="Counted from the attribute columns of results/matrices/{vector}.parquet.", html_path=out.html)
 
 

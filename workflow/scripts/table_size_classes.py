@@ -8,6 +8,7 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.batches import indexed_files
+    from cloudsig.catalog.figures import TABLES
     from cloudsig.figures.tables import size_class_table, write_table
 
     objects = []
@@ -19,7 +20,7 @@ def main(snakemake):
                             "size_class": f["size_class"], "volume_cm3": float(f["bbox_volume_cm3"])})
     frame = size_class_table(objects, snakemake.params.thresholds, preferred=snakemake.params.preferred)
     out = snakemake.output
-    write_table(frame, out.csv, out.md, title="Table 4.2: size-class thresholds and an example object per class",
+    write_table(frame, out.csv, out.md, title=TABLES["size_classes"].heading,
                 note="Bounding-box volume in cm³; lower bounds inclusive (config size_classes.thresholds_cm3). "
                      "Example: a Chapter 4 example object where one falls in the class, else the object "
                      "closest to the class's geometric centre.",

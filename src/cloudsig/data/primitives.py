@@ -20,6 +20,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.data.mesh import Mesh
+from cloudsig.rotations import axis_angle_matrix as rotation_matrix
+from cloudsig.rotations import quaternion_matrix
 
 __all__ = [
     "box",
@@ -52,17 +54,6 @@ _EPS = 1e-12
 # --------------------------------------------------------------------------------------------
 # Rotations
 # --------------------------------------------------------------------------------------------
-def rotation_matrix(axis: ArrayLike, angle: float) -> NDArray[np.float64]:
-    """Proper rotation (3, 3) by ``angle`` radians about ``axis`` (Rodrigues' formula)."""
-    a = np.asarray(axis, dtype=np.float64)
-    norm = np.linalg.norm(a)
-    if norm < _EPS:
-        raise ValueError("rotation axis must be non-zero")
-    x, y, z = a / norm
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
-
-
 def rotation_from_z(direction: ArrayLike) -> NDArray[np.float64]:
     """Proper rotation that maps the ``+z`` axis onto the unit vector of ``direction``."""
     d = np.asarray(direction, dtype=np.float64)
@@ -83,14 +74,8 @@ def random_rotation(rng: np.random.Generator) -> NDArray[np.float64]:
     dissertation's objects appear "with different orientations" (Section 3.5).
     """
     q = rng.standard_normal(4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    w, x, y, z = q / np.linalg.norm(q)  # drawn scalar first, so a seed keeps its rotation
+    return quaternion_matrix((x, y, z, w), normalized=True)
 
 
 def signed_volume(mesh: Mesh) -> float:

@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.data.mesh import Mesh
 from cloudsig.data.sampling import resample_points, sample_surface
+from cloudsig.rotations import matrix_quaternion, quaternion_matrix, rotation_vector_matrix
 
 __all__ = [
     "ICP_METHODS",
@@ -63,45 +64,17 @@ def quaternion_to_rotation(q: ArrayLike) -> NDArray[np.float64]:
     """Rotation matrix (3, 3) of the quaternion ``q = (qx, qy, qz, w)`` (Tango order, Section 3.4).
 
     ``q`` is normalized first; Hamilton convention, so ``R @ p`` rotates a column vector ``p``
-    and ``q`` and ``-q`` give the same matrix. This is the transpose of the 3x3 block printed in
-    Section 3.4, which is written for row vectors (see docs/deviations.d/scan.md).
+    and ``q`` and ``-q`` give the same matrix (:func:`cloudsig.rotations.quaternion_matrix`).
+    This is the transpose of the 3x3 block printed in Section 3.4, which is written for row
+    vectors (see docs/deviations.d/scan.md).
     """
-    qa = np.asarray(q, dtype=np.float64).reshape(4)
-    norm = np.linalg.norm(qa)
-    if not np.isfinite(norm) or norm == 0.0:
-        raise ValueError(f"quaternion {qa.tolist()} has no direction")
-    x, y, z, w = qa / norm
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return quaternion_matrix(q)
 
 
 def rotation_to_quaternion(rotation: ArrayLike) -> NDArray[np.float64]:
-    """Unit quaternion ``(qx, qy, qz, w)``, ``w >= 0``, of a rotation matrix (Shepperd's method)."""
-    m = np.asarray(rotation, dtype=np.float64).reshape(3, 3)
-    trace = np.trace(m)
-    # Pick the largest of 4w^2, 4x^2, 4y^2, 4z^2 for numerical stability.
-    diag = np.array([trace, m[0, 0], m[1, 1], m[2, 2]])
-    k = int(np.argmax(diag))
-    if k == 0:
-        s = 2.0 * np.sqrt(1.0 + trace)
-        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, s / 4]
-    elif k == 1:
-        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        q = [s / 4, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-    elif k == 2:
-        s = 2.0 * np.sqrt(1.0 - m[0, 0] + m[1, 1] - m[2, 2])
-        q = [(m[0, 1] + m[1, 0]) / s, s / 4, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-    else:
-        s = 2.0 * np.sqrt(1.0 - m[0, 0] - m[1, 1] + m[2, 2])
-        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4, (m[1, 0] - m[0, 1]) / s]
-    qa = np.asarray(q)
-    qa /= np.linalg.norm(qa)
-    return -qa if qa[3] < 0 else qa
+    """Unit quaternion ``(qx, qy, qz, w)``, ``w >= 0``, of a rotation matrix
+    (:func:`cloudsig.rotations.matrix_quaternion`)."""
+    return matrix_quaternion(rotation)
 
 
 def local_to_global(
@@ -172,21 +145,11 @@ def scan_poses(
     return poses
 
 
-def _axis_angle_matrix(rotvec: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Rotation matrix of a rotation vector (Rodrigues' formula)."""
-    angle = float(np.linalg.norm(rotvec))
-    if angle == 0.0:
-        return np.eye(3)
-    kx, ky, kz = rotvec / angle
-    k = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
-    return np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
-
-
 def _small_rotation(rng: np.random.Generator, sigma_rad: float) -> NDArray[np.float64]:
     """Rotation about a uniformly random axis by an angle drawn from N(0, sigma)."""
     axis = rng.normal(size=3)
     angle = rng.normal(0.0, sigma_rad)
-    return _axis_angle_matrix(angle * axis / np.linalg.norm(axis))
+    return rotation_vector_matrix(angle * axis / np.linalg.norm(axis))
 
 
 # --------------------------------------------------------------------------------------------
@@ -323,7 +286,7 @@ def _icp_point_to_plane(
         ata = np.einsum("ki,k,kj->ij", a, w, a)
         atb = np.einsum("ki,k,k->i", a, w, b)
         step = np.linalg.lstsq(ata, atb, rcond=1e-4)[0]
-        delta = _axis_angle_matrix(step[:3] / scale)
+        delta = rotation_vector_matrix(step[:3] / scale)
         # p' = centre + delta (p - centre) + t, composed onto the current transform.
         rotation = delta @ rotation
         translation = delta @ (translation - centre) + centre + step[3:]

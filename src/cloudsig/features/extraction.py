@@ -24,21 +24,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write_text
+from cloudsig.catalog.descriptors import DESCRIPTORS as CATALOG_DESCRIPTORS
+from cloudsig.catalog.descriptors import VECTORS as CATALOG_VECTORS
 from cloudsig.features.distributions import DESCRIPTORS, population_size, shape_distribution
 from cloudsig.features.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
 from cloudsig.provenance import code_digest
 
 #: Which approximation functions quantize which descriptor (4.3.5, Appendix A): Gaussian for
 #: distance, area and volume; Sinusoid for angle and torsion; Fourier for all ten.
-CURVE_MODELS: dict[str, tuple[str, ...]] = {
-    d: (("sin", "fourier") if d.rstrip("12") in ("A", "T") else ("gauss", "fourier")) for d in DESCRIPTORS
-}
+CURVE_MODELS: dict[str, tuple[str, ...]] = {name: d.fit_families for name, d in CATALOG_DESCRIPTORS.items()}
 
 #: The two feature vectors of Table 4.3 and the curve model each takes per descriptor.
-VECTORS: dict[str, dict[str, str]] = {
-    "fourier_polynomial": {d: "fourier" for d in DESCRIPTORS},
-    "gaussian_sinusoid_polynomial": {d: CURVE_MODELS[d][0] for d in DESCRIPTORS},
-}
+VECTORS: dict[str, dict[str, str]] = {name: dict(v.curve_of) for name, v in CATALOG_VECTORS.items()}
 
 
 #: The configuration sections every feature depends on (the feature stage's parameters).

@@ -13,6 +13,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from cloudsig.catalog.descriptors import SIZE_CLASSES as CATALOG_SIZE_CLASSES
 from cloudsig.errors import BadInputError, ConfigError
 
 __all__ = [
@@ -27,7 +28,7 @@ __all__ = [
 ]
 
 #: The five size classes of Table 4.2, smallest first.
-SIZE_CLASSES: tuple[str, ...] = ("very_small", "small", "medium", "large", "very_large")
+SIZE_CLASSES: tuple[str, ...] = CATALOG_SIZE_CLASSES
 
 #: Lower bounds (cm^3) of small, medium, large and very large (Table 4.2). A box volume ``v``
 #: belongs to class ``i`` when ``thresholds[i-1] <= v < thresholds[i]`` (lower bound inclusive).

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.geometry import as_points
+from cloudsig.rotations import axis_angle_matrix as rotation_matrix
 
 __all__ = [
     "CRITICAL_DIRECTIONS",
@@ -87,14 +88,6 @@ class SymmetryDetails:
     index_neg: NDArray[np.int64]
     symmetric: NDArray[np.bool_]
     centre: NDArray[np.float64]
-
-
-def rotation_matrix(axis: ArrayLike, angle_rad: float) -> NDArray[np.float64]:
-    """Rodrigues rotation matrix by ``angle_rad`` about the unit vector along ``axis``."""
-    a = np.asarray(axis, dtype=np.float64)
-    a = a / np.linalg.norm(a)
-    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-    return np.eye(3) + np.sin(angle_rad) * k + (1.0 - np.cos(angle_rad)) * (k @ k)
 
 
 _CHUNK = 1 << 15

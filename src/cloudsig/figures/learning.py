@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from cloudsig.figures.catalog import (
+from cloudsig.catalog.figures import (
     GROUP_LABELS,
     MODEL_FAMILIES,
     MODEL_LABELS,
@@ -213,7 +213,7 @@ def plot_invariance(report: Any, outputs: Paths, style: Mapping[str, Any] | None
 
 
 def _group_key(group: str) -> tuple[int, str]:
-    from cloudsig.features.distributions import DESCRIPTORS
+    from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES as DESCRIPTORS
 
     head = group.split(".")[0]
     fixed = ["bounding_box", "size_class", "symmetry", "poly_surface"]

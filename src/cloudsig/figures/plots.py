@@ -8,21 +8,14 @@ from typing import Any
 
 import numpy as np
 
-#: Axis labels with units of each descriptor's x (the fits' x).
-X_LABELS = {
-    "D": "distance (cube sides l)",
-    "A": "angle (rad)",
-    "T": "torsion angle (rad)",
-    "Ar": "sqrt(area) (l)",
-    "V": "cbrt(volume) (l)",
-}
-MODEL_LABELS = {"gauss": "Gaussian (8)", "sin": "Sinusoid (8)", "fourier": "Fourier (8)"}
+from cloudsig.catalog.descriptors import DESCRIPTORS, FIT_FAMILIES, curve_order
+
 MODEL_COLORS = {"gauss": "tab:green", "sin": "tab:green", "fourier": "tab:red"}
 
 
-def descriptor_family(descriptor: str) -> str:
-    """``D``, ``A``, ``T``, ``Ar`` or ``V``."""
-    return descriptor.rstrip("12")
+def fit_label(model: str, n_coefficients: int) -> str:
+    """A curve fit's legend label with its order, e.g. ``Gaussian (8)``."""
+    return f"{FIT_FAMILIES[model].label} ({curve_order(model, n_coefficients)})"
 
 
 def draw_distribution(ax: Any, descriptor: str, entry: Mapping[str, Any]) -> None:
@@ -42,10 +35,10 @@ def draw_distribution(ax: Any, descriptor: str, entry: Mapping[str, Any]) -> Non
             evaluate(model, coefficients, fine),
             color=MODEL_COLORS[model],
             lw=1.2,
-            label=f"{MODEL_LABELS[model]} R²={fit['r2']:.3f}",
+            label=f"{fit_label(model, len(coefficients))} R²={fit['r2']:.3f}",
         )
     ax.set_title(descriptor)
-    ax.set_xlabel(X_LABELS[descriptor_family(descriptor)])
+    ax.set_xlabel(DESCRIPTORS[descriptor].axis_label)
     ax.set_ylabel("probability per bin")
     ax.legend(fontsize="x-small", loc="best")
 

@@ -17,7 +17,8 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-from cloudsig.figures.catalog import MODEL_FAMILIES, MODEL_LABELS, VECTOR_SHORT, describe
+from cloudsig.catalog.layout import Layout
+from cloudsig.catalog.figures import MODEL_FAMILIES, MODEL_LABELS, VECTOR_SHORT, describe
 
 __all__ = [
     "COLUMNS",
@@ -68,30 +69,12 @@ def load_dissertation_numbers(path: str | os.PathLike[str] | None = None) -> lis
 # --------------------------------------------------------------------------- inputs
 def default_paths(results: str | os.PathLike[str], vectors: Sequence[str] = VECTORS,
                   examples: Mapping[str, str] | None = None) -> dict[str, Any]:
-    """The result files the summary reads, in the workflow's layout under ``results``.
+    """The result files the summary reads, in the workflow's layout under ``results``
+    (:meth:`cloudsig.catalog.layout.Layout.summary_inputs`).
 
     ``examples`` maps a Chapter 4 example class to its object id.
     """
-    r = Path(results)
-    return {
-        "manifest": r / "dataset/manifest.tsv",
-        "summary": r / "learning/summary.csv",
-        "best_models": r / "impact/best_models.json",
-        "invariance": r / "reports/invariance.csv",
-        "examples": {c: r / f"features/{o}.json" for c, o in (examples or {}).items()},
-        "vectors": {
-            v: {
-                "matrix": r / f"matrices/{v}.parquet",
-                "tree": r / f"learning/runs/{v}/tree.json",
-                "mlp": r / f"learning/runs/{v}/mlp.json",
-                "attribute_selection": r / f"impact/{v}/attribute_selection.json",
-                "info_gain": r / f"impact/{v}/info_gain.csv",
-                "subtraction": r / f"impact/{v}/subtraction.csv",
-                "singleton": r / f"impact/{v}/singleton.csv",
-            }
-            for v in vectors
-        },
-    }
+    return Layout(str(results)).summary_inputs(vectors, examples)
 
 
 class Missing(Exception):

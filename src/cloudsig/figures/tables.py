@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from cloudsig.atomic import atomic_write_text
-from cloudsig.figures.catalog import VECTOR_LABELS, describe
+from cloudsig.catalog.figures import VECTOR_LABELS, describe
 
 __all__ = [
     "bounding_box_table",

@@ -20,6 +20,7 @@ from typing import Any
 
 import pandas as pd
 
+from cloudsig.catalog.descriptors import DESCRIPTORS, GROUP_NAMES
 from cloudsig.errors import CloudsigError
 from cloudsig.learning.models import MODEL_NAMES, NOMINAL_COLUMNS
 
@@ -36,30 +37,10 @@ __all__ = [
 ]
 
 #: The eight attribute groups of Section 5.3.2, in the dissertation's order.
-GROUP_ORDER: tuple[str, ...] = (
-    "size_class",
-    "symmetry",
-    "distance",
-    "angle",
-    "torsion",
-    "area",
-    "volume",
-    "polynomial",
-)
+GROUP_ORDER: tuple[str, ...] = GROUP_NAMES
 
 #: Shape-distribution descriptor (Section 4.3) -> its group.
-DESCRIPTOR_GROUP: dict[str, str] = {
-    "D1": "distance",
-    "D2": "distance",
-    "A1": "angle",
-    "A2": "angle",
-    "T1": "torsion",
-    "T2": "torsion",
-    "Ar1": "area",
-    "Ar2": "area",
-    "V1": "volume",
-    "V2": "volume",
-}
+DESCRIPTOR_GROUP: dict[str, str] = {name: d.group for name, d in DESCRIPTORS.items()}
 
 
 def attribute_descriptor(column: str) -> str:

@@ -41,6 +41,9 @@ from sklearn.preprocessing import MinMaxScaler
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.tree._tree import Tree
 
+from cloudsig.catalog.descriptors import SIZE_CLASSES
+from cloudsig.catalog.models import MODEL_NAMES as CATALOG_MODEL_NAMES
+from cloudsig.catalog.models import STACK_ORDER
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
 from cloudsig.learning.mlp import SigmoidMLP
@@ -66,20 +69,7 @@ __all__ = [
 ]
 
 #: The twelve models of Section 5.2, in the order used for tie-breaking (primitive first).
-MODEL_NAMES: list[str] = [
-    "tree",
-    "mlp",
-    "forest",
-    "bagging_tree",
-    "bagging_mlp",
-    "bagging_forest",
-    "boosting_tree",
-    "boosting_mlp",
-    "boosting_forest",
-    "stacking_tree",
-    "stacking_mlp",
-    "stacking_forest",
-]
+MODEL_NAMES: list[str] = list(CATALOG_MODEL_NAMES)
 
 #: Matrix columns that are not attributes.
 META_COLUMNS: tuple[str, ...] = ("object_id", "label", "split")
@@ -87,8 +77,8 @@ META_COLUMNS: tuple[str, ...] = ("object_id", "label", "split")
 #: Attributes that are nominal in the dissertation's data (Weka would treat them as such).
 NOMINAL_COLUMNS: tuple[str, ...] = ("size_class",)
 
-#: Order of the size classes (Section 4.2; same as ``cloudsig.features.geometry.SIZE_CLASSES``).
-SIZE_CLASS_ORDER: tuple[str, ...] = ("very_small", "small", "medium", "large", "very_large")
+#: Order of the size classes (Section 4.2), smallest first.
+SIZE_CLASS_ORDER: tuple[str, ...] = SIZE_CLASSES
 
 #: Weka defaults as the dissertation used them (Section 5.2); config.yaml copies these.
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
@@ -108,7 +98,7 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
     "stacking": {"cv_folds": 10},
 }
 
-_STACK_ORDER: tuple[str, ...] = ("tree", "forest", "mlp")  # bottom, middle, top (5.2.2)
+_STACK_ORDER: tuple[str, ...] = STACK_ORDER  # bottom, middle, top (5.2.2)
 
 
 # --------------------------------------------------------------------------------------

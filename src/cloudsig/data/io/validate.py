@@ -1,6 +1,4 @@
-"""Validation of loaded geometry: :func:`validate_mesh`, :func:`validate_points`, and
-:func:`has_distinct_points`, the distinct-point test that :mod:`cloudsig.features.distributions`
-shares (one implementation for both)."""
+"""Validation of loaded geometry: :func:`validate_mesh` and :func:`validate_points`."""
 
 from __future__ import annotations
 
@@ -9,31 +7,7 @@ from numpy.typing import NDArray
 
 from cloudsig.data.mesh import Mesh
 from cloudsig.errors import BadInputError
-
-#: Rows of the cloud that :func:`has_distinct_points` looks at before scanning all of it.
-_DISTINCT_PREFIX = 1024
-
-
-def has_distinct_points(p: NDArray[np.float64], k: int) -> bool:
-    """Whether the cloud holds at least ``k`` distinct points (k small; O(k n)).
-
-    Distinct means unequal rows (``!=`` on the coordinates; no tolerance). Used by
-    :func:`validate_points` (k = 4) and by the shape distributions (k = the points of a tuple).
-    A prefix of the cloud is tried first: ``k`` distinct points in it are ``k`` in the cloud,
-    which settles the usual case without copying the whole cloud ``k`` times.
-    """
-
-    def count_at_least(rest: NDArray[np.float64]) -> bool:
-        for _ in range(k):
-            if len(rest) == 0:
-                return False
-            rest = rest[np.any(rest != rest[0], axis=1)]
-        return True
-
-    if len(p) > _DISTINCT_PREFIX and count_at_least(p[:_DISTINCT_PREFIX]):
-        return True
-    return count_at_least(p)
-
+from cloudsig.pointsets import has_distinct_points
 
 def _check_coordinates(coords: NDArray[np.float64], source: str, what: str) -> None:
     if coords.ndim != 2 or coords.shape[1] != 3:

@@ -2,7 +2,8 @@
 evaluation of the Appendix A models and MATLAB's goodness of fit.
 
 * :class:`FitResult` and its JSON form (non-finite numbers become ``None``);
-* :func:`coefficient_names`: MATLAB's names in MATLAB's order (Appendix A.1-A.4;
+* :func:`coefficient_names` (from the study catalog, :mod:`cloudsig.catalog.descriptors`):
+  MATLAB's names in MATLAB's order (Appendix A.1-A.4;
   ``REFERENCE-NOTES.md``, "Curve fitting");
 * :func:`evaluate` (gauss, sin, fourier, poly) and :func:`evaluate_poly` with the Poly(5,5)
   term order and design matrix (``_poly_exponents``, ``_poly_design``, shared with
@@ -21,8 +22,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-MODELS: tuple[str, ...] = ("gauss", "sin", "fourier", "poly")
-CURVE_MODELS: tuple[str, ...] = ("gauss", "sin", "fourier")
+from cloudsig.catalog.descriptors import CURVE_FAMILIES, FIT_FAMILIES, coefficient_names
+from cloudsig.catalog.descriptors import check_order as _check_order
+from cloudsig.catalog.descriptors import curve_order as _curve_order
+from cloudsig.catalog.descriptors import poly_exponents as _poly_exponents
+
+MODELS: tuple[str, ...] = tuple(FIT_FAMILIES)
+CURVE_MODELS: tuple[str, ...] = CURVE_FAMILIES
 STATUSES: tuple[str, ...] = ("ok", "not_converged", "failed")
 
 
@@ -141,53 +147,9 @@ class FitResult:
         )
 
 
-def _poly_exponents(degree: int) -> list[tuple[int, int]]:
-    """MATLAB polyXY term order: by total degree, then decreasing power of x."""
-    return [(d - j, j) for d in range(degree + 1) for j in range(d + 1)]
-
-
-def _check_order(order: int, name: str = "order") -> int:
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
-        raise ValueError(f"{name} must be a positive integer, got {order!r}")
-    return int(order)
-
-
-def coefficient_names(model: str, order: int | None = None) -> tuple[str, ...]:
-    """MATLAB's coefficient names, in MATLAB's order (Appendix A; REFERENCE-NOTES table).
-
-    ``gauss``/``sin``: ``a1 b1 c1 ... an bn cn``; ``fourier``: ``a0 a1 b1 ... an bn w``;
-    ``poly`` (degree ``order``, default 5, i.e. poly55): ``p00 p10 p01 p20 p11 p02 ...``.
-    ``order`` defaults to 8 for the curves.
-    """
-    if model in ("gauss", "sin"):
-        n = _check_order(8 if order is None else order)
-        return tuple(f"{p}{i}" for i in range(1, n + 1) for p in "abc")
-    if model == "fourier":
-        n = _check_order(8 if order is None else order)
-        return ("a0", *(f"{p}{i}" for i in range(1, n + 1) for p in "ab"), "w")
-    if model == "poly":
-        d = _check_order(5 if order is None else order, "degree")
-        if d > 9:
-            raise ValueError("poly degree above 9 has no MATLAB name (pIJ with single digits)")
-        return tuple(f"p{i}{j}" for i, j in _poly_exponents(d))
-    raise ValueError(f"unknown model {model!r}; expected one of {MODELS}")
-
-
 # --------------------------------------------------------------------------------------------
 # Evaluation
 # --------------------------------------------------------------------------------------------
-def _curve_order(model: str, n_coeffs: int) -> int:
-    if model in ("gauss", "sin"):
-        if n_coeffs < 3 or n_coeffs % 3:
-            raise ValueError(f"{model} needs 3*order coefficients, got {n_coeffs}")
-        return n_coeffs // 3
-    if model == "fourier":
-        if n_coeffs < 4 or n_coeffs % 2:
-            raise ValueError(f"fourier needs 2*order + 2 coefficients, got {n_coeffs}")
-        return (n_coeffs - 2) // 2
-    raise ValueError(f"unknown curve model {model!r}; expected one of {CURVE_MODELS}")
-
-
 def evaluate(model: str, coefficients: ArrayLike | FitResult, x: ArrayLike) -> NDArray[np.float64]:
     """Evaluate an Appendix A model at ``x`` with coefficients in MATLAB's order.
 

@@ -1,26 +1,40 @@
-"""Which figures and tables exist, their dissertation numbers, file names and labels.
+"""The figure and table catalogue: dissertation numbers, file stems, report categories and labels.
 
 The numbering follows the dissertation: Figures 3.1-3.3 (Chapter 3), 4.2-4.6 (views of the five
 example objects), 4.8-4.58 (the ten distributions of the five objects; 4.28 is the torsion
 definition sketch, so T1 starts at 4.29), 4.59-4.63 (Poly(5,5) surfaces), 4.64-4.66 (symmetry),
-5.1-5.17 (Chapter 5). Figures beyond the dissertation are numbered ``X.n``. Everything here is
-pure Python, so the workflow can compute its targets when the Snakefile is parsed.
+5.1-5.17 (Chapter 5); Tables 3.1, 4.1, 4.2, 4.3 and 5.1. Figures beyond the dissertation are
+numbered ``X.n``. A figure's number lives only here: the rules, the targets, the report labels
+and the titles the scripts draw all take it from this module, and each report caption is named by
+the figure's stable key (``workflow/report/<key>.rst``), not by its number. Everything here is
+pure Python, so the workflow computes its targets when the Snakefile is parsed.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 
-from cloudsig.features.distributions import DESCRIPTORS
+from cloudsig.catalog.descriptors import DESCRIPTORS, GROUPS, VECTORS
+from cloudsig.catalog.layout import RESULTS, Layout
+from cloudsig.catalog.models import MODEL_FAMILIES, MODELS
 
 __all__ = [
     "CLASS_FAMILIES",
+    "CONFUSION_NUMBER",
+    "DISSERTATION_EXAMPLES",
+    "FIGURES",
     "GROUP_LABELS",
     "MODEL_FAMILIES",
     "MODEL_LABELS",
+    "TABLES",
+    "TABLE_EXTS",
     "VECTOR_LABELS",
     "VECTOR_SHORT",
+    "Figure",
+    "Table",
     "class_order",
+    "confusion_stem",
     "distribution_number",
     "example_number",
     "example_objects",
@@ -31,47 +45,83 @@ __all__ = [
     "present_families",
 ]
 
+#: The five example classes of Chapter 4 (Figures 4.2-4.63, Tables 4.1 and 4.2), in the
+#: dissertation's order; ``figures.example_objects`` may choose others for the figures.
+DISSERTATION_EXAMPLES: tuple[str, ...] = ("boot", "chair", "clip", "glass_bottle", "truck")
+
 #: Display names of the twelve models of Section 5.2.
-MODEL_LABELS: dict[str, str] = {
-    "tree": "decision tree",
-    "mlp": "neural network",
-    "forest": "random forest",
-    "bagging_tree": "bagging: trees",
-    "bagging_mlp": "bagging: neural nets",
-    "bagging_forest": "bagging: random forests",
-    "boosting_tree": "boosting: trees",
-    "boosting_mlp": "boosting: neural nets",
-    "boosting_forest": "boosting: random forests",
-    "stacking_tree": "stacking: tree meta",
-    "stacking_mlp": "stacking: neural-net meta",
-    "stacking_forest": "stacking: forest meta",
-}
-
-#: Model families of Section 5.2: primitive (5.2.1) and the three ensembles (5.2.2).
-MODEL_FAMILIES: dict[str, tuple[str, ...]] = {
-    "primitive": ("tree", "mlp", "forest"),
-    "bagging": ("bagging_tree", "bagging_mlp", "bagging_forest"),
-    "boosting": ("boosting_tree", "boosting_mlp", "boosting_forest"),
-    "stacking": ("stacking_tree", "stacking_mlp", "stacking_forest"),
-}
-
-VECTOR_LABELS: dict[str, str] = {
-    "fourier_polynomial": "Fourier–Polynomial",
-    "gaussian_sinusoid_polynomial": "Gaussian–Sinusoid–Polynomial",
-}
-VECTOR_SHORT: dict[str, str] = {"fourier_polynomial": "FP", "gaussian_sinusoid_polynomial": "GSP"}
-
+MODEL_LABELS: dict[str, str] = {name: m.label for name, m in MODELS.items()}
+VECTOR_LABELS: dict[str, str] = {name: v.label for name, v in VECTORS.items()}
+VECTOR_SHORT: dict[str, str] = {name: v.short for name, v in VECTORS.items()}
 #: The eight attribute groups of Section 5.3.2 and their display names.
-GROUP_LABELS: dict[str, str] = {
-    "size_class": "size class",
-    "symmetry": "symmetry",
-    "distance": "distance (D1, D2)",
-    "angle": "angle (A1, A2)",
-    "torsion": "torsion (T1, T2)",
-    "area": "area (Ar1, Ar2)",
-    "volume": "volume (V1, V2)",
-    "polynomial": "Poly(5,5) surface",
+GROUP_LABELS: dict[str, str] = {name: g.label for name, g in GROUPS.items()}
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure drawn once per run: its stable key (the report caption's name), dissertation
+    number, file name and report category."""
+
+    key: str
+    number: str
+    name: str
+    category: str
+    subcategory: str
+
+    def stem(self, layout: Layout = RESULTS) -> str:
+        return figure_stem(self.number, self.name, layout)
+
+
+_DATASET = ("Chapter 3: dataset", "Figures 3.1-3.3")
+_SYMMETRY = ("Chapter 4: features", "Figures 4.64-4.66: degree of symmetry")
+#: The figures that are not drawn per example object, model or vector.
+FIGURES: dict[str, Figure] = {
+    f.key: f
+    for f in (
+        Figure("instances_per_class", "3.1", "instances_per_class", *_DATASET),
+        Figure("instances_per_size_class", "3.2", "instances_per_size_class", *_DATASET),
+        Figure("instances_per_symmetry", "3.3", "instances_per_symmetry", *_DATASET),
+        Figure("symmetry_directions", "4.64", "symmetry_directions", *_SYMMETRY),
+        Figure("symmetric_direction", "4.65", "symmetric_direction", *_SYMMETRY),
+        Figure("nonsymmetric_direction", "4.66", "nonsymmetric_direction", *_SYMMETRY),
+        Figure("invariance", "X.2", "invariance", "Beyond the dissertation", "Invariance"),
+    )
 }
+#: Figure X.1, one per feature vector: the confusion matrix of the vector's best model.
+CONFUSION_NUMBER = "X.1"
+#: The first figure number of each family of example-object figures (Chapter 4): views
+#: 4.2-4.6, Poly(5,5) surfaces 4.59-4.63 (the distributions' numbers are the descriptors').
+EXAMPLE_FIRST_FIGURE: dict[str, int] = {"views": 2, "poly": 59}
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table of the dissertation: number, file name (written as CSV, Markdown and HTML) and title."""
+
+    key: str
+    number: str
+    name: str
+    title: str
+
+    def stem(self, layout: Layout = RESULTS) -> str:
+        return f"{layout.tables}/table_{self.number.replace('.', '_')}_{self.name}"
+
+    @property
+    def heading(self) -> str:
+        return f"Table {self.number}: {self.title}"
+
+
+TABLES: dict[str, Table] = {
+    t.key: t
+    for t in (
+        Table("classes", "3.1", "classes", "object classes and number of instances"),
+        Table("bounding_boxes", "4.1", "bounding_boxes", "bounding boxes of the example objects"),
+        Table("size_classes", "4.2", "size_classes", "size-class thresholds and an example object per class"),
+        Table("feature_vectors", "4.3", "feature_vectors", "feature vector specifications"),
+        Table("decision_trees", "5.1", "decision_trees", "decision tree specifications"),
+    )
+}
+TABLE_EXTS: tuple[str, ...] = ("csv", "md", "html")
 
 #: The generator's families of confusable classes (cloudsig.data.generator), in display order.
 CLASS_FAMILIES: dict[str, tuple[str, ...]] = {
@@ -134,8 +184,7 @@ def distribution_number(descriptor: str, position: int) -> int:
 
     D1 4.8-4.12, D2 4.13-4.17, A1 4.18-4.22, A2 4.23-4.27, T1 4.29-4.33, ..., V2 4.54-4.58.
     """
-    i = DESCRIPTORS.index(descriptor)
-    return (8 if i < 4 else 9) + 5 * i + position
+    return DESCRIPTORS[descriptor].first_figure + position
 
 
 def example_number(family: str, position: int, descriptor: str | None = None) -> str:
@@ -146,24 +195,28 @@ def example_number(family: str, position: int, descriptor: str | None = None) ->
     """
     if position > 4:
         return f"4.x{position + 1}"
-    if family == "views":
-        return f"4.{2 + position}"
-    if family == "poly":
-        return f"4.{59 + position}"
+    if family in EXAMPLE_FIRST_FIGURE:
+        return f"4.{EXAMPLE_FIRST_FIGURE[family] + position}"
     if family == "distribution" and descriptor is not None:
         return f"4.{distribution_number(descriptor, position)}"
     raise ValueError(f"unknown example figure family {family!r}")
 
 
-def example_stem(family: str, position: int, class_name: str, descriptor: str | None = None) -> str:
+def example_stem(family: str, position: int, class_name: str, descriptor: str | None = None,
+                 layout: Layout = RESULTS) -> str:
     """File stem of an example object's figure, e.g. ``results/figures/fig_4_8_D1_boot``."""
     name = {"views": "views", "poly": "poly", "distribution": descriptor}[family]
-    return figure_stem(example_number(family, position, descriptor), f"{name}_{class_name}")
+    return figure_stem(example_number(family, position, descriptor), f"{name}_{class_name}", layout)
 
 
-def figure_stem(number: str, name: str) -> str:
+def figure_stem(number: str, name: str, layout: Layout = RESULTS) -> str:
     """``results/figures/fig_<number with _>_<name>`` (no extension)."""
-    return f"results/figures/fig_{number.replace('.', '_')}_{name}"
+    return f"{layout.figures}/fig_{number.replace('.', '_')}_{name}"
+
+
+def confusion_stem(vector: str, layout: Layout = RESULTS) -> str:
+    """File stem of Figure X.1 for one vector."""
+    return figure_stem(CONFUSION_NUMBER, f"confusion_{vector}", layout)
 
 
 def present_families(models: Sequence[str]) -> dict[str, list[str]]:

@@ -1,0 +1,92 @@
+"""The twelve models of Section 5.2: their family, display label and the hyperparameter
+sections (``learning.hyperparameters.<section>`` in ``config.yaml``) each one reads.
+
+The sections decide what a configuration change re-runs: the workflow gives each model run only
+the sections of its model, so changing the network's epochs re-runs the runs that train a
+network (``mlp``, ``bagging_mlp``, ``boosting_mlp`` and every stacking run, whose stack holds a
+network) and leaves the tree and forest runs alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "MODELS",
+    "MODEL_FAMILIES",
+    "MODEL_NAMES",
+    "PRIMITIVES",
+    "STACK_ORDER",
+    "HYPERPARAMETER_SECTIONS",
+    "Model",
+    "hyperparameter_sections",
+]
+
+#: The primitive models of 5.2.1; every ensemble of 5.2.2 is built from one of them.
+PRIMITIVES: tuple[str, ...] = ("tree", "mlp", "forest")
+#: The stack of every stacking model, bottom to top (5.2.2); the meta classifier names the model.
+STACK_ORDER: tuple[str, ...] = ("tree", "forest", "mlp")
+#: Every section of ``learning.hyperparameters``, in config order.
+HYPERPARAMETER_SECTIONS: tuple[str, ...] = ("tree", "mlp", "forest", "bagging", "boosting", "stacking")
+
+
+@dataclass(frozen=True)
+class Model:
+    """One model of Section 5.2. ``base`` is the primitive it is built from (itself for a
+    primitive, the meta classifier for stacking); ``sections`` are the hyperparameter sections
+    its construction reads."""
+
+    name: str
+    family: str
+    label: str
+    base: str
+    sections: tuple[str, ...]
+
+
+_PRIMITIVE_LABELS = {"tree": "decision tree", "mlp": "neural network", "forest": "random forest"}
+_ENSEMBLE_LABELS = {
+    "bagging": {"tree": "bagging: trees", "mlp": "bagging: neural nets", "forest": "bagging: random forests"},
+    "boosting": {"tree": "boosting: trees", "mlp": "boosting: neural nets", "forest": "boosting: random forests"},
+    "stacking": {"tree": "stacking: tree meta", "mlp": "stacking: neural-net meta",
+                 "forest": "stacking: forest meta"},
+}
+
+
+def _sections(family: str, base: str) -> tuple[str, ...]:
+    if family == "primitive":
+        used = {base}
+    elif family == "stacking":
+        used = {family, base, *STACK_ORDER}
+    else:
+        used = {family, base}
+    return tuple(s for s in HYPERPARAMETER_SECTIONS if s in used)
+
+
+def _model(family: str, base: str) -> Model:
+    name = base if family == "primitive" else f"{family}_{base}"
+    label = _PRIMITIVE_LABELS[base] if family == "primitive" else _ENSEMBLE_LABELS[family][base]
+    return Model(name, family, label, base, _sections(family, base))
+
+
+#: The twelve models, in the order used for tie-breaking (primitive first, then bagging,
+#: boosting and stacking, each of tree, network, forest).
+MODELS: dict[str, Model] = {
+    m.name: m
+    for m in (
+        _model(family, base)
+        for family in ("primitive", "bagging", "boosting", "stacking")
+        for base in PRIMITIVES
+    )
+}
+MODEL_NAMES: tuple[str, ...] = tuple(MODELS)
+#: Family -> its models: primitive (5.2.1) and the three ensembles (5.2.2).
+MODEL_FAMILIES: dict[str, tuple[str, ...]] = {
+    family: tuple(m.name for m in MODELS.values() if m.family == family)
+    for family in ("primitive", "bagging", "boosting", "stacking")
+}
+
+
+def hyperparameter_sections(models: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """The hyperparameter sections that building any of ``models`` reads, in config order."""
+    used = {s for name in models for s in MODELS[name].sections}
+    return tuple(s for s in HYPERPARAMETER_SECTIONS if s in used)
