@@ -1,0 +1,148 @@
+"""The summary's inputs: the dissertation's published numbers and this run's result files.
+
+:func:`load_dissertation_numbers` reads the transcribed claims of
+``cloudsig/catalog/dissertation_numbers.yaml`` (:data:`NUMBERS_PATH`); :func:`default_paths` names
+a run's result files in the workflow's layout and :class:`RunResults` reads them lazily. An input
+that is not in the run raises :class:`Missing`, which the summary reports as ``not tested``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+from cloudsig.catalog.layout import Layout
+
+FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
+VECTORS = (FP, GSP)
+
+#: The transcribed claims (in the study catalog, :mod:`cloudsig.catalog`).
+NUMBERS_PATH = Path(files("cloudsig.catalog").joinpath("dissertation_numbers.yaml")).resolve()
+
+
+def load_dissertation_numbers(path: str | os.PathLike[str] | None = None) -> list[dict[str, Any]]:
+    """The transcribed claims (list of dicts with id, section, claim, value, kind)."""
+    import yaml
+
+    data = yaml.safe_load(Path(path or NUMBERS_PATH).read_text(encoding="utf-8"))
+    claims = list(data["claims"])
+    ids = [c["id"] for c in claims]
+    if len(set(ids)) != len(ids):
+        raise ValueError("duplicate claim ids in dissertation_numbers.yaml")
+    return claims
+
+
+
+# --------------------------------------------------------------------------- inputs
+def default_paths(results: str | os.PathLike[str], vectors: Sequence[str] = VECTORS,
+                  examples: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """The result files the summary reads, in the workflow's layout under ``results``
+    (:meth:`cloudsig.catalog.layout.Layout.summary_inputs`).
+
+    ``examples`` maps a Chapter 4 example class to its object id.
+    """
+    return Layout(str(results)).summary_inputs(vectors, examples)
+
+
+class Missing(Exception):
+    """An input of a claim is not in this run (model or vector not configured, file absent)."""
+
+
+def _exists(path: Any, what: str = "") -> Path:
+    if path is None:
+        raise Missing(f"{what or 'file'} not in this run")
+    if not Path(path).exists():
+        raise Missing(f"{path} does not exist")
+    return Path(path)
+
+
+@dataclass
+class RunResults:
+    """Lazy access to one run's result files (see :func:`default_paths`)."""
+
+    paths: Mapping[str, Any]
+    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def _vector_path(self, vector: str, key: str) -> Path:
+        return _exists(self.paths.get("vectors", {}).get(vector, {}).get(key), f"{vector} {key}")
+
+    def _load(self, key: str, loader: Callable[[], Any]) -> Any:
+        if key not in self._cache:
+            self._cache[key] = loader()
+        return self._cache[key]
+
+    def json(self, path: Path) -> Any:
+        return self._load(f"json:{path}", lambda: json.loads(path.read_text(encoding="utf-8")))
+
+    def csv(self, path: Path, **kw: Any) -> Any:
+        import pandas as pd
+
+        return self._load(f"csv:{path}", lambda: pd.read_csv(path, **kw))
+
+    @cached_property
+    def manifest(self) -> Any:
+        return self.csv(_exists(self.paths.get("manifest"), "manifest"), sep="\t")
+
+    @cached_property
+    def summary(self) -> Any:
+        return self.csv(_exists(self.paths.get("summary"), "summary"))
+
+    def model_value(self, vector: str, model: str, metric: str) -> float:
+        s = self.summary
+        row = s[(s["vector"] == vector) & (s["model"] == model)]
+        if row.empty:
+            raise Missing(f"{vector}/{model}")
+        return float(row.iloc[0][metric])
+
+    def models(self, vector: str, names: Sequence[str] | None = None) -> Any:
+        """Summary rows of ``vector`` (restricted to ``names``), or Missing when none."""
+        s = self.summary
+        rows = s[s["vector"] == vector]
+        if names is not None:
+            rows = rows[rows["model"].isin(list(names))]
+        if rows.empty:
+            raise Missing(f"{vector}: no models of {names}")
+        return rows
+
+    def best(self, vector: str) -> Mapping[str, Any]:
+        best = self.json(_exists(self.paths.get("best_models"), "best_models"))["best"]
+        if vector not in best:
+            raise Missing(vector)
+        return best[vector]
+
+    def run(self, vector: str, model: str) -> Mapping[str, Any]:
+        return self.json(self._vector_path(vector, model))
+
+    def selection(self, vector: str) -> Mapping[str, Any]:
+        return self.json(self._vector_path(vector, "attribute_selection"))
+
+    def info_gain(self, vector: str) -> Any:
+        return self.csv(self._vector_path(vector, "info_gain"))
+
+    def impact(self, vector: str, analysis: str) -> Any:
+        return self.csv(self._vector_path(vector, analysis))
+
+    def invariance(self) -> Any:
+        return self.csv(_exists(self.paths.get("invariance"), "invariance"))
+
+    def example(self, class_name: str) -> Mapping[str, Any]:
+        path = _exists(self.paths.get("examples", {}).get(class_name), f"an object of class {class_name}")
+        document = self.json(path)
+        if "features" not in document:
+            raise Missing(f"{class_name}: excluded")
+        return document["features"]
+
+    def attribute_columns(self, vector: str) -> list[str]:
+        def load() -> list[str]:
+            import pyarrow.parquet as pq
+
+            names = pq.read_schema(self._vector_path(vector, "matrix")).names
+            return [c for c in names if c not in ("object_id", "label", "split")]
+
+        return self._load(f"columns:{vector}", load)
