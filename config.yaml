@@ -1,6 +1,9 @@
 # cloudsig workflow configuration: every tunable of the study lives here.
-# Defaults reproduce the dissertation (Chapters 3-5); workflow/schemas/config.schema.yaml
-# documents and validates every key. Overlays (configs/*.yaml) change a few keys.
+# Defaults follow the dissertation (Chapters 3-5) wherever it gives a value. Three it does not
+# give are the project's own choices, marked "[cloudsig choice]" below and listed in
+# docs/deviations.md ("Defaults the dissertation does not give"): descriptors' bins,
+# cloud.n_points and dataset.scan_fraction. workflow/schemas/config.schema.yaml documents and
+# validates every key. Overlays (configs/*.yaml) change a few keys.
 
 seed: 20161212            # global seed: object seeds, sampling, scans, CV folds, model seeds
 
@@ -12,10 +15,10 @@ dataset:
   on_bad_object: fail     # fail: stop naming the file; skip: exclude it, list it in results/dataset/excluded.tsv
   classes: null           # null = all classes; or a list of class names to keep
   max_per_class: null     # null = all objects; or an integer cap per class (small test runs)
-  scan_fraction: 0.3      # synthetic only: share of objects made by the simulated scanner (Section 3.3)
+  scan_fraction: 0.3      # [cloudsig choice] synthetic only: share of objects made by the simulated scanner (Section 3.3)
 
 cloud:
-  n_points: 10000         # points per object (surface samples)
+  n_points: 10000         # [cloudsig choice] points per object (surface samples)
   method: uniform         # uniform (area-weighted) | poisson (blue-noise elimination)
   resample_point_clouds: false   # inputs that are already clouds: keep as given (false) or resample to n_points
   scan:                   # the scanner simulation of Sections 3.3-3.4
@@ -35,7 +38,7 @@ normalization:
 size_classes:
   thresholds_cm3: [200, 1000, 100000, 10000000]   # Table 4.2: very small | small | medium | large | very large
 
-descriptors:              # the ten shape distributions of 4.3.5
+descriptors:              # the ten shape distributions of 4.3.5; sampling_rate 0.5 is the text's, bins 64 [cloudsig choice]
   D1: {sampling_rate: 0.5, bins: 64}
   D2: {sampling_rate: 0.5, bins: 64}
   A1: {sampling_rate: 0.5, bins: 64}

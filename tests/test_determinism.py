@@ -1,4 +1,4 @@
-"""Determinism (issue 7, part 3): a fixed seed gives byte-identical matrices whatever ``-j``.
+"""Determinism: a fixed seed gives byte-identical matrices whatever ``-j``.
 
 Three runs of the small configuration in temporary copies of the repository:
 

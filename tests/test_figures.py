@@ -1,4 +1,4 @@
-"""Figures, tables and the reproduction summary (issue 5).
+"""Figures, tables and the reproduction summary.
 
 Fast tests draw every library figure on tiny synthetic inputs and build the summary from a
 crafted results folder; the slow test checks, with a dry run in a temporary copy of the

@@ -1,4 +1,4 @@
-"""Interrupted and resumed runs (issue 7, part 2).
+"""Interrupted and resumed runs.
 
 The small configuration is run in temporary copies of the repository. One copy runs the cloud
 stage once; it is cloned (with ``.snakemake/``, mtimes preserved) into an uninterrupted

@@ -27,7 +27,8 @@ from cloudsig.data.io import (
 from cloudsig.data.mesh import Mesh
 
 DATA = Path(__file__).parent / "data"
-MODELNET = Path("/work/shared/datasets/modelnet10-pcd1024")
+#: The shared ModelNet10 point clouds, beside the repository (``../shared``) when present.
+MODELNET = Path(__file__).resolve().parents[2] / "shared" / "datasets" / "modelnet10-pcd1024"
 
 
 def tetra_mesh() -> Mesh:

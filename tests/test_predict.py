@@ -1,4 +1,4 @@
-"""``cloudsig predict``: safe model loading and per-file errors (issue 7, part 4).
+"""``cloudsig predict``: safe model loading and per-file errors.
 
 Model safety (fast): the command refuses, with one clear line and exit code 2, every model file
 that is not one of cloudsig's own (a pickle, a random zip, a skops file of a plain scikit-learn

@@ -46,6 +46,14 @@ def test_closure_follows_imports_inside_functions():
 def test_a_package_root_takes_all_its_modules():
     closure = module_closure(("cloudsig.figures",))
     assert {"cloudsig.figures.style", "cloudsig.figures.tables", "cloudsig.figures.summary"} <= set(closure)
+    # and the modules of its sub-packages, whether or not the rest of the package imports them
+    assert {"cloudsig.figures.summary.report", "cloudsig.figures.summary.claims_impact"} <= set(closure)
+
+
+def test_the_features_digest_takes_the_catalog_it_reads_and_not_the_figures():
+    closure = module_closure(("cloudsig.features.extraction",))
+    assert "cloudsig.catalog.descriptors" in closure and "cloudsig.features.fitting.gaussian" in closure
+    assert not {m for m in closure if m.startswith(("cloudsig.catalog.figures", "cloudsig.figures", "cloudsig.data.io"))}
 
 
 def test_digest_of_a_copy_equals_the_installed_one(package_copy):

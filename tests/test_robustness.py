@@ -1,4 +1,4 @@
-"""Bad input, through the real workflow and through the library (issue 7, part 1).
+"""Bad input, through the real workflow and through the library.
 
 Each bad file is written into a folder dataset ``<root>/<class>/<name>.<ext>`` in a temporary
 directory, next to a few good objects (meshes of the embedded generator). With

@@ -145,6 +145,46 @@ def test_style_change_redraws_only_figures(workdir):
     assert planned and all(rule.startswith(("fig_", "table_", "config_used", "reproduction")) for rule in planned), planned
 
 
+def planned_jobs(workdir: Path, *overlays: Path) -> list[tuple[str, str]]:
+    """``(rule, wildcards)`` of every job a dry run with the overlays would run."""
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-j2", "--configfile", SMALL, *map(str, overlays)],
+        cwd=workdir, capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    jobs, rule = [], None
+    for line in result.stdout.splitlines():
+        words = line.split()
+        if len(words) == 2 and words[0] in ("rule", "localrule", "checkpoint") and words[1].endswith(":"):
+            rule = words[1][:-1]
+            jobs.append((rule, ""))
+        elif rule and line.strip().startswith("wildcards:"):
+            jobs[-1] = (rule, line.split(":", 1)[1].strip())
+    return jobs
+
+
+def test_a_hyperparameter_change_reruns_only_the_models_that_read_it(workdir):
+    """Each model run's params hold only its model's sections (cloudsig.catalog.models): the
+    network's epochs re-run the network-based runs and the stacking base layer, and no tree,
+    forest or attribute-selection job."""
+    from cloudsig.catalog.models import MODELS
+
+    config = yaml.safe_load((workdir / SMALL).read_text())
+    mlp = dict(config["learning"]["hyperparameters"]["mlp"], epochs=config["learning"]["hyperparameters"]["mlp"]["epochs"] + 1)
+    overlay = workdir / "tests/configs/epochs.yaml"
+    overlay.write_text(yaml.safe_dump({"learning": {"hyperparameters": {"mlp": mlp}}}))
+    jobs = planned_jobs(workdir, overlay)
+    runs = {w for rule, w in jobs if rule == "model_run"}
+    expected = {f"vector={v}, model={m}" for v in config["learning"].get("vectors", ["fourier_polynomial",
+                "gaussian_sinusoid_polynomial"]) for m in config["learning"]["models"] if "mlp" in MODELS[m].sections}
+    assert runs == expected, runs
+    assert {rule for rule, _ in jobs} & {"attribute_selection", "matrix"} == set()
+    assert not any(rule.startswith(("cloud_", "features_")) for rule, _ in jobs)
+    assert sum(rule == "stacking_base_layer" for rule, _ in jobs) == 2
+    tree_only = {f"vector={v}, model=tree" for v in ("fourier_polynomial", "gaussian_sinusoid_polynomial")}
+    assert not runs & tree_only
+
+
 def dry_run_rules(workdir: Path, env: dict) -> set[str]:
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "-j2", "--quiet", "rules", "--configfile", SMALL],

@@ -78,6 +78,18 @@ def _imported_modules(path: Path, module: str) -> set[str]:
     return {name for name in closed if name.split(".")[0] == "cloudsig"}
 
 
+def _package_modules(package: str, folder: Path) -> list[str]:
+    """Every module of a package, its sub-packages' modules included."""
+    names = []
+    for path in sorted(folder.rglob("*.py")):
+        parts = path.relative_to(folder).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if parts:
+            names.append(".".join((package, *parts)))
+    return names
+
+
 def module_closure(roots: tuple[str, ...], root: Path | None = None) -> dict[str, Path]:
     """The ``cloudsig`` modules ``roots`` import, directly or not, with their source files."""
     base = _package_root() if root is None else Path(root)
@@ -92,7 +104,7 @@ def module_closure(roots: tuple[str, ...], root: Path | None = None) -> dict[str
             continue
         files[module] = path
         if path.name == "__init__.py" and module in roots:
-            pending += [f"{module}.{p.stem}" for p in sorted(path.parent.glob("*.py")) if p.stem != "__init__"]
+            pending += _package_modules(module, path.parent)
         pending += sorted(_imported_modules(path, module) - set(files))
     return files
 
@@ -111,8 +123,9 @@ def code_digest(stage: str, root: str | Path | None = None) -> str:
 
     The roots are :data:`STAGE_MODULES` ``[stage]``; every ``cloudsig`` module they import (at
     any depth, imports inside functions included) is hashed too, so an edit to, say,
-    ``fitting.py`` changes the digest of ``features`` but not of ``figures``.
-    A root that is a package (``cloudsig.figures``) takes all of its modules. ``root`` is the
+    ``cloudsig.features.fitting`` changes the digest of ``features`` but not of ``figures``.
+    A root that is a package (``cloudsig.figures``) takes all of its modules, those of its
+    sub-packages included. ``root`` is the
     package folder to read (this installation's by default).
     """
     return _cached_digest(STAGE_MODULES[stage], str(_package_root() if root is None else Path(root)))

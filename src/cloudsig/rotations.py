@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["axis_angle_matrix", "quaternion_matrix", "matrix_quaternion", "rotation_vector_matrix"]
+__all__ = ["axis_angle_matrix", "matrix_quaternion", "quaternion_matrix", "rotation_vector_matrix"]
 
 #: An axis shorter than this has no direction.
 _ZERO_AXIS = 1e-12

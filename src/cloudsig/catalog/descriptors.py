@@ -12,10 +12,10 @@ import operator
 from dataclasses import dataclass
 
 __all__ = [
+    "CURVE_FAMILIES",
     "DESCRIPTORS",
     "DESCRIPTOR_NAMES",
     "FIT_FAMILIES",
-    "CURVE_FAMILIES",
     "GROUPS",
     "GROUP_NAMES",
     "SIZE_CLASSES",

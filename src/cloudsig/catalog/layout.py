@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Layout", "RESULTS"]
+__all__ = ["RESULTS", "Layout"]
 
 
 @dataclass(frozen=True)

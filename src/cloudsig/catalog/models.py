@@ -12,12 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "HYPERPARAMETER_SECTIONS",
     "MODELS",
     "MODEL_FAMILIES",
     "MODEL_NAMES",
     "PRIMITIVES",
     "STACK_ORDER",
-    "HYPERPARAMETER_SECTIONS",
     "Model",
     "hyperparameter_sections",
 ]

@@ -23,11 +23,24 @@ SUMMARY_COLUMNS = (
 TIMING_COLUMNS = ("build_time_s", "cv_time_s")
 
 
-def read_matrix(path: str | Path) -> "pd.DataFrame":  # noqa: F821
+def read_matrix(path: str | Path) -> pd.DataFrame:  # noqa: F821
     """A feature matrix written by :func:`cloudsig.features.matrices.write_parquet`."""
     import pandas as pd
 
     return pd.read_parquet(path)
+
+
+def fit_on_all_objects(
+    frame: pd.DataFrame, model: str, hyperparameters: Mapping[str, Any], seed: int  # noqa: F821
+) -> tuple[Any, list[str]]:
+    """``model`` built (:func:`cloudsig.learning.models.build_model`) and fitted on every row of
+    a feature matrix, with the attribute columns it was fitted on (5.3.1 and the final model)."""
+    from cloudsig.learning.models import attribute_columns, build_model, encode_features
+
+    columns = attribute_columns(frame)
+    y = frame["label"].to_numpy()
+    estimator = build_model(model, hyperparameters, len(columns), len(set(y)), seed)
+    return estimator.fit(encode_features(frame, columns), y), columns
 
 
 def _write_json(path: str | Path, payload: Mapping[str, Any]) -> None:
@@ -65,9 +78,9 @@ def write_base_layers(
 ) -> None:
     """Compute the stacking base layer of every evaluation split once (5.2.2) and write it as
     Parquet, with its provenance in the schema metadata; the three stacking runs read it."""
+    from cloudsig.features.matrices import write_parquet
     from cloudsig.learning.evaluation import compute_base_layers
     from cloudsig.learning.stacking import layers_to_frame
-    from cloudsig.features.matrices import write_parquet
 
     frame = read_matrix(matrix_path)
     layers = compute_base_layers(frame, hyperparameters, _evaluation(evaluation, seed), n_threads=threads)
@@ -170,14 +183,10 @@ def attribute_selection(
     """5.3.1: root and first-level attributes of the tree on all data; information-gain ranking."""
     from cloudsig.learning.impact import tree_top_attributes
     from cloudsig.learning.infogain import group_info_gain, info_gain_ranking
-    from cloudsig.learning.models import attribute_columns, build_model, encode_features
 
     frame = read_matrix(matrix_path)
-    columns = attribute_columns(frame)
-    X = encode_features(frame, columns)
-    y = frame["label"].to_numpy()
-    tree = build_model("tree", hyperparameters, len(columns), len(set(y)), seed).fit(X, y)
-    ranking = info_gain_ranking(frame[columns], y)
+    tree, columns = fit_on_all_objects(frame, "tree", hyperparameters, seed)
+    ranking = info_gain_ranking(frame[columns], frame["label"].to_numpy())
     top = tree_top_attributes(tree, columns)
     _write_json(selection_path, {**top, "code": code_version()})
     atomic_write_text(ranking_path, ranking.to_csv(index=False, float_format="%.6g"))
@@ -254,15 +263,11 @@ def train_final_model(
     output_path: str | Path,
 ) -> None:
     """Retrain the vector's best model on all objects and save it with everything predict needs."""
-    from cloudsig.learning.models import attribute_columns, build_model, encode_features
     from cloudsig.learning.persistence import save_model
 
     frame = read_matrix(matrix_path)
-    columns = attribute_columns(frame)
-    y = frame["label"].to_numpy()
     model_name = best_model_of(best_path, vector)["model"]
-    estimator = build_model(model_name, hyperparameters, len(columns), len(set(y)), seed)
-    estimator.fit(encode_features(frame, columns), y)
+    estimator, columns = fit_on_all_objects(frame, model_name, hyperparameters, seed)
     metadata = {
         "vector": vector,
         "model": model_name,
@@ -271,7 +276,7 @@ def train_final_model(
         "pipeline": dict(pipeline),
         "hyperparameters": dict(hyperparameters),
         "seed": int(seed),
-        "n_training_objects": int(len(frame)),
+        "n_training_objects": len(frame),
         "code": code_version(),
     }
     save_model(output_path, estimator, metadata)
