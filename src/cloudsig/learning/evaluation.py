@@ -17,23 +17,19 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy.stats import rankdata
-from sklearn.model_selection import StratifiedKFold
-from sklearn.tree import DecisionTreeClassifier
 from threadpoolctl import threadpool_limits
 
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.columns import attribute_columns, encode_features
+from cloudsig.learning.folds import Folds, make_folds
+from cloudsig.learning.metrics import _per_class, j48_tree_size, per_class_roc_auc, weighted_roc_auc
 from cloudsig.learning.models import (
     MODEL_NAMES,
-    attribute_columns,
     build_model,
-    encode_features,
-    j48_collapsed_structure,
     mlp_hidden_units,
     resolve_hyperparameters,
     stacking_parts,
-    weka_cv_fold_ids,
 )
 from cloudsig.learning.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
 
@@ -49,8 +45,6 @@ __all__ = [
     "weighted_roc_auc",
 ]
 
-Folds = list[list[tuple[NDArray[np.int64], NDArray[np.int64]]]]
-
 #: Evaluation defaults: the dissertation's 10-fold CV (Weka's default seed is 1).
 DEFAULT_EVALUATION: dict[str, Any] = {
     "protocol": "cv",
@@ -60,150 +54,6 @@ DEFAULT_EVALUATION: dict[str, Any] = {
     "stratification": "weka",
     "min_class_policy": "error",
 }
-
-
-# --------------------------------------------------------------------------------------
-# folds
-# --------------------------------------------------------------------------------------
-def make_folds(
-    y: Sequence[Any],
-    n_folds: int = 10,
-    repeats: int = 1,
-    seed: int = 1,
-    stratification: str = "weka",
-    min_class_policy: str = "error",
-) -> Folds:
-    """Stratified cross-validation folds, the same for every model (Section 5.2).
-
-    A function of ``y`` and ``seed`` only. Repeat ``r`` uses seed ``seed + r`` (as Weka's
-    Experimenter uses the run number).
-
-    Parameters
-    ----------
-    y : sequence
-        Class labels, in the matrix's row order.
-    n_folds, repeats, seed : int
-        Number of folds, of repetitions, and the seed.
-    stratification : {"weka", "sklearn"}
-        ``"weka"`` (default): Weka's own randomize-stratify-deal procedure with Java's
-        generator (:func:`cloudsig.learning.models.weka_cv_fold_ids`); works when a class has
-        fewer members than folds (it is then absent from some test folds) and gives Weka's
-        folds for the same row order and seed. ``"sklearn"``: ``StratifiedKFold(shuffle=True,
-        random_state=seed + r)``, which needs every class to have ``n_folds`` members.
-    min_class_policy : {"error", "reduce"}
-        For ``"sklearn"`` only, when the smallest class has fewer than ``n_folds`` members:
-        raise, or reduce the folds to that count.
-
-    Returns
-    -------
-    list of list of (train_idx, test_idx)
-        ``folds[r][f]``; index arrays sorted.
-
-    Raises
-    ------
-    ValueError
-        A class is too small for the folds (naming it and its count), or bad arguments.
-    """
-    y_arr = np.asarray(list(y)).astype(str)
-    n = len(y_arr)
-    if int(n_folds) < 2 or int(repeats) < 1:
-        raise ValueError("n_folds must be >= 2 and repeats >= 1")
-    if n < n_folds:
-        raise ValueError(f"cannot make {n_folds} folds from {n} objects")
-    out: Folds = []
-    if stratification == "weka":
-        for r in range(int(repeats)):
-            fold = weka_cv_fold_ids(y_arr.tolist(), int(n_folds), int(seed) + r)
-            out.append(
-                [(np.flatnonzero(fold != f), np.flatnonzero(fold == f)) for f in range(n_folds)]
-            )
-        return out
-    if stratification != "sklearn":
-        raise ValueError("stratification must be 'weka' or 'sklearn'")
-    classes, counts = np.unique(y_arr, return_counts=True)
-    k = int(n_folds)
-    if counts.min() < k:
-        smallest = str(classes[int(np.argmin(counts))])
-        if min_class_policy == "error":
-            raise ValueError(
-                f"class '{smallest}' has only {int(counts.min())} objects, fewer than the "
-                f"{k} folds; use stratification='weka' or min_class_policy='reduce'"
-            )
-        if min_class_policy != "reduce":
-            raise ValueError("min_class_policy must be 'error' or 'reduce'")
-        k = int(counts.min())
-        if k < 2:
-            raise ValueError(f"class '{smallest}' has a single object: no stratified folds")
-    for r in range(int(repeats)):
-        skf = StratifiedKFold(n_splits=k, shuffle=True, random_state=int(seed) + r)
-        out.append([(np.sort(tr), np.sort(te)) for tr, te in skf.split(np.zeros(n), y_arr)])
-    return out
-
-
-# --------------------------------------------------------------------------------------
-# ROC area
-# --------------------------------------------------------------------------------------
-def _auc_one_vs_rest(positive: NDArray[np.bool_], score: NDArray[np.floating]) -> float:
-    """Area under the ROC curve by the Mann-Whitney statistic (ties count one half)."""
-    n_pos = int(positive.sum())
-    n_neg = positive.size - n_pos
-    ranks = rankdata(score, method="average")
-    return float((ranks[positive].sum() - n_pos * (n_pos + 1) / 2.0) / (n_pos * n_neg))
-
-
-def per_class_roc_auc(
-    y_true: Sequence[Any], proba: NDArray[np.floating], classes: Sequence[Any]
-) -> dict[str, float]:
-    """One-vs-rest ROC area of each class present in ``y_true`` (Weka's per-class "ROC Area").
-
-    ``proba[:, j]`` is the score of ``classes[j]``. Classes absent from ``y_true`` (or a class
-    that is all of ``y_true``) have no ROC area and are left out.
-    """
-    y = np.asarray(list(y_true)).astype(str)
-    p = np.asarray(proba, dtype=np.float64)
-    if p.shape != (len(y), len(classes)):
-        raise ValueError(f"proba has shape {p.shape}, expected {(len(y), len(classes))}")
-    out: dict[str, float] = {}
-    for j, c in enumerate(classes):
-        pos = y == str(c)
-        if 0 < pos.sum() < len(y):
-            out[str(c)] = _auc_one_vs_rest(pos, p[:, j])
-    return out
-
-
-def weighted_roc_auc(
-    y_true: Sequence[Any], proba: NDArray[np.floating], classes: Sequence[Any]
-) -> float:
-    """Weka's "Weighted Avg. ROC Area" (Sections 5.2.1 and 5.2.2, "Evaluation").
-
-    Per class, the one-vs-rest area under the ROC curve of the pooled out-of-fold scores
-    (Mann-Whitney: ties count half), averaged with the true class counts as weights; classes
-    absent from ``y_true`` are skipped. Equals ``roc_auc_score(y, proba, multi_class="ovr",
-    average="weighted")``.
-    """
-    per = per_class_roc_auc(y_true, proba, classes)
-    if not per:
-        return float("nan")
-    y = np.asarray(list(y_true)).astype(str)
-    weights = np.array([(y == c).sum() for c in per], dtype=np.float64)
-    return float(np.dot(weights, list(per.values())) / weights.sum())
-
-
-# --------------------------------------------------------------------------------------
-# J48 tree size
-# --------------------------------------------------------------------------------------
-def j48_tree_size(tree: DecisionTreeClassifier) -> tuple[int, int]:
-    """Number of leaves and of nodes of a fitted tree after J48's collapse (Table 5.1).
-
-    Applies Weka's collapse rule (a subtree whose training errors are not fewer than its
-    root's own errors becomes a leaf) without changing the tree; on a
-    :class:`~cloudsig.learning.models.J48Tree` (already collapsed) it is the tree's own size.
-    Splits are binary, so ``n_nodes = 2 * n_leaves - 1``.
-    """
-    if not hasattr(tree, "tree_"):
-        raise TypeError("j48_tree_size needs a fitted scikit-learn decision tree")
-    kept, leaves = j48_collapsed_structure(tree.tree_)
-    return len(leaves), len(kept)
 
 
 # --------------------------------------------------------------------------------------
@@ -366,24 +216,6 @@ def compute_base_layers(
             stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
             layers[key] = base_layer(stack, cv, problem.X, problem.y, tr, te)
     return layers
-
-
-def _per_class(cm: NDArray[np.int64], classes: NDArray) -> dict[str, dict[str, float]]:
-    tp = np.diag(cm).astype(np.float64)
-    pred_tot = cm.sum(axis=0).astype(np.float64)
-    true_tot = cm.sum(axis=1).astype(np.float64)
-    prec = np.divide(tp, pred_tot, out=np.zeros_like(tp), where=pred_tot > 0)
-    rec = np.divide(tp, true_tot, out=np.zeros_like(tp), where=true_tot > 0)
-    f1 = np.divide(2 * prec * rec, prec + rec, out=np.zeros_like(tp), where=(prec + rec) > 0)
-    return {
-        str(c): {
-            "precision": float(prec[i]),
-            "recall": float(rec[i]),
-            "f1": float(f1[i]),
-            "support": int(true_tot[i]),
-        }
-        for i, c in enumerate(classes)
-    }
 
 
 def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> dict[str, Any]:

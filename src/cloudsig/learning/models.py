@@ -17,6 +17,9 @@ Weka; the estimators here follow Weka's defaults as the dissertation states them
   fixed stack tree + forest + mlp with ``X`` as the meta classifier.
 
 Where the estimators depart from Weka, ``docs/deviations.d/learning.md`` says how and why.
+The matrix columns and their encoding live in :mod:`cloudsig.learning.columns`, the J48 tree
+in :mod:`cloudsig.learning.j48` and Weka's folds in :mod:`cloudsig.learning.folds`; this
+module re-exports them and builds the models.
 """
 
 from __future__ import annotations
@@ -24,28 +27,31 @@ from __future__ import annotations
 import copy
 import math
 import warnings
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-import pandas as pd
-from numpy.typing import NDArray
 from sklearn.base import BaseEstimator
 from sklearn.ensemble import BaggingClassifier, RandomForestClassifier, StackingClassifier
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.impute import SimpleImputer
-from sklearn.model_selection import BaseCrossValidator
 from sklearn.neural_network import MLPClassifier
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import MinMaxScaler
-from sklearn.tree import DecisionTreeClassifier
-from sklearn.tree._tree import Tree
 
-from cloudsig.catalog.descriptors import SIZE_CLASSES
 from cloudsig.catalog.models import MODEL_NAMES as CATALOG_MODEL_NAMES
 from cloudsig.catalog.models import STACK_ORDER
-from cloudsig.errors import CloudsigError, ConfigError
+from cloudsig.errors import ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.columns import (
+    META_COLUMNS,
+    NOMINAL_COLUMNS,
+    SIZE_CLASS_ORDER,
+    attribute_columns,
+    encode_features,
+)
+from cloudsig.learning.folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
+from cloudsig.learning.j48 import J48Tree, j48_collapsed_structure
 from cloudsig.learning.mlp import SigmoidMLP
 
 __all__ = [
@@ -71,15 +77,6 @@ __all__ = [
 #: The twelve models of Section 5.2, in the order used for tie-breaking (primitive first).
 MODEL_NAMES: list[str] = list(CATALOG_MODEL_NAMES)
 
-#: Matrix columns that are not attributes.
-META_COLUMNS: tuple[str, ...] = ("object_id", "label", "split")
-
-#: Attributes that are nominal in the dissertation's data (Weka would treat them as such).
-NOMINAL_COLUMNS: tuple[str, ...] = ("size_class",)
-
-#: Order of the size classes (Section 4.2), smallest first.
-SIZE_CLASS_ORDER: tuple[str, ...] = SIZE_CLASSES
-
 #: Weka defaults as the dissertation used them (Section 5.2); config.yaml copies these.
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
     "tree": {"criterion": "entropy", "min_samples_leaf": 2, "collapse": True},
@@ -101,208 +98,6 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
 _STACK_ORDER: tuple[str, ...] = STACK_ORDER  # bottom, middle, top (5.2.2)
 
 
-# --------------------------------------------------------------------------------------
-# features
-# --------------------------------------------------------------------------------------
-def attribute_columns(df: pd.DataFrame) -> list[str]:
-    """Return the attribute columns of a feature matrix: every column but object_id/label/split.
-
-    The order is the matrix's own (Section 4.4 feature vectors: size class, symmetry,
-    descriptor coefficients, polynomial surface coefficients).
-    """
-    return [str(c) for c in df.columns if c not in META_COLUMNS]
-
-
-def encode_features(
-    df: pd.DataFrame, columns: Sequence[str], dtype: type = np.float64
-) -> NDArray[np.floating]:
-    """Encode matrix columns as a float array for scikit-learn (Section 5.2).
-
-    ``size_class`` (an ordered nominal, Section 4.2) becomes its ordinal code 0..4 in
-    :data:`SIZE_CLASS_ORDER`; every other column is taken as numeric. Missing values stay NaN
-    (trees and forests handle them; the MLP pipeline imputes column means).
-
-    Raises
-    ------
-    CloudsigError
-        If a column is missing, a size class is unknown or a value is not numeric.
-    """
-    missing = [c for c in columns if c not in df.columns]
-    if missing:
-        raise CloudsigError(f"feature matrix lacks columns {missing[:5]}")
-    out = np.empty((len(df), len(columns)), dtype=dtype)
-    code = {name: i for i, name in enumerate(SIZE_CLASS_ORDER)}
-    for j, col in enumerate(columns):
-        values = df[col]
-        if col == "size_class":
-            as_str = values.astype("string")
-            mapped = as_str.map(code)
-            bad = sorted({str(v) for v, m in zip(as_str, mapped) if pd.isna(m) and not pd.isna(v)})
-            if bad:
-                raise CloudsigError(
-                    f"size_class: unknown value(s) {bad}; allowed {list(SIZE_CLASS_ORDER)}"
-                )
-            out[:, j] = mapped.astype("float64").to_numpy(dtype=np.float64, na_value=np.nan)
-        else:
-            try:
-                out[:, j] = pd.to_numeric(values, errors="raise").to_numpy(
-                    dtype=np.float64, na_value=np.nan
-                )
-            except (TypeError, ValueError) as exc:
-                raise CloudsigError(f"column '{col}' is not numeric: {exc}") from exc
-    return out
-
-
-# --------------------------------------------------------------------------------------
-# J48 tree (decision tree with J48's collapse step)
-# --------------------------------------------------------------------------------------
-def j48_collapsed_structure(tree_: Tree) -> tuple[list[int], set[int]]:
-    """Apply J48's collapse rule to a fitted scikit-learn tree structure, without modifying it.
-
-    Weka's ``C45PruneableClassifierTree.collapse()`` (run for unpruned J48 trees too): at a
-    node, if the training errors of its subtree (summed over its leaves) are not fewer than the
-    node's own errors as a leaf (``>= errors - 1e-3``), the subtree becomes a leaf; otherwise
-    the rule is applied to the children. Errors are weighted counts
-    (``weighted_n_node_samples * (1 - max class fraction)``).
-
-    Returns
-    -------
-    kept : list of int
-        Node ids still in the tree, in pre-order (root first, left before right).
-    leaves : set of int
-        The kept nodes that are leaves after collapsing.
-    """
-    left = tree_.children_left
-    right = tree_.children_right
-    n = tree_.node_count
-    value = tree_.value[:, 0, :]
-    frac_max = value.max(axis=1) / np.maximum(value.sum(axis=1), 1e-300)
-    own_err = tree_.weighted_n_node_samples * (1.0 - frac_max)
-    sub_err = own_err.copy()
-    # children always have larger ids than their parent in scikit-learn's depth-first builder,
-    # but do not rely on it: post-order via an explicit stack.
-    order: list[int] = []
-    stack = [0]
-    while stack:
-        node = stack.pop()
-        order.append(node)
-        if left[node] != -1:
-            stack.append(int(left[node]))
-            stack.append(int(right[node]))
-    for node in reversed(order):
-        if left[node] != -1:
-            sub_err[node] = sub_err[left[node]] + sub_err[right[node]]
-    kept: list[int] = []
-    leaves: set[int] = set()
-    stack = [0]
-    while stack:
-        node = stack.pop()
-        kept.append(node)
-        if left[node] == -1 or sub_err[node] >= own_err[node] - 1e-3:
-            leaves.add(node)
-        else:
-            stack.append(int(right[node]))
-            stack.append(int(left[node]))
-    assert len(kept) <= n
-    return kept, leaves
-
-
-def _collapse_tree(tree_: Tree, n_features: int, n_classes: Any) -> Tree:
-    """Return a compact copy of ``tree_`` with J48's collapse applied (see above)."""
-    kept, leaves = j48_collapsed_structure(tree_)
-    state = tree_.__getstate__()
-    nodes = state["nodes"]
-    values = state["values"]
-    new_id = {old: i for i, old in enumerate(kept)}
-    new_nodes = nodes[kept].copy()
-    depth = np.zeros(len(kept), dtype=np.int64)
-    for i, old in enumerate(kept):
-        if old in leaves:
-            new_nodes[i]["left_child"] = -1
-            new_nodes[i]["right_child"] = -1
-            new_nodes[i]["feature"] = -2
-            new_nodes[i]["threshold"] = -2.0
-        else:
-            li, ri = new_id[int(nodes[old]["left_child"])], new_id[int(nodes[old]["right_child"])]
-            new_nodes[i]["left_child"] = li
-            new_nodes[i]["right_child"] = ri
-    for i in range(len(kept)):  # pre-order: parents precede children
-        if new_nodes[i]["left_child"] != -1:
-            depth[new_nodes[i]["left_child"]] = depth[i] + 1
-            depth[new_nodes[i]["right_child"]] = depth[i] + 1
-    n_classes_arr = np.atleast_1d(np.asarray(n_classes, dtype=np.intp))
-    new_tree = Tree(int(n_features), n_classes_arr, int(tree_.n_outputs))
-    new_tree.__setstate__(
-        {
-            "max_depth": int(depth.max()) if len(depth) else 0,
-            "node_count": len(kept),
-            "nodes": np.ascontiguousarray(new_nodes),
-            "values": np.ascontiguousarray(values[kept]),
-        }
-    )
-    return new_tree
-
-
-class J48Tree(DecisionTreeClassifier):
-    """Decision tree standing in for Weka's unpruned J48 (Section 5.2.1, "Decision Trees").
-
-    A ``DecisionTreeClassifier`` (entropy criterion, ``min_samples_leaf=2`` = J48 ``-M 2``)
-    whose fitted tree is, when ``collapse`` is true, reduced by J48's collapse step: a subtree
-    that does not reduce the training error becomes a leaf (J48 does this even with ``-U``).
-    The collapsed tree is the one that predicts; ``tree_`` is compact, so ``get_n_leaves()``
-    and ``tree_.node_count`` are J48's #Leaves / #Nodes for binary splits (Table 5.1).
-
-    Parameters are those of ``DecisionTreeClassifier`` plus ``collapse``.
-    """
-
-    _parameter_constraints: dict = {
-        **DecisionTreeClassifier._parameter_constraints,
-        "collapse": ["boolean"],
-    }
-
-    def __init__(
-        self,
-        *,
-        criterion: str = "entropy",
-        splitter: str = "best",
-        max_depth: int | None = None,
-        min_samples_split: int | float = 2,
-        min_samples_leaf: int | float = 2,
-        min_weight_fraction_leaf: float = 0.0,
-        max_features: Any = None,
-        random_state: Any = None,
-        max_leaf_nodes: int | None = None,
-        min_impurity_decrease: float = 0.0,
-        class_weight: Any = None,
-        ccp_alpha: float = 0.0,
-        monotonic_cst: Any = None,
-        collapse: bool = True,
-    ) -> None:
-        super().__init__(
-            criterion=criterion,
-            splitter=splitter,
-            max_depth=max_depth,
-            min_samples_split=min_samples_split,
-            min_samples_leaf=min_samples_leaf,
-            min_weight_fraction_leaf=min_weight_fraction_leaf,
-            max_features=max_features,
-            random_state=random_state,
-            max_leaf_nodes=max_leaf_nodes,
-            min_impurity_decrease=min_impurity_decrease,
-            class_weight=class_weight,
-            ccp_alpha=ccp_alpha,
-            monotonic_cst=monotonic_cst,
-        )
-        self.collapse = collapse
-
-    def fit(self, X: Any, y: Any, sample_weight: Any = None, check_input: bool = True) -> J48Tree:
-        """Grow the tree (DecisionTreeClassifier.fit) and collapse it as J48 does."""
-        super().fit(X, y, sample_weight=sample_weight, check_input=check_input)
-        if self.collapse:
-            self.tree_ = _collapse_tree(self.tree_, self.n_features_in_, self.n_classes_)
-        return self
-
-
 class QuietMLPClassifier(MLPClassifier):
     """``MLPClassifier`` that does not warn when it stops at ``max_iter`` (Section 5.2.1).
 
@@ -315,123 +110,6 @@ class QuietMLPClassifier(MLPClassifier):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", category=ConvergenceWarning)
             return super().fit(X, y, sample_weight=sample_weight)
-
-
-# --------------------------------------------------------------------------------------
-# Weka's stratified cross-validation folds (used by Stacking -X and by the evaluation)
-# --------------------------------------------------------------------------------------
-_JAVA_MULT = 0x5DEECE66D
-_JAVA_MASK = (1 << 48) - 1
-
-
-def java_random_ints(seed: int, bounds: Sequence[int]) -> list[int]:
-    """``java.util.Random(seed).nextInt(b)`` for each bound ``b`` in turn (exact LCG).
-
-    Weka draws its cross-validation permutation with ``java.util.Random``; reproducing the
-    generator makes :func:`weka_cv_fold_ids` give Weka's own folds for the same instance order.
-    """
-    state = (int(seed) ^ _JAVA_MULT) & _JAVA_MASK
-    out: list[int] = []
-    for bound in bounds:
-        bound = int(bound)
-        if bound <= 0:
-            raise ValueError("bound must be positive")
-        if bound & (bound - 1) == 0:  # power of two
-            state = (state * _JAVA_MULT + 0xB) & _JAVA_MASK
-            bits = state >> 17
-            out.append((bound * bits) >> 31)
-            continue
-        while True:
-            state = (state * _JAVA_MULT + 0xB) & _JAVA_MASK
-            bits = state >> 17
-            val = bits % bound
-            # Java: while (bits - val + (bound - 1) < 0) with 32-bit overflow
-            if bits - val + (bound - 1) < (1 << 31):
-                break
-        out.append(val)
-    return out
-
-
-def weka_cv_fold_ids(y: Sequence[Any], n_folds: int, seed: int) -> NDArray[np.int64]:
-    """Fold index of every instance in Weka's stratified cross-validation (Section 5.2).
-
-    Follows ``Evaluation.crossValidateModel``: ``data.randomize(new Random(seed))``, then
-    ``data.stratify(n_folds)`` (group instances by class, deal them round-robin) and
-    ``testCV(n_folds, f)`` (contiguous blocks). Unlike scikit-learn's ``StratifiedKFold`` it
-    works when a class has fewer members than folds (such a class is absent from some test
-    folds), as in the dissertation's 10-fold CV of 50 classes with about 6 objects each.
-
-    Returns
-    -------
-    ndarray of int, shape (n,)
-        ``fold[i]`` in ``0..n_folds-1`` for instance ``i`` (instances in their given order).
-    """
-    labels = list(y)
-    n = len(labels)
-    if n_folds < 2:
-        raise ValueError("n_folds must be at least 2")
-    if n < n_folds:
-        raise ValueError(f"cannot make {n_folds} folds from {n} instances")
-    order = list(range(n))
-    # randomize: for j = n-1 .. 1: swap(j, nextInt(j + 1))
-    draws = java_random_ints(seed, [j + 1 for j in range(n - 1, 0, -1)])
-    for j, r in zip(range(n - 1, 0, -1), draws):
-        order[j], order[r] = order[r], order[j]
-    # stratify: bring instances of the class of instance(index-1) forward, by swaps
-    index = 1
-    while index < n:
-        c1 = labels[order[index - 1]]
-        for j in range(index, n):
-            if labels[order[j]] == c1:
-                order[index], order[j] = order[j], order[index]
-                index += 1
-        index += 1
-    # stratStep: positions start, start+k, ... for start = 0..k-1
-    dealt = [order[p] for start in range(n_folds) for p in range(start, n, n_folds)]
-    fold = np.empty(n, dtype=np.int64)
-    base, extra = divmod(n, n_folds)
-    pos = 0
-    for f in range(n_folds):
-        size = base + (1 if f < extra else 0)
-        for inst in dealt[pos : pos + size]:
-            fold[inst] = f
-        pos += size
-    return fold
-
-
-class WekaStratifiedKFold(BaseCrossValidator):
-    """Cross-validation splitter giving Weka's stratified folds (see :func:`weka_cv_fold_ids`).
-
-    Used as Stacking's internal ``-X 10`` cross-validation (Section 5.2.2) and by
-    :func:`cloudsig.learning.evaluation.make_folds`.
-    """
-
-    def __init__(self, n_splits: int = 10, random_state: int = 1) -> None:
-        self.n_splits = n_splits
-        self.random_state = random_state
-
-    def get_n_splits(self, X: Any = None, y: Any = None, groups: Any = None) -> int:
-        """Number of folds."""
-        return int(self.n_splits)
-
-    def split(
-        self, X: Any, y: Any = None, groups: Any = None
-    ) -> Iterator[tuple[NDArray[np.int64], NDArray[np.int64]]]:
-        """Yield ``(train_idx, test_idx)`` for each fold, indices sorted."""
-        if y is None:
-            raise ValueError("WekaStratifiedKFold needs y")
-        y_arr = np.asarray(y)
-        n_splits = min(int(self.n_splits), len(y_arr))
-        fold = weka_cv_fold_ids(y_arr.tolist(), n_splits, int(self.random_state))
-        for f in range(n_splits):
-            yield np.flatnonzero(fold != f), np.flatnonzero(fold == f)
-
-    def _iter_test_indices(self, X: Any = None, y: Any = None, groups: Any = None) -> Iterator:
-        for _, test in self.split(X, y, groups):
-            yield test
-
-    def __repr__(self) -> str:
-        return f"WekaStratifiedKFold(n_splits={self.n_splits}, random_state={self.random_state})"
 
 
 # --------------------------------------------------------------------------------------

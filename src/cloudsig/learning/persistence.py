@@ -32,10 +32,15 @@ _FORMAT_VERSION = 1
 
 #: Types a cloudsig model file may contain beyond skops' default trusted set (which covers
 #: scikit-learn's estimators): exactly those the twelve models of Section 5.2 are made of
-#: (checked by the tests for all twelve). Anything else is refused.
+#: (checked by the tests for all twelve). Anything else is refused. ``J48Tree`` and
+#: ``WekaStratifiedKFold`` were defined in ``cloudsig.learning.models`` until they moved to
+#: ``j48`` and ``folds``; files saved before then name the old paths, which
+#: ``cloudsig.learning.models`` still re-exports, so they stay allowed and loadable.
 ALLOWED_TYPES: frozenset[str] = frozenset(
     {
         "cloudsig.learning.boosting.AdaBoostM1",
+        "cloudsig.learning.folds.WekaStratifiedKFold",
+        "cloudsig.learning.j48.J48Tree",
         "cloudsig.learning.mlp.SigmoidMLP",
         "cloudsig.learning.models.J48Tree",
         "cloudsig.learning.models.QuietMLPClassifier",
