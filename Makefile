@@ -32,10 +32,10 @@ report: $(STAMP)
 	snakemake --report results/report.html
 
 bench: $(STAMP)  ## per object, against points and population, and the last run's stages -> results/benchmarks/
-	python -m cloudsig.cli bench all
+	python -m cloudsig.cli bench all --config config.yaml
 
 bench-features: $(STAMP)  ## per-object feature timings only
-	python -m cloudsig.cli bench features
+	python -m cloudsig.cli bench features --config config.yaml
 
 bench-workflow: $(STAMP)  ## per-stage table of the last `snakemake` run here (results/benchmarks/rules)
 	python tools/bench-workflow.py --cores $(JOBS)

@@ -4,6 +4,8 @@
     git worktree add /tmp/before <commit>        # or copy src/ and replace the changed modules
     .venv/bin/python benchmarks/bench_features_ab.py --before /tmp/before/src --points 1000000 --repeats 3
 
+Both sides run at the feature parameters of --config (default: config.yaml in the current folder).
+
 Runs the two versions alternately, each in a fresh process (cloudsig.bench.measure_in_subprocess),
 on the same cloud, and prints wall time, CPU time and peak memory of the whole extraction and of
 each step group. Alternating keeps a shared machine's load from favouring one side.
@@ -24,16 +26,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--points", type=int, default=1_000_000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json", default=None, help="write all measurements here")
+    parser.add_argument("--config", default="config.yaml", help="configuration of the feature parameters")
     args = parser.parse_args(argv)
 
     from cloudsig.bench import STEP_GROUPS, _bench_cloud, machine, measure_in_subprocess
+    from cloudsig.cli import bench_feature_params
+    from cloudsig.errors import CloudsigError
 
+    try:
+        params = bench_feature_params(args.config)
+    except CloudsigError as error:
+        print(f"bench_features_ab: {error}", file=sys.stderr)
+        return 2
     points = _bench_cloud(args.points)
     runs: dict[str, list[dict]] = {"before": [], "after": []}
     for _ in range(args.repeats):
-        runs["before"].append(measure_in_subprocess(points, 0.5, "total",
+        runs["before"].append(measure_in_subprocess(points, 0.5, "total", params=params,
                                                     extra_env={"PYTHONPATH": str(Path(args.before).resolve())}))
-        runs["after"].append(measure_in_subprocess(points, 0.5, "total"))
+        runs["after"].append(measure_in_subprocess(points, 0.5, "total", params=params))
     keys = ["total_s", "total_cpu_s", "peak_rss_mb", *(f"{g}_s" for g in STEP_GROUPS)]
     print(f"{args.points} points, {args.repeats} alternating runs each (median), load {machine()['load_average']}")
     print(f"{'':16s}{'before':>10s}{'after':>10s}")

@@ -77,10 +77,50 @@ def _plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def load_config(path: str) -> dict:
+    """The YAML configuration file at ``path``, read as the ``features`` sub-command reads it."""
+    import yaml
+
+    with open(path, encoding="utf-8") as handle:
+        return yaml.safe_load(handle)
+
+
+def bench_feature_params(path: str) -> dict:
+    """The feature parameters (:func:`cloudsig.features.extraction.feature_params`) of the
+    configuration file at ``path`` (``cloudsig bench --config``); a :class:`CloudsigError`
+    whose one-line message names the file when it is missing, unreadable or lacks a section."""
+    import yaml
+
+    from cloudsig.errors import CloudsigError
+    from cloudsig.features.extraction import FEATURE_SECTIONS, feature_params
+
+    try:
+        config = load_config(path)
+    except FileNotFoundError:
+        raise CloudsigError(f"config file not found: {path}") from None
+    except OSError as error:
+        raise CloudsigError(f"cannot read config file {path}: {error.strerror or error}") from None
+    except yaml.YAMLError as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise CloudsigError(f"config file {path} is not valid YAML: {reason}") from None
+    if not isinstance(config, dict):
+        raise CloudsigError(f"config file {path} does not hold a mapping of sections")
+    missing = [key for key in FEATURE_SECTIONS if key not in config]
+    if missing:
+        raise CloudsigError(f"config file {path} lacks the feature section(s) {', '.join(missing)}")
+    return feature_params(config)
+
+
 def _bench(args: argparse.Namespace) -> int:
     from cloudsig.bench import run_benchmarks
+    from cloudsig.errors import CloudsigError
 
-    return run_benchmarks(args.what, args.output)
+    try:
+        params = bench_feature_params(args.config)
+    except CloudsigError as error:
+        print(_printable(f"cloudsig bench: {error}"), file=sys.stderr)
+        return 2
+    return run_benchmarks(args.what, args.output, feature_params=params, results=args.results)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -108,7 +148,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="benchmarks (results under results/benchmarks/)")
     p.add_argument("what", choices=["features", "all"])
-    p.add_argument("--output", default="results/benchmarks")
+    p.add_argument("--config", default="config.yaml",
+                   help="configuration whose feature parameters are benchmarked (default: %(default)s)")
+    p.add_argument("--output", default="results/benchmarks", help="where to write (default: %(default)s)")
+    p.add_argument("--results", default="results",
+                   help="a workflow's results folder: with `all`, its benchmarks/rules/ add the "
+                        "workflow summary (default: %(default)s)")
     p.set_defaults(func=_bench)
     return parser
 
