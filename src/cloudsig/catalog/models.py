@@ -43,13 +43,19 @@ class Model:
     sections: tuple[str, ...]
 
 
-_PRIMITIVE_LABELS = {"tree": "decision tree", "mlp": "neural network", "forest": "random forest"}
-_ENSEMBLE_LABELS = {
-    "bagging": {"tree": "bagging: trees", "mlp": "bagging: neural nets", "forest": "bagging: random forests"},
-    "boosting": {"tree": "boosting: trees", "mlp": "boosting: neural nets", "forest": "boosting: random forests"},
-    "stacking": {"tree": "stacking: tree meta", "mlp": "stacking: neural-net meta",
-                 "forest": "stacking: forest meta"},
+#: Primitive -> its label, its plural in an ensemble's label, its name as a meta classifier.
+_PRIMITIVE_WORDS: dict[str, tuple[str, str, str]] = {
+    "tree": ("decision tree", "trees", "tree"),
+    "mlp": ("neural network", "neural nets", "neural-net"),
+    "forest": ("random forest", "random forests", "forest"),
 }
+
+
+def _label(family: str, base: str) -> str:
+    single, plural, meta = _PRIMITIVE_WORDS[base]
+    if family == "primitive":
+        return single
+    return f"stacking: {meta} meta" if family == "stacking" else f"{family}: {plural}"
 
 
 def _sections(family: str, base: str) -> tuple[str, ...]:
@@ -64,8 +70,7 @@ def _sections(family: str, base: str) -> tuple[str, ...]:
 
 def _model(family: str, base: str) -> Model:
     name = base if family == "primitive" else f"{family}_{base}"
-    label = _PRIMITIVE_LABELS[base] if family == "primitive" else _ENSEMBLE_LABELS[family][base]
-    return Model(name, family, label, base, _sections(family, base))
+    return Model(name, family, _label(family, base), base, _sections(family, base))
 
 
 #: The twelve models, in the order used for tie-breaking (primitive first, then bagging,

@@ -21,8 +21,9 @@ from typing import Any
 import pandas as pd
 
 from cloudsig.catalog.descriptors import DESCRIPTORS, GROUP_NAMES
+from cloudsig.catalog.models import MODEL_NAMES
 from cloudsig.errors import CloudsigError
-from cloudsig.learning.models import MODEL_NAMES, NOMINAL_COLUMNS
+from cloudsig.learning.columns import NOMINAL_COLUMNS
 
 __all__ = [
     "DESCRIPTOR_GROUP",

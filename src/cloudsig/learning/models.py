@@ -3,7 +3,7 @@
 Section 5.2.1 (primitive models: decision tree, neural network, random forest) and 5.2.2
 (advanced models: bagging, boosting and stacking of the primitive ones). The dissertation ran
 Weka; the estimators here follow Weka's defaults as the dissertation states them and as
-``/work/shared/REFERENCE-NOTES.md`` ("Weka (Chapter 5)") records them:
+the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)") record them:
 
 - ``tree``: J48 unpruned (``-U -M 2``) -> :class:`J48Tree`, an entropy-criterion
   ``DecisionTreeClassifier`` with ``min_samples_leaf=2`` followed by J48's *collapse* step.
