@@ -22,9 +22,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from workflow_copy import copy_workflow
 
 from cloudsig.learning.study import TIMING_COLUMNS
-from workflow_copy import copy_workflow
 
 pytestmark = pytest.mark.slow
 

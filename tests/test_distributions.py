@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
+from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.distributions import (
     DESCRIPTORS,
     POINTS_PER_TUPLE,
@@ -16,7 +16,6 @@ from cloudsig.features.distributions import (
     shape_distribution,
     support,
 )
-from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.geometry import normalize
 from cloudsig.features.symmetry import rotation_matrix
 

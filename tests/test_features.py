@@ -7,8 +7,8 @@ import copy
 import numpy as np
 import pytest
 
-from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.errors import CloudsigError
+from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.features.extraction import CURVE_MODELS, VECTORS, extract_features
 from cloudsig.features.matrices import attribute_names, build_matrix, write_arff, write_parquet
 

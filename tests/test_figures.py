@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-
-from cloudsig.features.distributions import DESCRIPTORS
-from cloudsig.catalog import figures as catalog
-from cloudsig.learning.models import MODEL_NAMES
 from workflow_copy import copy_workflow
+
+from cloudsig.catalog import figures as catalog
+from cloudsig.features.distributions import DESCRIPTORS
+from cloudsig.learning.models import MODEL_NAMES
 
 FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
 VECTORS = (FP, GSP)
@@ -87,7 +87,11 @@ def tiny_features(chair_points):
 
 
 def test_dataset_figures(tmp_path):
-    from cloudsig.figures.dataset import plot_class_counts, plot_size_classes, plot_symmetry_histogram
+    from cloudsig.figures.dataset import (
+        plot_class_counts,
+        plot_size_classes,
+        plot_symmetry_histogram,
+    )
 
     counts = {f"class_{i:02d}_long_name": 4 + i % 5 for i in range(50)}
     plot_class_counts(counts, _outs(tmp_path, "c"), STYLE)
@@ -97,8 +101,8 @@ def test_dataset_figures(tmp_path):
 
 
 def test_object_figures(tmp_path, chair_points, tiny_features):
-    from cloudsig.figures.objects import plot_distribution, plot_poly_surface, plot_views
     from cloudsig.features.geometry import normalize
+    from cloudsig.figures.objects import plot_distribution, plot_poly_surface, plot_views
 
     plot_views(chair_points, "chair", _outs(tmp_path, "v"), STYLE)
     plot_distribution("A1", tiny_features["descriptors"]["A1"], "chair", _outs(tmp_path, "d"), STYLE)
@@ -108,9 +112,9 @@ def test_object_figures(tmp_path, chair_points, tiny_features):
 
 
 def test_symmetry_figures(tmp_path, chair_points):
-    from cloudsig.figures.symmetry import choose_directions, plot_direction, plot_directions
     from cloudsig.features.geometry import normalize
     from cloudsig.features.symmetry import symmetry_details
+    from cloudsig.figures.symmetry import choose_directions, plot_direction, plot_directions
 
     plot_directions(_outs(tmp_path, "dirs"), STYLE)
     points = normalize(chair_points)
@@ -147,7 +151,12 @@ def _impact_frame(vector: str, analysis: str, values: dict[str, float] | None = 
 
 
 def test_learning_figures(tmp_path):
-    from cloudsig.figures.learning import plot_confusion, plot_impact, plot_invariance, plot_model_bars
+    from cloudsig.figures.learning import (
+        plot_confusion,
+        plot_impact,
+        plot_invariance,
+        plot_model_bars,
+    )
 
     for repeats in (1, 3):
         plot_model_bars(_summary_frame(repeats), MODEL_NAMES, "accuracy", "all", _outs(tmp_path, f"m{repeats}"), STYLE)
@@ -282,7 +291,12 @@ def test_dissertation_numbers_and_rules_match():
 
 
 def test_summary_from_crafted_results(crafted_results, tmp_path):
-    from cloudsig.figures.summary import build_summary, default_paths, load_dissertation_numbers, write_summary
+    from cloudsig.figures.summary import (
+        build_summary,
+        default_paths,
+        load_dissertation_numbers,
+        write_summary,
+    )
 
     paths = default_paths(crafted_results, VECTORS, {c: f"{c}_001" for c in EXAMPLES})
     frame = build_summary(paths)

@@ -11,8 +11,8 @@ import pytest
 
 from cloudsig.data import generator as G
 from cloudsig.data import primitives as P
-from cloudsig.figures.contact_sheet import contact_sheet
 from cloudsig.data.mesh import Mesh
+from cloudsig.figures.contact_sheet import contact_sheet
 
 # Table 4.2 thresholds (cm^3): very small < 200 <= small < 1000 <= medium < 1e5 <= large < 1e7.
 THRESHOLDS_CM3 = (200.0, 1_000.0, 100_000.0, 10_000_000.0)
@@ -259,8 +259,8 @@ def test_rotation_helpers() -> None:
 # ------------------------------------------------------------------------------------------
 def test_contact_sheet_draws_point_cloud_datasets(tmp_path) -> None:
     """A folder dataset of scans (ModelNet's .pcd) has clouds, not meshes: drawn as they are."""
-    from cloudsig.figures.contact_sheet import _panel_points
     from cloudsig.data.io import PointCloud
+    from cloudsig.figures.contact_sheet import _panel_points
 
     rng = np.random.default_rng(0)
     cloud = PointCloud(rng.normal(size=(2000, 3)))

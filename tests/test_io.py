@@ -10,13 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.data.io import (
     PointCloud,
     load_geometry,
     object_id_from_path,
-    read_ply_mesh,
     read_ply_comments,
+    read_ply_mesh,
     read_ply_points,
     scan_dataset,
     validate_mesh,
@@ -25,6 +24,7 @@ from cloudsig.data.io import (
     write_ply_points,
 )
 from cloudsig.data.mesh import Mesh
+from cloudsig.errors import BadInputError, ConfigError
 
 DATA = Path(__file__).parent / "data"
 #: The shared ModelNet10 point clouds, beside the repository (``../shared``) when present.

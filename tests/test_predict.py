@@ -26,11 +26,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from workflow_copy import copy_workflow
 
 from cloudsig.features.extraction import feature_params
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
 from cloudsig.learning.persistence import METADATA_ENTRY, save_model
-from workflow_copy import copy_workflow
 
 SMALL = "tests/configs/small.yaml"
 VECTOR = "fourier_polynomial"

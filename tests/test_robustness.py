@@ -27,12 +27,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-
-from cloudsig.errors import BadInputError, ConfigError
-from cloudsig.data.generator import generate_object
-from cloudsig.data.io import PointCloud, load_geometry, validate_points, write_ply_mesh, write_ply_points
-from cloudsig.data.mesh import Mesh
 from workflow_copy import copy_workflow
+
+from cloudsig.data.generator import generate_object
+from cloudsig.data.io import (
+    PointCloud,
+    load_geometry,
+    validate_points,
+    write_ply_mesh,
+    write_ply_points,
+)
+from cloudsig.data.mesh import Mesh
+from cloudsig.errors import BadInputError, ConfigError
 
 SMALL = "tests/configs/small.yaml"
 DATA = Path(__file__).parent / "data"

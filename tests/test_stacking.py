@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+from test_learning import FAST, synthetic_matrix
 
 from cloudsig.errors import CloudsigError
 from cloudsig.learning.evaluation import compute_base_layers, run_model
 from cloudsig.learning.stacking import FULL_FIT, layers_from_frame, layers_to_frame
-
-from test_learning import FAST, synthetic_matrix
 
 METAS = ("stacking_tree", "stacking_mlp", "stacking_forest")
 

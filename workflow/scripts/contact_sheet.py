@@ -4,9 +4,9 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.figures.contact_sheet import contact_sheet
     from cloudsig.data.dataset import read_table
-    from cloudsig.data.io import PointCloud, load_geometry
+    from cloudsig.data.io import load_geometry
+    from cloudsig.figures.contact_sheet import contact_sheet
 
     first_per_class = {}
     for row in read_table(snakemake.input.manifest):

@@ -10,8 +10,8 @@ def main(snakemake):
 
     from cloudsig.atomic import atomic_write_text
     from cloudsig.batches import run_batch, write_batch_index
-    from cloudsig.features.extraction import extract_features
     from cloudsig.data.io import read_ply_points, read_ply_provenance
+    from cloudsig.features.extraction import extract_features
     from cloudsig.provenance import code_version
 
     rows = {row["object_id"]: row for row in snakemake.params.rows}

@@ -7,7 +7,13 @@ def main(snakemake):
     import json
     from pathlib import Path
 
-    from cloudsig.catalog.figures import CONFUSION_NUMBER, MODEL_LABELS, VECTOR_LABELS, class_order, describe
+    from cloudsig.catalog.figures import (
+        CONFUSION_NUMBER,
+        MODEL_LABELS,
+        VECTOR_LABELS,
+        class_order,
+        describe,
+    )
     from cloudsig.figures.learning import plot_confusion
 
     best = json.loads(Path(snakemake.input.best).read_text(encoding="utf-8"))["best"]

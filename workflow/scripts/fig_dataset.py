@@ -8,14 +8,14 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.batches import indexed_files
+    from cloudsig.catalog.figures import FIGURES
     from cloudsig.data.dataset import read_table
+    from cloudsig.data.generator import CLASS_COUNTS
     from cloudsig.figures.dataset import (
         plot_class_counts,
         plot_size_classes,
         plot_symmetry_histogram,
     )
-    from cloudsig.catalog.figures import FIGURES
-    from cloudsig.data.generator import CLASS_COUNTS
 
     rows = read_table(snakemake.input.manifest)
     counts = {}

@@ -8,10 +8,10 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.catalog.figures import example_number
+    from cloudsig.data.io import read_ply_points
+    from cloudsig.features.geometry import normalize
     from cloudsig.figures.objects import plot_poly_surface
     from cloudsig.figures.style import plot_placeholder
-    from cloudsig.features.geometry import normalize
-    from cloudsig.data.io import read_ply_points
 
     style = snakemake.params.style
     for example, png, pdf in zip(snakemake.params.examples, snakemake.output.png, snakemake.output.pdf):

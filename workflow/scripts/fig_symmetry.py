@@ -9,10 +9,15 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.catalog.figures import FIGURES
-    from cloudsig.figures.symmetry import choose_directions, closest_direction, plot_direction, plot_directions
-    from cloudsig.features.geometry import normalize
     from cloudsig.data.io import read_ply_points
+    from cloudsig.features.geometry import normalize
     from cloudsig.features.symmetry import symmetry_details
+    from cloudsig.figures.symmetry import (
+        choose_directions,
+        closest_direction,
+        plot_direction,
+        plot_directions,
+    )
 
     out, style = snakemake.output, snakemake.params.style
     plot_directions([out.directions_png, out.directions_pdf], style,

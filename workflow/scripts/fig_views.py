@@ -5,9 +5,9 @@ from _glue import run
 
 def main(snakemake):
     from cloudsig.catalog.figures import example_number
+    from cloudsig.data.io import read_ply_points
     from cloudsig.figures.objects import plot_views
     from cloudsig.figures.style import plot_placeholder
-    from cloudsig.data.io import read_ply_points
 
     style = snakemake.params.style
     for example, png, pdf in zip(snakemake.params.examples, snakemake.output.png, snakemake.output.pdf):

@@ -9,8 +9,8 @@ def main(snakemake):
     import json
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.features.invariance import invariance_rows
     from cloudsig.data.io import read_ply_points
+    from cloudsig.features.invariance import invariance_rows
 
     with open(snakemake.input.features, encoding="utf-8") as handle:
         document = json.load(handle)

@@ -6,7 +6,13 @@ from _glue import run
 def main(snakemake):
     from pathlib import Path
 
-    from cloudsig.data.dataset import EXCLUDED_COLUMNS, MANIFEST_COLUMNS, folder_manifest, synthetic_manifest, write_table
+    from cloudsig.data.dataset import (
+        EXCLUDED_COLUMNS,
+        MANIFEST_COLUMNS,
+        folder_manifest,
+        synthetic_manifest,
+        write_table,
+    )
 
     dataset = snakemake.params.dataset
     if dataset["kind"] == "synthetic":

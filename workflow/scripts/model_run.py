@@ -4,8 +4,8 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.provenance import code_version
     from cloudsig.learning.study import run_and_write
+    from cloudsig.provenance import code_version
 
     run_and_write(
         matrix_path=snakemake.input.matrix,

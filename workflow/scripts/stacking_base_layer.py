@@ -4,8 +4,8 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.provenance import code_version
     from cloudsig.learning.study import write_base_layers
+    from cloudsig.provenance import code_version
 
     write_base_layers(
         matrix_path=snakemake.input.matrix,

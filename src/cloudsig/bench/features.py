@@ -40,11 +40,11 @@ def bench_objects(n_points: int = 10_000, classes: tuple[str, ...] = DEFAULT_CLA
                   feature_params: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Per-object, per-step timings of :func:`cloudsig.features.extraction.extract_features`
     at ``feature_params`` (:func:`cloudsig.features.extraction.feature_params` of a configuration)."""
-    from cloudsig.features.extraction import extract_features
+    from threadpoolctl import threadpool_limits
+
     from cloudsig.data.generator import generate_object, object_seed
     from cloudsig.data.sampling import sample_surface
-
-    from threadpoolctl import threadpool_limits
+    from cloudsig.features.extraction import extract_features
 
     params = feature_params
     rows = []

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig.errors import BadInputError
 from cloudsig.data.mesh import Mesh
+from cloudsig.errors import BadInputError
 
 __all__ = ["SAMPLING_METHODS", "resample_points", "sample_surface"]
 

@@ -37,11 +37,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from cloudsig.pointsets import has_distinct_points
 from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES
 from cloudsig.catalog.descriptors import DESCRIPTORS as _CATALOG
 from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.geometry import as_points
+from cloudsig.pointsets import has_distinct_points
 
 __all__ = [
     "DESCRIPTORS",

@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig.features.geometry import SIZE_CLASSES
 from cloudsig.data.primitives import random_rotation
+from cloudsig.features.geometry import SIZE_CLASSES
 
 TRANSFORMS = ("shuffle", "translation", "scaling", "rotation")
 

@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 from cloudsig.atomic import atomic_write, atomic_write_text
-from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.errors import CloudsigError
 from cloudsig.features.extraction import VECTORS, failed_fits
 from cloudsig.features.geometry import SIZE_CLASSES

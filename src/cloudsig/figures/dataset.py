@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from cloudsig.figures.style import colors, pyplot, save_figure
 from cloudsig.features.geometry import SIZE_CLASSES
+from cloudsig.figures.style import colors, pyplot, save_figure
 
 __all__ = ["plot_class_counts", "plot_size_classes", "plot_symmetry_histogram"]
 

@@ -13,8 +13,8 @@ import numpy as np
 def file_features(path: str, pipeline: Mapping[str, Any], seed: int) -> dict[str, Any]:
     """Feature document of one mesh or cloud file, made exactly as the workflow makes it."""
     from cloudsig.data.clouds import make_cloud
-    from cloudsig.features.extraction import extract_features
     from cloudsig.data.generator import object_seed
+    from cloudsig.features.extraction import extract_features
 
     # The file name seeds the sampling; undecodable bytes of a name are taken as \xNN text.
     object_id = os.fsencode(os.path.basename(os.fsdecode(path))).decode("utf-8", "backslashreplace")
@@ -28,9 +28,9 @@ def predict_files(model_path: str, files: Sequence[str], top: int = 5) -> list[d
     import pandas as pd
 
     from cloudsig.errors import CloudsigError
+    from cloudsig.features.matrices import attribute_names, attribute_values
     from cloudsig.learning.models import encode_features
     from cloudsig.learning.persistence import load_model
-    from cloudsig.features.matrices import attribute_names, attribute_values
 
     estimator, metadata = load_model(model_path)
     columns = list(metadata["columns"])

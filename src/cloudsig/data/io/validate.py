@@ -9,6 +9,7 @@ from cloudsig.data.mesh import Mesh
 from cloudsig.errors import BadInputError
 from cloudsig.pointsets import has_distinct_points
 
+
 def _check_coordinates(coords: NDArray[np.float64], source: str, what: str) -> None:
     if coords.ndim != 2 or coords.shape[1] != 3:
         raise BadInputError(source, f"{what} must have shape (n, 3), got {coords.shape}")

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.catalog.descriptors import CURVE_FAMILIES, FIT_FAMILIES, coefficient_names
-from cloudsig.catalog.descriptors import check_order as _check_order
+from cloudsig.catalog.descriptors import check_order as _check_order  # noqa: F401 (the model modules import it from here)
 from cloudsig.catalog.descriptors import curve_order as _curve_order
 from cloudsig.catalog.descriptors import poly_exponents as _poly_exponents
 
