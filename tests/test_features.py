@@ -110,3 +110,16 @@ def test_failed_fit_is_an_error_or_an_exclusion(chair_points, feature_params):
 def test_vectors_cover_all_descriptors():
     for mapping in VECTORS.values():
         assert tuple(mapping) == DESCRIPTORS
+
+
+def test_a_feature_document_that_is_not_json_is_a_clear_error(tmp_path):
+    from cloudsig.errors import BadInputError
+    from cloudsig.features.extraction import read_feature_document
+
+    good = tmp_path / "good.json"
+    good.write_text('{"object_id": "a", "excluded": "empty file"}')
+    assert read_feature_document(good)["excluded"] == "empty file"
+    for name, text in (("truncated.json", '{"object_id": '), ("list.json", "[1, 2]")):
+        (tmp_path / name).write_text(text)
+        with pytest.raises(BadInputError, match=name):
+            read_feature_document(tmp_path / name)

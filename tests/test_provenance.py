@@ -36,7 +36,7 @@ def edit(path: Path, old: str, new: str) -> None:
 
 
 def test_closure_follows_imports_inside_functions():
-    # features.py imports fitting and symmetry only inside functions
+    # the extraction module imports fitting and symmetry only inside functions
     closure = module_closure(("cloudsig.features.extraction",))
     assert {"cloudsig.features.extraction", "cloudsig.features.fitting", "cloudsig.features.symmetry", "cloudsig.features.distributions"} <= set(closure)
     assert not any(name.startswith("cloudsig.figures") for name in closure)

@@ -38,14 +38,11 @@ def _predict(args: argparse.Namespace) -> int:
 
 
 def _features(args: argparse.Namespace) -> int:
-    import yaml
-
     from cloudsig.errors import CloudsigError
     from cloudsig.features.extraction import feature_params
     from cloudsig.learning.predict import file_features
 
-    with open(args.config, encoding="utf-8") as handle:
-        config = yaml.safe_load(handle)
+    config = load_config(args.config)
     pipeline = {
         "features": feature_params(config),
         "cloud": config["cloud"],
@@ -78,7 +75,7 @@ def _plot(args: argparse.Namespace) -> int:
 
 
 def load_config(path: str) -> dict:
-    """The YAML configuration file at ``path``, read as the ``features`` sub-command reads it."""
+    """The YAML configuration file at ``path`` (the ``features`` and ``bench`` sub-commands)."""
     import yaml
 
     with open(path, encoding="utf-8") as handle:

@@ -4,13 +4,12 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.batches import indexed_files
     from cloudsig.catalog.figures import FIGURES
     from cloudsig.data.dataset import read_table
     from cloudsig.data.generator import CLASS_COUNTS
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.figures.dataset import (
         plot_class_counts,
         plot_size_classes,
@@ -29,7 +28,7 @@ def main(snakemake):
                       number=FIGURES["instances_per_class"].number)
     sizes, symmetry = [], []
     for path in indexed_files(snakemake.input.feature_batches):
-        document = json.loads(Path(path).read_text(encoding="utf-8"))
+        document = read_feature_document(path)
         if "features" in document:
             sizes.append(document["features"]["size_class"])
             symmetry.append(document["features"]["symmetry"])

@@ -5,10 +5,9 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.catalog.figures import example_number
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.figures.objects import plot_distribution
     from cloudsig.figures.style import plot_placeholder
 
@@ -17,7 +16,7 @@ def main(snakemake):
     for example in params.examples:
         document = None
         if example["object_id"] is not None:
-            document = json.loads(Path(snakemake.input[f"features.{example['class']}"]).read_text(encoding="utf-8"))
+            document = read_feature_document(snakemake.input[f"features.{example['class']}"])
         for descriptor in params.descriptors:
             png, pdf = next(outputs)
             number = example_number("distribution", example["position"], descriptor)

@@ -4,11 +4,10 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.catalog.figures import example_number
     from cloudsig.data.io import read_ply_points
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.geometry import normalize
     from cloudsig.figures.objects import plot_poly_surface
     from cloudsig.figures.style import plot_placeholder
@@ -18,7 +17,7 @@ def main(snakemake):
         number = example_number("poly", example["position"])
         document = None
         if example["object_id"] is not None:
-            document = json.loads(Path(snakemake.input[f"features.{example['class']}"]).read_text(encoding="utf-8"))
+            document = read_feature_document(snakemake.input[f"features.{example['class']}"])
         if document is None or "features" not in document:
             why = "excluded" if document is not None else "not in this dataset"
             plot_placeholder(f"{example['title']}: {why}", [png, pdf], style, f"Figure {number}")

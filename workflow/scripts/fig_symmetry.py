@@ -5,11 +5,10 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.catalog.figures import FIGURES
     from cloudsig.data.io import read_ply_points
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.geometry import normalize
     from cloudsig.features.symmetry import symmetry_details
     from cloudsig.figures.symmetry import (
@@ -23,7 +22,7 @@ def main(snakemake):
     plot_directions([out.directions_png, out.directions_pdf], style,
                     title=f"Figure {FIGURES['symmetry_directions'].number}: 13 critical directions (solid) "
                     "and their mirrors (dashed)")
-    document = json.loads(Path(snakemake.input.features).read_text(encoding="utf-8"))
+    document = read_feature_document(snakemake.input.features)
     params = document["parameters"]
     norm, sym = params["normalization"], params["symmetry"]
     points = normalize(read_ply_points(snakemake.input.cloud), cube_side=float(norm["cube_side"]),

@@ -10,10 +10,10 @@ def main(snakemake):
 
     from cloudsig.atomic import atomic_write_text
     from cloudsig.data.io import read_ply_points
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.invariance import invariance_rows
 
-    with open(snakemake.input.features, encoding="utf-8") as handle:
-        document = json.load(handle)
+    document = read_feature_document(snakemake.input.features)
     params = snakemake.params.features
     points = read_ply_points(snakemake.input.cloud)
     rows = []

@@ -8,13 +8,13 @@ def main(snakemake):
 
     from cloudsig.batches import indexed_files
     from cloudsig.data.dataset import write_table
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.matrices import build_matrix, write_arff, write_parquet
     from cloudsig.provenance import code_version
 
     documents, excluded = [], []
     for path in indexed_files(snakemake.input.feature_batches):
-        with open(path, encoding="utf-8") as handle:
-            document = json.load(handle)
+        document = read_feature_document(path)
         if "excluded" in document:
             excluded.append((document["object_id"], document["excluded"]))
         else:

@@ -4,17 +4,16 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.catalog.figures import TABLES
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.figures.tables import bounding_box_table, write_table
 
     examples = []
     for example in snakemake.params.examples:
         if example["object_id"] is None:
             continue
-        document = json.loads(Path(snakemake.input[f"features.{example['class']}"]).read_text(encoding="utf-8"))
+        document = read_feature_document(snakemake.input[f"features.{example['class']}"])
         if "features" in document:
             examples.append({**example, "features": document["features"]})
     frame = bounding_box_table(examples)

@@ -4,16 +4,15 @@ from _glue import run
 
 
 def main(snakemake):
-    import json
-    from pathlib import Path
 
     from cloudsig.batches import indexed_files
     from cloudsig.catalog.figures import TABLES
+    from cloudsig.features.extraction import read_feature_document
     from cloudsig.figures.tables import size_class_table, write_table
 
     objects = []
     for path in indexed_files(snakemake.input.feature_batches):
-        document = json.loads(Path(path).read_text(encoding="utf-8"))
+        document = read_feature_document(path)
         if "features" in document:
             f = document["features"]
             objects.append({"object_id": document["object_id"], "class": document["label"],

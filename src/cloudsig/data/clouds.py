@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-#: Offset of the cloud stage's random stream from the descriptors' streams (see features.py).
+#: Offset of the cloud stage's random stream from the descriptors' streams (see cloudsig.features.extraction.descriptor_seed).
 CLOUD_STREAM = 1000
 
 

@@ -197,6 +197,27 @@ def extract_features(
     }
 
 
+def read_feature_document(path: str | Path) -> dict[str, Any]:
+    """One object's feature document, as the features stage writes it: ``object_id``, ``label``,
+    ``split``, ``parameters`` and ``features`` (the output of :func:`extract_features`), or, for
+    an object left out in skip mode, ``excluded`` (the reason) instead of ``features``.
+
+    Raises
+    ------
+    BadInputError
+        Naming the file, when it is not a JSON object.
+    """
+    from cloudsig.errors import BadInputError
+
+    try:
+        document = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise BadInputError(str(path), f"not a feature document: {error}") from None
+    if not isinstance(document, dict):
+        raise BadInputError(str(path), "not a feature document: not a JSON object")
+    return document
+
+
 def failed_fits(features: Mapping[str, Any], vector: str) -> list[str]:
     """Descriptors (and ``poly``) whose fit for ``vector`` did not succeed, with their status."""
     bad = [
