@@ -4,7 +4,7 @@ STAMP := $(VENV)/.cloudsig-installed
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 JOBS ?= 2
 
-.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow lint clean dry-run
+.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz lint clean dry-run
 
 setup: $(STAMP)
 
@@ -36,6 +36,9 @@ bench: $(STAMP)  ## per object, against points and population, and the last run'
 
 bench-features: $(STAMP)  ## per-object feature timings only
 	python -m cloudsig.cli bench features --config config.yaml
+
+fuzz: $(STAMP)  ## 10 000 mutated files of every format through the readers -> results/benchmarks/fuzz.json
+	python -m cloudsig.cli fuzz --cases 10000 --workers $(JOBS)
 
 bench-workflow: $(STAMP)  ## per-stage table of the last `snakemake` run here (results/benchmarks/rules)
 	python tools/bench-workflow.py --cores $(JOBS)

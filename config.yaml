@@ -13,6 +13,7 @@ dataset:
   units: m                # units of the input coordinates: m | cm | mm
   extensions: [".off", ".ply", ".obj", ".stl", ".pcd", ".xyz", ".npy"]
   on_bad_object: fail     # fail: stop naming the file; skip: exclude it, list it in results/dataset/excluded.tsv
+  max_file_mb: 256        # largest input file read; a larger one is a bad object (memory stays bounded)
   classes: null           # null = all classes; or a list of class names to keep
   max_per_class: null     # null = all objects; or an integer cap per class (small test runs)
   scan_fraction: 0.3      # [cloudsig choice] synthetic only: share of objects made by the simulated scanner (Section 3.3)

@@ -91,7 +91,7 @@ def test_truncated_ply_names_file_and_counts(tmp_path: Path) -> None:
         load_geometry(path)
 
 
-def test_ascii_ply_falls_back_to_open3d(tmp_path: Path) -> None:
+def test_ascii_ply_is_read_without_open3d(tmp_path: Path) -> None:
     path = tmp_path / "ascii.ply"
     header = "ply\nformat ascii 1.0\nelement vertex 4\n"
     header += "property float x\nproperty float y\nproperty float z\n"
@@ -296,3 +296,119 @@ def test_scan_dataset_modelnet10() -> None:
     for entry in (entries[0], entries[-1]):
         cloud = load_geometry(entry.path)
         assert isinstance(cloud, PointCloud) and cloud.points.shape == (1024, 3)
+
+
+# ---------------------------------------------------------------- our readers, against open3d's
+
+def _open3d_meshes():
+    import open3d as o3d
+
+    sphere = o3d.geometry.TriangleMesh.create_sphere(0.5, 8)
+    sphere.compute_vertex_normals()
+    return {"sphere": sphere, "cylinder": o3d.geometry.TriangleMesh.create_cylinder(0.2, 0.7, 9, 3)}
+
+
+@pytest.mark.parametrize("ext, options", [(".obj", {}), (".stl", {}), (".off", {}),
+                                          (".ply", {"write_ascii": True}), (".ply", {"write_ascii": False})])
+def test_mesh_readers_read_what_open3d_writes(tmp_path, ext, options):
+    """The pure readers that replaced open3d's read the same surface (STL is corner soup: equal
+    corners are merged, so only the surface is compared)."""
+    import open3d as o3d
+
+    for name, mesh in _open3d_meshes().items():
+        mesh.compute_triangle_normals()
+        path = tmp_path / f"{name}{ext}"
+        o3d.io.write_triangle_mesh(str(path), mesh, **options)
+        ours = load_geometry(path)
+        expected = Mesh(np.asarray(mesh.vertices), np.asarray(mesh.triangles))
+        assert isinstance(ours, Mesh) and len(ours.faces) == len(expected.faces)
+        assert ours.area() == pytest.approx(expected.area(), rel=1e-5)
+        if ext != ".stl":
+            assert np.allclose(ours.vertices, expected.vertices, atol=1e-5)
+            assert np.array_equal(ours.faces, expected.faces)
+
+
+@pytest.mark.parametrize("options", [{"write_ascii": True}, {"write_ascii": False},
+                                     {"write_ascii": False, "compressed": True}])
+def test_pcd_reader_reads_what_open3d_writes(tmp_path, options):
+    import open3d as o3d
+
+    points = np.random.default_rng(3).normal(size=(2000, 3))
+    path = tmp_path / "cloud.pcd"
+    o3d.io.write_point_cloud(str(path), o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points)), **options)
+    ours = load_geometry(path).points
+    assert np.allclose(ours, np.asarray(o3d.io.read_point_cloud(str(path)).points), atol=1e-6)
+    assert np.allclose(ours, points, atol=1e-5 if options["write_ascii"] else 1e-6)
+
+
+def test_polygon_faces_are_fan_triangulated_in_binary_ply_and_obj(tmp_path):
+    from cloudsig.bench.fuzz import seed_files
+
+    seeds = {p.name: p for p in seed_files(tmp_path)}
+    ply, obj = load_geometry(seeds["mesh_polygons.ply"]), load_geometry(seeds["mesh.obj"])
+    assert ply.faces[-2:].tolist() == [[0, 1, 4], [0, 4, 2]]  # the quad 0 1 4 2
+    assert obj.faces[-2:].tolist() == [[4, 3, 2], [4, 2, 1]]  # "f -1 -2 -3 -4" after 5 vertices
+    assert isinstance(load_geometry(seeds["points.obj"]), PointCloud)
+
+
+def test_the_ply_that_crashed_open3d_is_a_clean_error():
+    """A binary PLY with three face counts changed: open3d's reader died with SIGSEGV on it."""
+    path = DATA / "open3d_segfault.ply"
+    with pytest.raises(BadInputError, match="truncated: the faces run past the end of the file") as info:
+        load_geometry(path)
+    assert str(path) in str(info.value)
+
+
+# ---------------------------------------------------------------- hostile sizes
+
+def test_a_file_above_the_size_limit_is_refused_before_it_is_read(tmp_path):
+    path = tmp_path / "big.ply"
+    with open(path, "wb") as handle:  # a sparse file: no disk, 300 MB by its size
+        handle.write(b"ply\nformat binary_little_endian 1.0\nelement vertex 25000000\n"
+                     b"property double x\nproperty double y\nproperty double z\nend_header\n")
+        handle.truncate(300 * 2**20)
+    with pytest.raises(BadInputError, match=r"file too large: 300.0 MB, above the limit of 256.0 MB"):
+        load_geometry(path)
+    with pytest.raises(BadInputError, match="file too large: 3251 bytes, above the limit of 1000 bytes"):
+        load_geometry(DATA / "open3d_segfault.ply", max_bytes=1000)
+
+
+@pytest.mark.parametrize("declared", [10**9, 2**31 - 1, 2**64])
+def test_a_huge_declared_count_is_an_error_without_allocating(tmp_path, declared):
+    path = tmp_path / "huge.ply"
+    with open(path, "wb") as handle:
+        handle.write(f"ply\nformat binary_little_endian 1.0\nelement vertex {declared}\n"
+                     "property float x\nproperty float y\nproperty float z\nend_header\n".encode())
+        handle.truncate(20 * 2**20)  # sparse: 20 MB of zeros
+    with pytest.raises(BadInputError, match=f"truncated: header declares {declared} vertices, file holds"):
+        load_geometry(path)
+    off = tmp_path / "huge.off"
+    off.write_text(f"OFF\n{declared} 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    with pytest.raises(BadInputError, match=f"truncated: header declares {declared} vertices"):
+        load_geometry(off)
+
+
+def test_many_one_vertex_faces_and_many_obj_groups_stay_bounded(tmp_path):
+    off = tmp_path / "dots.off"
+    off.write_text("OFF\n4 400000 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + "1 0\n" * 400_000)
+    with pytest.raises(BadInputError, match="cannot parse as OFF: bad face line '1 0'"):
+        load_geometry(off)
+    obj = tmp_path / "groups.obj"
+    obj.write_text("".join(f"g group{i}\n" for i in range(100_000))
+                   + "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n")
+    assert len(load_geometry(obj).faces) == 4
+
+
+def test_huge_coordinates_say_they_are_too_large_not_degenerate(tmp_path):
+    path = tmp_path / "big_coordinates.off"
+    path.write_text("OFF\n4 4 0\n0 0 0\n1e308 0 0\n0 1e308 0\n0 0 1e308\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+    with pytest.raises(BadInputError, match=r"coordinates too large: \|coordinate\| up to 1e\+308 m"):
+        load_geometry(path)
+
+
+def test_a_ply_that_repeats_a_property_is_an_error(tmp_path):
+    path = tmp_path / "repeat.ply"
+    path.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                     b"property float z\nproperty float z\nend_header\n0 0 0 0\n")
+    with pytest.raises(BadInputError, match="element 'vertex' repeats property 'z'"):
+        load_geometry(path)

@@ -1,4 +1,4 @@
-"""The ``cloudsig`` command line: predict, inspect features, plot distributions, benchmark."""
+"""The ``cloudsig`` command line: predict, inspect features, plot distributions, benchmark, fuzz the readers."""
 
 from __future__ import annotations
 
@@ -120,6 +120,22 @@ def _bench(args: argparse.Namespace) -> int:
     return run_benchmarks(args.what, args.output, feature_params=params, results=args.results)
 
 
+def _fuzz(args: argparse.Namespace) -> int:
+    from cloudsig.atomic import atomic_write_text
+    from cloudsig.bench.fuzz import OUTCOMES, run_fuzz
+
+    report = run_fuzz(cases=args.cases, seed=args.seed, workers=args.workers, timeout_s=args.timeout,
+                      memory_mb=args.memory_mb)
+    atomic_write_text(args.output, json.dumps(report, indent=1) + "\n")
+    counts = report["counts"]
+    print(f"{report['cases']} cases (seed {report['seed']}) in {report['seconds']} s: "
+          + ", ".join(f"{counts[name]} {name}" for name in OUTCOMES) + f" -> {args.output}")
+    for case in report["not_clean"][:20]:
+        print(_printable(f"  {case['outcome']}: {case['seed_file']} after {', '.join(case['mutations'])}: "
+                         f"{case['message']}"))
+    return 0 if report["counts"]["loaded"] + report["counts"]["clean error"] == report["cases"] else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cloudsig", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -152,6 +168,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a workflow's results folder: with `all`, its benchmarks/rules/ add the "
                         "workflow summary (default: %(default)s)")
     p.set_defaults(func=_bench)
+
+    p = sub.add_parser("fuzz", help="mutated files of every format through the readers: loaded, clean "
+                                    "error, uncaught exception, crash or hang")
+    p.add_argument("--cases", type=int, default=10_000, help="number of mutated files (default: %(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the mutations (default: %(default)s)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes (default: %(default)s)")
+    p.add_argument("--timeout", type=float, default=20.0, help="seconds before a case is a hang (default: %(default)s)")
+    p.add_argument("--memory-mb", type=int, default=2048, help="address-space limit of a worker (default: %(default)s)")
+    p.add_argument("--output", default="results/benchmarks/fuzz.json", help="report (default: %(default)s)")
+    p.set_defaults(func=_fuzz)
     return parser
 
 

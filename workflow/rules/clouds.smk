@@ -23,6 +23,7 @@ for batch in BATCHES:
             raw_files=raw_files_digest(batch),
             cloud=config["cloud"],
             units=config["dataset"]["units"],
+            max_bytes=max_file_bytes(config["dataset"]),
             on_bad_object=config["dataset"]["on_bad_object"],
             code=code_digest("cloud"),
         log:

@@ -11,6 +11,7 @@ from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES, GROUP_NAMES, VECTOR_N
 from cloudsig.catalog.layout import RESULTS as LAYOUT
 from cloudsig.catalog.models import MODEL_FAMILIES, MODELS as MODEL_CATALOG, hyperparameter_sections
 from cloudsig.config import check_config, validate_schema
+from cloudsig.data.dataset import max_file_bytes
 from cloudsig.features.extraction import feature_params as features_of_config
 from cloudsig.provenance import code_digest
 

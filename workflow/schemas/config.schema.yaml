@@ -43,6 +43,10 @@ properties:
         items: {enum: [".off", ".ply", ".obj", ".stl", ".pcd", ".xyz", ".npy"]}
         minItems: 1
         description: File extensions read from a folder dataset.
+      max_file_mb:
+        type: number
+        exclusiveMinimum: 0
+        description: Largest input file read (MB); a larger one is a bad object ("file too large"), refused before it is read.
       on_bad_object:
         enum: [fail, skip]
         description: fail stops naming the file; skip excludes it and lists it in results/dataset/excluded.tsv.

@@ -37,7 +37,7 @@ def main(snakemake):
             exclude(object_id, excluded[object_id])
             return
         row = rows[object_id]
-        points = make_cloud(row, snakemake.params.cloud, snakemake.params.units)
+        points = make_cloud(row, snakemake.params.cloud, snakemake.params.units, snakemake.params.max_bytes)
         comment = provenance(object_id, source=row["source"], seed=str(row["seed"]))
         write_ply_points(outputs[object_id], points, comments=[comment])
 

@@ -13,18 +13,22 @@ from numpy.typing import NDArray
 CLOUD_STREAM = 1000
 
 
-def make_cloud(row: Mapping[str, Any], cloud: Mapping[str, Any], units: str = "m") -> NDArray[np.float64]:
+def make_cloud(
+    row: Mapping[str, Any], cloud: Mapping[str, Any], units: str = "m", max_bytes: int | None = None
+) -> NDArray[np.float64]:
     """The point cloud (metres) of one manifest row.
 
     ``row`` holds ``path``, ``source`` (cad, scan, mesh or cloud) and ``seed``; ``cloud`` is the
-    ``cloud`` section of the configuration.
+    ``cloud`` section of the configuration; ``max_bytes`` the input-size limit
+    (:func:`cloudsig.data.io.load_geometry`'s default if None).
     """
     from cloudsig.data.io import PointCloud, load_geometry, validate_points
     from cloudsig.data.sampling import resample_points, sample_surface
 
     rng = np.random.default_rng([int(row["seed"]), CLOUD_STREAM])
     path = str(row["path"])
-    geometry = load_geometry(path, units if row["source"] in ("mesh", "cloud") else "m")
+    limit = {} if max_bytes is None else {"max_bytes": int(max_bytes)}
+    geometry = load_geometry(path, units if row["source"] in ("mesh", "cloud") else "m", **limit)
     n_points = int(cloud["n_points"])
     if isinstance(geometry, PointCloud):
         points = geometry.points

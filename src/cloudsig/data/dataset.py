@@ -22,6 +22,14 @@ MANIFEST_COLUMNS = ("object_id", "class", "source", "seed", "n_vertices", "n_fac
 EXCLUDED_COLUMNS = ("object_id", "path", "reason")
 
 
+def max_file_bytes(dataset: Mapping[str, Any]) -> int:
+    """The input-size limit of a dataset section (``max_file_mb``; the reader's default if unset)."""
+    from cloudsig.data.io.load import DEFAULT_MAX_FILE_BYTES
+
+    limit = dataset.get("max_file_mb")
+    return DEFAULT_MAX_FILE_BYTES if limit is None else int(float(limit) * 2**20)
+
+
 def synthetic_manifest(
     dataset: Mapping[str, Any], global_seed: int, mesh_dir: str | Path
 ) -> list[dict[str, Any]]:
@@ -72,7 +80,7 @@ def folder_manifest(
     for entry in entries:
         try:
             _check_utf8_name(entry.path)
-            geometry = load_geometry(entry.path, dataset["units"])
+            geometry = load_geometry(entry.path, dataset["units"], max_bytes=max_file_bytes(dataset))
             if isinstance(geometry, PointCloud):
                 validate_points(geometry.points, str(entry.path))
                 n_vertices, n_faces, source = len(geometry.points), 0, "cloud"

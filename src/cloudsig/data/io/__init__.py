@@ -6,10 +6,10 @@ to metres. This package turns any of those files into a :class:`~cloudsig.data.m
 :class:`PointCloud` in metres, and rejects unusable inputs with a
 :class:`~cloudsig.errors.BadInputError` that names the file and the reason.
 
-Only numpy is imported at module level. The binary PLY and PCD readers are our own, numpy-only
-and vectorized, so a per-object job that reads or writes our intermediate PLY files never pays
-open3d's import (about 1 s); open3d is imported lazily for the formats we do not parse ourselves
-(OBJ, STL, ASCII PLY, compressed PCD).
+Only numpy is imported. Every reader is our own, pure Python and numpy and vectorized where the
+format allows: a corrupt or hostile file ends in a one-line error, never in a crash of the
+process (a native reader could take a whole batch of objects down with it), and a per-object
+job never pays open3d's import (about 1 s).
 
 Our PLY files store coordinates as little-endian ``float64`` ("double") so that a cloud written
 by one step is read back bit for bit by the next: features computed downstream do not depend on
@@ -18,10 +18,11 @@ whether a cloud went through a file.
 One module a format, plus what they share:
 
 - :mod:`~cloudsig.data.io.common`: :class:`PointCloud`, unit factors, extensions, byte/text helpers;
-- :mod:`~cloudsig.data.io.ply`: binary PLY reader and writer, header comments, provenance;
-- :mod:`~cloudsig.data.io.off`, :mod:`~cloudsig.data.io.pcd`, :mod:`~cloudsig.data.io.xyz`,
-  :mod:`~cloudsig.data.io.npy`: the other numpy-only readers;
-- :mod:`~cloudsig.data.io.native`: the open3d fallbacks;
+- :mod:`~cloudsig.data.io.ply`: PLY reader (ASCII and binary) and writer, header comments, provenance;
+- :mod:`~cloudsig.data.io.off`, :mod:`~cloudsig.data.io.obj`, :mod:`~cloudsig.data.io.stl`,
+  :mod:`~cloudsig.data.io.pcd` (with :mod:`~cloudsig.data.io.lzf` for ``binary_compressed``),
+  :mod:`~cloudsig.data.io.xyz`, :mod:`~cloudsig.data.io.npy`: the other readers;
+- :mod:`~cloudsig.data.io.polygons`: fan triangulation of polygon faces;
 - :mod:`~cloudsig.data.io.load`: :func:`load_geometry`, the dispatch by extension;
 - :mod:`~cloudsig.data.io.validate`: :func:`validate_mesh`, :func:`validate_points`;
 - :mod:`~cloudsig.data.io.folders`: :func:`scan_dataset`, :func:`object_id_from_path`.

@@ -1,5 +1,5 @@
 """What every reader of :mod:`cloudsig.data.io` shares: the unit factors, the extensions, the
-:class:`PointCloud` result, the open3d-fallback signal and the byte and text helpers."""
+:class:`PointCloud` result and the byte and text helpers."""
 
 from __future__ import annotations
 
@@ -28,10 +28,6 @@ class PointCloud:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", np.asarray(self.points, dtype=np.float64).reshape(-1, 3))
-
-
-class _Unsupported(Exception):
-    """A valid file variant our numpy readers skip; :func:`load_geometry` falls back to open3d."""
 
 
 def _read_bytes(path: str | os.PathLike[str]) -> bytes:

@@ -5,12 +5,13 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud, _Unsupported
-from cloudsig.data.io.native import _open3d_mesh, _open3d_points
+from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud
 from cloudsig.data.io.npy import _read_npy
+from cloudsig.data.io.obj import _read_obj
 from cloudsig.data.io.off import _read_off
 from cloudsig.data.io.pcd import _read_pcd
 from cloudsig.data.io.ply import _read_ply
+from cloudsig.data.io.stl import _read_stl
 from cloudsig.data.io.validate import validate_mesh, validate_points
 from cloudsig.data.io.xyz import _read_xyz
 from cloudsig.data.mesh import Mesh
@@ -18,23 +19,20 @@ from cloudsig.errors import BadInputError, ConfigError
 
 
 def _load_raw(path: Path) -> Mesh | PointCloud:
+    """The geometry of one file, by extension. Every reader is our own (numpy and Python only), so
+    a file it rejects is rejected: no native reader gets a second try at it."""
     ext = path.suffix.lower()
     if ext == ".off":
         return _read_off(path)
     if ext == ".ply":
-        try:
-            vertices, faces = _read_ply(path, want_faces=True)
-        except _Unsupported:
-            mesh = _open3d_mesh(path, "PLY")
-            return mesh if len(mesh.faces) else PointCloud(mesh.vertices)
+        vertices, faces = _read_ply(path, want_faces=True)
         return PointCloud(vertices) if faces is None or len(faces) == 0 else Mesh(vertices, faces)
-    if ext in (".obj", ".stl"):
-        return _open3d_mesh(path, ext[1:].upper())
+    if ext == ".obj":
+        return _read_obj(path)
+    if ext == ".stl":
+        return _read_stl(path)
     if ext == ".pcd":
-        try:
-            return PointCloud(_read_pcd(path))
-        except _Unsupported:
-            return PointCloud(_open3d_points(path, "PCD"))
+        return PointCloud(_read_pcd(path))
     if ext == ".xyz":
         return PointCloud(_read_xyz(path))
     if ext == ".npy":
@@ -44,18 +42,43 @@ def _load_raw(path: Path) -> Mesh | PointCloud:
     )
 
 
+#: The largest input file :func:`load_geometry` reads by default (config ``dataset.max_file_mb``):
+#: a reader holds the file in memory, and a text format several times over.
+DEFAULT_MAX_FILE_BYTES = 256 * 2**20
+
+
+def _check_size(path: Path, max_bytes: int) -> None:
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise BadInputError(str(path), "file not found") from None
+    except OSError as exc:
+        raise BadInputError(str(path), f"cannot read: {exc.strerror}") from None
+    if size > max_bytes:
+        raise BadInputError(
+            str(path), f"file too large: {_size(size)}, above the limit of {_size(max_bytes)} (dataset.max_file_mb)"
+        )
+
+
+def _size(n_bytes: int) -> str:
+    return f"{n_bytes} bytes" if n_bytes < 2**20 else f"{n_bytes / 2**20:.1f} MB"
+
+
 def load_geometry(
-    path: str | os.PathLike[str], units: str = "m", validate: bool = True
+    path: str | os.PathLike[str], units: str = "m", validate: bool = True,
+    max_bytes: int = DEFAULT_MAX_FILE_BYTES,
 ) -> Mesh | PointCloud:
     """Load a mesh (.off .ply .obj .stl) or a cloud (.ply without faces, .pcd .xyz .npy) in metres.
 
     Section 3.5: objects from every resource are scaled to metres; ``units`` is the unit the file
     is written in ("m", "cm" or "mm"). With ``validate`` (default) the result is checked by
     :func:`validate_mesh` / :func:`validate_points`, so unusable inputs fail here, naming the file.
+    A file larger than ``max_bytes`` is refused before it is read.
     """
     if units not in UNIT_FACTORS:
         raise ConfigError("units", f"unknown unit {units!r}; allowed: {', '.join(UNIT_FACTORS)}")
     factor = UNIT_FACTORS[units]
+    _check_size(Path(path), max_bytes)
     geometry = _load_raw(Path(path))
     source = str(path)
     if isinstance(geometry, Mesh):

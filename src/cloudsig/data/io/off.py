@@ -57,7 +57,7 @@ def _read_off(path: str | os.PathLike[str]) -> Mesh:
             faces = ftok.reshape(-1, 4)[:, 1:]
         else:
             faces = _fan_triangulate(face_lines)
-    except ValueError as exc:
+    except (ValueError, OverflowError, IndexError) as exc:
         raise BadInputError(source, f"cannot parse as OFF: {exc}") from None
     return Mesh(vertices, faces)
 

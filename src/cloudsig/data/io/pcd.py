@@ -1,4 +1,4 @@
-"""PCD v0.7 clouds (ascii and binary) with numpy only; ``binary_compressed`` goes to open3d."""
+"""PCD v0.7 clouds (ascii, binary and binary_compressed) with numpy only."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ import os
 import numpy as np
 from numpy.typing import NDArray
 
-from cloudsig.data.io.common import _read_bytes, _text_lines, _Unsupported
+from cloudsig.data.io.common import _read_bytes, _text_lines
+from cloudsig.data.io.lzf import lzf_decompress
 from cloudsig.errors import BadInputError
 
 #: PCD (TYPE, SIZE) -> numpy dtype code; F is float, I signed and U unsigned integer.
@@ -18,11 +19,10 @@ _PCD_TYPES = {
 
 
 def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
-    """Read x, y, z of an uncompressed (ascii or binary) PCD v0.7 file with numpy only.
+    """Read x, y, z of a PCD v0.7 file (ascii, binary or binary_compressed) with numpy only.
 
     Rows with NaN coordinates are dropped: in PCD a NaN marks "no measurement" (PCL's
-    ``is_dense = false`` convention, also what open3d does). ``binary_compressed`` raises
-    :class:`_Unsupported` (open3d reads it).
+    ``is_dense = false`` convention, also what open3d does).
     """
     source = str(path)
     data = _read_bytes(path)
@@ -57,6 +57,8 @@ def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
         mode = header["DATA"][0].lower()
         if not (len(sizes) == len(types) == len(counts) == len(fields)):
             raise ValueError
+        if n_points < 0 or min(counts + sizes, default=1) < 1 or max(counts, default=1) > 4096:
+            raise ValueError
     except (ValueError, KeyError, IndexError):
         raise BadInputError(source, "cannot parse as PCD: inconsistent header") from None
     if not {"x", "y", "z"} <= set(fields):
@@ -89,8 +91,45 @@ def _read_pcd(path: str | os.PathLike[str]) -> NDArray[np.float64]:
         try:
             table = np.array(" ".join(lines[:n_points]).split(), dtype=np.float64)
             points = table.reshape(n_points, -1)[:, usecols]
-        except ValueError:
+        except (ValueError, IndexError):
             raise BadInputError(source, "cannot parse as PCD: bad ascii data") from None
+    elif mode == "binary_compressed":
+        points = _compressed_points(data, pos, n_points, fields, sizes, types, counts, source)
     else:
-        raise _Unsupported(f"PCD DATA {mode}")
+        raise BadInputError(source, f"cannot parse as PCD: unknown DATA mode {mode!r}")
     return points[~np.isnan(points).any(axis=1)]
+
+
+def _compressed_points(
+    data: bytes, pos: int, n_points: int, fields: list[str], sizes: list[int], types: list[str],
+    counts: list[int], source: str,
+) -> NDArray[np.float64]:
+    """x, y, z of a ``binary_compressed`` body: two little-endian uint32 sizes (compressed,
+    uncompressed), then LZF data that expands to each field's values for all points in turn."""
+    if len(data) < pos + 8:
+        raise BadInputError(source, "truncated: binary_compressed PCD without its size words")
+    compressed, uncompressed = (int(v) for v in np.frombuffer(data, "<u4", count=2, offset=pos))
+    try:
+        widths = [np.dtype("<" + _PCD_TYPES[(t.upper(), s)]).itemsize * c for s, t, c in zip(sizes, types, counts)]
+    except KeyError:
+        raise BadInputError(source, "cannot parse as PCD: unknown SIZE/TYPE") from None
+    if uncompressed != n_points * sum(widths):
+        raise BadInputError(
+            source, f"cannot parse as PCD: {uncompressed} uncompressed bytes for {n_points} points "
+            f"of {sum(widths)} bytes"
+        )
+    body = data[pos + 8 : pos + 8 + compressed]
+    if len(body) < compressed:
+        raise BadInputError(source, f"truncated: header declares {compressed} compressed bytes, file holds {len(body)}")
+    try:
+        raw = lzf_decompress(body, uncompressed)
+    except ValueError as exc:
+        raise BadInputError(source, f"cannot parse as PCD: corrupt compressed data ({exc})") from None
+    offsets = np.concatenate([[0], np.cumsum(widths)]) * n_points
+    columns = []
+    for axis in "xyz":
+        i = fields.index(axis)
+        dtype = np.dtype("<" + _PCD_TYPES[(types[i].upper(), sizes[i])])
+        block = np.frombuffer(raw, dtype, count=n_points * counts[i], offset=int(offsets[i]))
+        columns.append(block.reshape(n_points, counts[i])[:, 0])
+    return np.column_stack(columns).astype(np.float64)

@@ -1,8 +1,9 @@
-"""PLY: our numpy-only binary reader and writer, header comments and the provenance comment.
+"""PLY: our numpy-only reader (ASCII and binary, any polygons) and writer, header comments and
+the provenance comment.
 
 Our PLY files store coordinates as little-endian ``float64`` ("double") so that a cloud written
-by one step is read back bit for bit by the next. ASCII PLY and polygon faces are read by
-open3d (:mod:`cloudsig.data.io.native`) through :func:`cloudsig.data.io.load_geometry`.
+by one step is read back bit for bit by the next. The reader is pure Python and numpy, so a
+corrupt file ends in a :class:`~cloudsig.errors.BadInputError`, never in a crash of the process.
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write
-from cloudsig.data.io.common import _read_bytes, _Unsupported
+from cloudsig.data.io.common import _read_bytes
+from cloudsig.data.io.polygons import fan_triangles
 from cloudsig.data.mesh import Mesh
 from cloudsig.errors import BadInputError
 
@@ -82,77 +84,222 @@ def _ply_header(data: bytes, source: str) -> tuple[str, list[_PlyElement], int]:
         raise BadInputError(source, f"cannot parse as PLY: unknown format {fmt!r}")
     if any(e.count < 0 for e in elements):
         raise BadInputError(source, "cannot parse as PLY: negative element count")
+    for element in elements:
+        names = [prop[-1] for prop in element.properties]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise BadInputError(
+                source, f"cannot parse as PLY: element {element.name!r} repeats property {repeated[0]!r}"
+            )
     return fmt, elements, body
+
+
+def _label(element: _PlyElement) -> str:
+    return {"vertex": "vertices", "face": "faces"}.get(element.name, element.name)
+
+
+def _face_list(element: _PlyElement) -> str | None:
+    """The name of a face element's corner-index list property, if it has one."""
+    for prop in element.properties:
+        if prop[0] == "list" and prop[3] in ("vertex_indices", "vertex_index"):
+            return prop[3]
+    return None
 
 
 def _read_ply(
     path: str | os.PathLike[str], want_faces: bool
 ) -> tuple[NDArray[np.float64], NDArray[np.int64] | None]:
-    """Read vertices (and triangle faces if ``want_faces``) of a binary PLY with numpy only.
+    """Read vertices (and faces if ``want_faces``) of an ASCII or binary PLY with numpy only.
 
     Returns ``(vertices, faces)``; ``faces`` is None when the file has no face element.
-    Raises :class:`_Unsupported` for ASCII PLY, polygons other than triangles, or list-valued
-    elements before the ones we need (their size is unknown without a per-row walk).
+    Polygons are fan-triangulated. A binary element of scalar properties is read in one numpy
+    call, and so is a face element of triangles; other list-valued elements are walked row by
+    row. Every count the header declares is checked against the bytes the file holds before
+    anything is allocated for it.
     """
     source = str(path)
     data = _read_bytes(path)
     fmt, elements, offset = _ply_header(data, source)
     if fmt == "ascii":
-        raise _Unsupported("ascii PLY")
+        return _read_ascii_body(data[offset:], elements, want_faces, source)
     order = "<" if fmt == "binary_little_endian" else ">"
     vertices: NDArray[np.float64] | None = None
     faces: NDArray[np.int64] | None = None
     for element in elements:
         if vertices is not None and (faces is not None or not want_faces):
             break
-        fields: list[tuple[Any, ...]] = []
-        list_field = None
-        for prop in element.properties:
-            if prop[0] == "scalar":
-                fields.append((prop[2], order + prop[1]))
-            elif (
-                element.name == "face"
-                and list_field is None
-                and prop[3] in ("vertex_indices", "vertex_index")
-            ):
-                # Fast path: assume every face is a triangle, then check the counts.
-                fields.append(("__n", order + prop[1]))
-                fields.append((prop[3], order + prop[2], (3,)))
-                list_field = prop[3]
-            else:
-                raise _Unsupported(f"list property in element {element.name!r}")
-        dtype = np.dtype(fields)
-        available = (len(data) - offset) // dtype.itemsize if dtype.itemsize else 0
-        label = (
-            "vertices"
-            if element.name == "vertex"
-            else "faces"
-            if element.name == "face"
-            else element.name
-        )
-        if available < element.count:
-            raise BadInputError(
-                source,
-                f"truncated: header declares {element.count} {label}, file holds {available}",
-            )
-        table = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
-        offset += element.count * dtype.itemsize
+        if all(prop[0] == "scalar" for prop in element.properties):
+            table, offset = _binary_scalars(data, offset, element, order, source)
+            columns = {name: table[name] for name in table.dtype.names or ()}
+            corners = None
+        else:
+            columns, corners, offset = _binary_rows(data, offset, element, order, source)
         if element.name == "vertex":
-            names = set(dtype.names or ())
-            if not {"x", "y", "z"} <= names:
-                raise BadInputError(source, "cannot parse as PLY: vertex element lacks x, y, z")
-            vertices = np.column_stack([table["x"], table["y"], table["z"]]).astype(np.float64)
+            vertices = _vertex_columns(columns, source)
         elif element.name == "face" and want_faces:
-            if list_field is None:
-                raise BadInputError(
-                    source, "cannot parse as PLY: face element lacks vertex_indices"
-                )
-            if element.count and not np.all(table["__n"] == 3):
-                raise _Unsupported("non-triangle faces")
-            faces = table[list_field].astype(np.int64).reshape(-1, 3)
+            faces = _faces_of(corners, element, source)
     if vertices is None:
         raise BadInputError(source, "cannot parse as PLY: no vertex element")
     return vertices, faces
+
+
+def _vertex_columns(columns: Mapping[str, Any], source: str) -> NDArray[np.float64]:
+    if not {"x", "y", "z"} <= set(columns):
+        raise BadInputError(source, "cannot parse as PLY: vertex element lacks x, y, z")
+    return np.column_stack([np.asarray(columns[a]) for a in "xyz"]).astype(np.float64)
+
+
+def _faces_of(
+    corners: tuple[NDArray[np.integer], NDArray[np.integer]] | None, element: _PlyElement, source: str
+) -> NDArray[np.int64]:
+    if corners is None:
+        raise BadInputError(source, "cannot parse as PLY: face element lacks vertex_indices")
+    counts, indices = corners
+    if len(counts) and np.all(counts == 3):
+        return np.asarray(indices, dtype=np.int64).reshape(-1, 3)
+    return fan_triangles(counts, indices)
+
+
+def _binary_scalars(
+    data: bytes, offset: int, element: _PlyElement, order: str, source: str
+) -> tuple[NDArray[Any], int]:
+    dtype = np.dtype([(prop[2], order + prop[1]) for prop in element.properties])
+    available = (len(data) - offset) // dtype.itemsize if dtype.itemsize else 0
+    if available < element.count:
+        raise BadInputError(
+            source, f"truncated: header declares {element.count} {_label(element)}, file holds {available}"
+        )
+    table = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
+    return table, offset + element.count * dtype.itemsize
+
+
+def _binary_rows(
+    data: bytes, offset: int, element: _PlyElement, order: str, source: str
+) -> tuple[dict[str, NDArray[Any]], tuple[NDArray[np.integer], NDArray[np.integer]] | None, int]:
+    """An element with list properties: the triangle fast path, else a walk row by row."""
+    face_list = _face_list(element) if element.name == "face" else None
+    fast = _triangle_rows(data, offset, element, order, face_list)
+    if fast is not None:
+        return fast
+    import struct
+
+    # (name, struct code of the value or of the list's count, its size, item code, item size)
+    layout = [
+        (p[-1], order + np.dtype(p[1]).char, np.dtype(p[1]).itemsize,
+         np.dtype(p[2]).char if p[0] == "list" else "", np.dtype(p[2]).itemsize if p[0] == "list" else 0)
+        for p in element.properties
+    ]
+    scalars: dict[str, list[Any]] = {p[-1]: [] for p in element.properties if p[0] == "scalar"}
+    counts: list[int] = []
+    indices: list[int] = []
+    try:
+        for _ in range(element.count):
+            for name, code, size, item_code, item_size in layout:
+                (value,) = struct.unpack_from(code, data, offset)
+                offset += size
+                if not item_code:
+                    scalars[name].append(value)
+                    continue
+                if value < 0 or offset + value * item_size > len(data):
+                    raise struct.error
+                if name == face_list:
+                    counts.append(int(value))
+                    indices.extend(struct.unpack_from(f"{order}{value}{item_code}", data, offset))
+                offset += value * item_size
+    except struct.error:
+        raise BadInputError(source, f"truncated: the {_label(element)} run past the end of the file") from None
+    columns = {name: np.asarray(values) for name, values in scalars.items()}
+    corners = None if face_list is None else (np.asarray(counts, np.int64), np.asarray(indices, np.int64))
+    return columns, corners, offset
+
+
+def _triangle_rows(
+    data: bytes, offset: int, element: _PlyElement, order: str, face_list: str | None
+) -> tuple[dict[str, NDArray[Any]], tuple[NDArray[np.integer], NDArray[np.integer]], int] | None:
+    """A face element whose only list is its corner list and whose faces are all triangles,
+    read in one numpy call; None when the element is not such."""
+    lists = [p for p in element.properties if p[0] == "list"]
+    if face_list is None or len(lists) != 1:
+        return None
+    fields: list[tuple[Any, ...]] = []
+    for prop in element.properties:
+        if prop[0] == "scalar":
+            fields.append((prop[2], order + prop[1]))
+        else:
+            fields += [("__n", order + prop[1]), (prop[3], order + prop[2], (3,))]
+    dtype = np.dtype(fields)
+    if (len(data) - offset) // dtype.itemsize < element.count:
+        return None
+    table = np.frombuffer(data, dtype=dtype, count=element.count, offset=offset)
+    if element.count and not np.all(table["__n"] == 3):
+        return None
+    columns = {name: table[name] for name in dtype.names if name not in ("__n", face_list)}
+    counts = np.full(element.count, 3, np.int64)
+    return columns, (counts, table[face_list].reshape(-1)), offset + element.count * dtype.itemsize
+
+
+def _read_ascii_body(
+    body: bytes, elements: Sequence[_PlyElement], want_faces: bool, source: str
+) -> tuple[NDArray[np.float64], NDArray[np.int64] | None]:
+    """The elements of an ASCII PLY body: whitespace-separated numbers, one row per line."""
+    try:
+        tokens = body.decode("ascii").split()
+    except UnicodeDecodeError:
+        raise BadInputError(source, "cannot parse as PLY: ASCII body holds non-ASCII bytes") from None
+    position = 0
+    vertices: NDArray[np.float64] | None = None
+    faces: NDArray[np.int64] | None = None
+    for element in elements:
+        if vertices is not None and (faces is not None or not want_faces):
+            break
+        try:
+            columns, corners, position = _ascii_element(tokens, position, element)
+        except (ValueError, IndexError, OverflowError):
+            raise BadInputError(
+                source, f"cannot parse as PLY: the {_label(element)} hold a non-number or run past the end"
+            ) from None
+        if element.name == "vertex":
+            vertices = _vertex_columns(columns, source)
+        elif element.name == "face" and want_faces:
+            faces = _faces_of(corners, element, source)
+    if vertices is None:
+        raise BadInputError(source, "cannot parse as PLY: no vertex element")
+    return vertices, faces
+
+
+def _ascii_element(
+    tokens: Sequence[str], position: int, element: _PlyElement
+) -> tuple[dict[str, NDArray[Any]], tuple[NDArray[np.integer], NDArray[np.integer]] | None, int]:
+    width = len(element.properties)
+    if all(prop[0] == "scalar" for prop in element.properties):
+        if position + element.count * width > len(tokens):
+            raise IndexError
+        table = np.array(tokens[position : position + element.count * width], dtype=np.float64)
+        table = table.reshape(element.count, width)
+        columns = {prop[2]: table[:, k] for k, prop in enumerate(element.properties)}
+        return columns, None, position + element.count * width
+    face_list = _face_list(element) if element.name == "face" else None
+    scalars: dict[str, list[float]] = {p[-1]: [] for p in element.properties if p[0] == "scalar"}
+    counts: list[int] = []
+    indices: list[str] = []
+    for _ in range(element.count):
+        for prop in element.properties:
+            if prop[0] == "scalar":
+                scalars[prop[2]].append(float(tokens[position]))
+                position += 1
+                continue
+            n = int(tokens[position])
+            if n < 0 or position + 1 + n > len(tokens):
+                raise IndexError
+            if prop[3] == face_list:
+                counts.append(n)
+                indices += tokens[position + 1 : position + 1 + n]
+            position += 1 + n
+    columns = {name: np.asarray(values) for name, values in scalars.items()}
+    corners = None
+    if face_list is not None:
+        corners = (np.asarray(counts, np.int64), np.array(indices, dtype=np.int64))
+    return columns, corners, position
 
 
 def _ply_header_text(n_vertices: int, n_faces: int | None, comments: Sequence[str] = ()) -> bytes:
@@ -227,13 +374,8 @@ def read_ply_provenance(path: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def read_ply_points(path: str | os.PathLike[str]) -> NDArray[np.float64]:
-    """Read the vertices of a binary PLY (cloud or mesh) as an (n, 3) float64 array (numpy only)."""
-    try:
-        vertices, _ = _read_ply(path, want_faces=False)
-    except _Unsupported as exc:
-        raise BadInputError(
-            str(path), f"read_ply_points reads binary PLY only ({exc}); use load_geometry"
-        ) from None
+    """Read the vertices of a PLY (cloud or mesh) as an (n, 3) float64 array (numpy only)."""
+    vertices, _ = _read_ply(path, want_faces=False)
     return vertices
 
 
@@ -253,11 +395,6 @@ def write_ply_mesh(path: str | os.PathLike[str], mesh: Mesh) -> None:
 
 
 def read_ply_mesh(path: str | os.PathLike[str]) -> Mesh:
-    """Read a binary triangle-mesh PLY (numpy only); a PLY without faces gives a face-less mesh."""
-    try:
-        vertices, faces = _read_ply(path, want_faces=True)
-    except _Unsupported as exc:
-        raise BadInputError(
-            str(path), f"read_ply_mesh reads binary triangle PLY only ({exc}); use load_geometry"
-        ) from None
+    """Read a PLY mesh (numpy only; polygons fan-triangulated); a PLY without faces gives a face-less mesh."""
+    vertices, faces = _read_ply(path, want_faces=True)
     return Mesh(vertices, np.zeros((0, 3), np.int64) if faces is None else faces)

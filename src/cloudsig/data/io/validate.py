@@ -10,6 +10,11 @@ from cloudsig.errors import BadInputError
 from cloudsig.pointsets import has_distinct_points
 
 
+#: Largest coordinate (metres) accepted: squared distances, areas and cubed volumes of larger
+#: coordinates overflow float64, so every descriptor would be infinite or NaN.
+MAX_COORDINATE = 1e100
+
+
 def _check_coordinates(coords: NDArray[np.float64], source: str, what: str) -> None:
     if coords.ndim != 2 or coords.shape[1] != 3:
         raise BadInputError(source, f"{what} must have shape (n, 3), got {coords.shape}")
@@ -19,6 +24,13 @@ def _check_coordinates(coords: NDArray[np.float64], source: str, what: str) -> N
     if not finite.all():
         raise BadInputError(
             source, f"{int((~finite).sum())} {what} have NaN or infinite coordinates"
+        )
+    largest = float(np.abs(coords).max())
+    if largest > MAX_COORDINATE:
+        raise BadInputError(
+            source,
+            f"coordinates too large: |coordinate| up to {largest:.3g} m, above {MAX_COORDINATE:.0e} m "
+            "(distances, areas and volumes would overflow)",
         )
 
 
