@@ -123,3 +123,21 @@ def test_a_feature_document_that_is_not_json_is_a_clear_error(tmp_path):
         (tmp_path / name).write_text(text)
         with pytest.raises(BadInputError, match=name):
             read_feature_document(tmp_path / name)
+
+
+def test_a_truncated_or_hand_edited_cache_entry_is_recomputed_not_trusted(tmp_path, chair_points, feature_params):
+    import json
+
+    first = extract_features(chair_points, feature_params, object_seed=6, cache_dir=tmp_path)
+    by_descriptor = {p.name.split("-")[0]: p for p in tmp_path.iterdir()}
+    truncated, edited = by_descriptor["D2"], by_descriptor["T1"]
+    truncated.write_text(truncated.read_text()[:200])
+    record = json.loads(edited.read_text())
+    record["entry"]["fits"]["fourier"]["coefficients"][0] += 1.0  # plausible, wrong
+    edited.write_text(json.dumps(record))
+    again = extract_features(chair_points, feature_params, object_seed=6, cache_dir=tmp_path)
+    assert {d for d in DESCRIPTORS if again["descriptors"][d]["computed"]} == {"D2", "T1"}
+    for d in DESCRIPTORS:
+        assert again["descriptors"][d]["fits"] == first["descriptors"][d]["fits"]
+    third = extract_features(chair_points, feature_params, object_seed=6, cache_dir=tmp_path)
+    assert not any(third["descriptors"][d]["computed"] for d in DESCRIPTORS)  # rewritten, trusted again

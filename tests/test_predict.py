@@ -28,6 +28,7 @@ import pandas as pd
 import pytest
 from workflow_copy import copy_workflow
 
+from cloudsig.errors import CloudsigError
 from cloudsig.features.extraction import feature_params
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
 from cloudsig.learning.persistence import METADATA_ENTRY, save_model
@@ -195,6 +196,32 @@ def test_forged_model_with_a_foreign_type_is_refused_before_construction(tmp_pat
     assert result.returncode == 2, stderr
     assert "refusing to load types outside cloudsig's allow-list: ['evil_model.Evil']" in stderr
     assert not (tmp_path / "setstate_ran").exists()
+
+
+@pytest.mark.parametrize("package, wrote", [("cloudsig", "0.0.9"), ("scikit-learn", "1.2.2")])
+def test_a_model_from_another_release_is_refused_naming_both_versions(tmp_path, monkeypatch, package, wrote):
+    """The stated rule: same cloudsig and scikit-learn release (major.minor) or no prediction;
+    a patch release is accepted."""
+    from sklearn.tree import DecisionTreeClassifier
+
+    from cloudsig.learning import persistence
+
+    installed = persistence._versions()
+    tree = DecisionTreeClassifier().fit([[0.0], [1.0]], ["a", "b"])
+    for version, accepted in ((wrote, False), (".".join([*installed[package].split(".")[:2], "99"]), True)):
+        monkeypatch.setattr(persistence, "_versions", lambda v=version: {**installed, package: v})
+        path = tmp_path / f"model-{version}.skops"
+        save_model(path, tree, {"vector": VECTOR, "columns": ["x"], "classes": ["a", "b"]})
+        monkeypatch.setattr(persistence, "_versions", lambda: installed)
+        if accepted:
+            persistence.load_model(path)
+            continue
+        with pytest.raises(CloudsigError) as info:
+            persistence.load_model(path)
+        message = str(info.value)
+        assert f"model written with {package} {wrote}, this is {package} {installed[package]}" in message
+        assert str(path) in message and "retrain" in message
+        assert persistence.read_metadata(path)["vector"] == VECTOR  # still readable, for inspection
 
 
 # --------------------------------------------------------------------------------------------

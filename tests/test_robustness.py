@@ -96,6 +96,14 @@ def _duplicates(path: Path) -> None:
     _xyz(path, np.concatenate([half, half]))  # every point twice: 50 % duplicates
 
 
+def _huge_count(path: Path) -> None:
+    """A binary PLY whose header declares 10^9 vertices, in a sparse file of 8 MB."""
+    with open(path, "wb") as handle:
+        handle.write(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                     b"property double x\nproperty double y\nproperty double z\nend_header\n")
+        handle.truncate(8 * 2**20)
+
+
 def _good_mesh_bytes(path: Path) -> None:
     write_ply_mesh(path, generate_object("mug", 24))
 
@@ -127,6 +135,21 @@ BAD: dict[str, tuple[bytes, Callable[[Path], None], str, str]] = {
     "collinear": (b"mug/collinear.xyz", _collinear, "mug__collinear", r"all points are collinear"),
     "degenerate faces only": (
         b"clip/degenerate.ply", _degenerate_faces, "clip__degenerate", r"zero total surface area"
+    ),
+    "PLY that crashed open3d": (
+        b"mug/open3d_segfault.ply",
+        lambda p: shutil.copy(DATA / "open3d_segfault.ply", p),
+        "mug__open3d_segfault",
+        r"truncated: the faces run past the end of the file",
+    ),
+    "huge declared count": (
+        b"clip/huge_count.ply", _huge_count, "clip__huge_count", r"truncated: header declares 1000000000 vertices"
+    ),
+    "coordinates of 1e308": (
+        b"clip/huge_coordinates.xyz",
+        lambda p: _xyz(p, np.random.default_rng(6).random((50, 3)) * 1e308),
+        "clip__huge_coordinates",
+        r"coordinates too large",
     ),
     "non-UTF-8 file name": (
         b"mug/caf\xe9.ply", _good_mesh_bytes, "mug__caf__", r"file name is not valid UTF-8"

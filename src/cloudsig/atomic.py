@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
@@ -15,7 +16,8 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "wb", **open_kwargs: 
     """Open a temporary file beside ``path``; rename it onto ``path`` only if the block succeeds.
 
     The rename is atomic on POSIX file systems, so a reader (or an interrupted run) never sees
-    a partial file. On any exception the temporary file is removed and the error re-raised.
+    a partial file. On any exception the temporary file is removed and the error re-raised; a
+    full disk (or quota) becomes a :class:`~cloudsig.errors.CloudsigError` that names the file.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -26,9 +28,16 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "wb", **open_kwargs: 
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp_name, target)
-    except BaseException:
+    except BaseException as error:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp_name)
+        if isinstance(error, OSError) and error.errno in (errno.ENOSPC, errno.EDQUOT):
+            from cloudsig.errors import CloudsigError
+
+            raise CloudsigError(
+                f"{target}: no space left on the device while writing it ({error.strerror}); "
+                "nothing was written"
+            ) from error
         raise
 
 

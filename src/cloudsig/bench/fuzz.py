@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["OUTCOMES", "MUTATIONS", "seed_files", "mutate", "run_fuzz"]
+__all__ = ["MUTATIONS", "OUTCOMES", "mutate", "run_fuzz", "seed_files"]
 
 OUTCOMES: tuple[str, ...] = ("loaded", "clean error", "uncaught exception", "crash", "hang")
 
@@ -106,9 +106,9 @@ def seed_files(folder: str | os.PathLike[str]) -> list[Path]:
                                "property list uchar int vertex_indices\nend_header\n" + v_text
                                + "".join(f"3 {a} {b} {c}\n" for a, b, c in faces) + "4 0 1 4 2\n").encode()
     quad = np.array([[0, 1, 4, 2]], dtype="<i4")
-    files["mesh_polygons.ply"] = ("ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty double x\n"
-                                  "property double y\nproperty double z\nproperty uchar red\nelement face 6\n"
-                                  "property list uchar int vertex_indices\nproperty float quality\nend_header\n").encode()
+    files["mesh_polygons.ply"] = (b"ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty double x\n"
+                                  b"property double y\nproperty double z\nproperty uchar red\nelement face 6\n"
+                                  b"property list uchar int vertex_indices\nproperty float quality\nend_header\n")
     files["mesh_polygons.ply"] += b"".join(struct.pack("<3dB", *v, 200) for v in vertices)
     files["mesh_polygons.ply"] += b"".join(row + struct.pack("<f", 0.5) for row in
                                            [struct.pack("<B3i", 3, *f) for f in faces] + [struct.pack("<B4i", 4, *quad[0])])

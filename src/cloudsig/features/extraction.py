@@ -113,11 +113,27 @@ def compute_descriptor(
     }
 
 
-def _load_cached(path: Path) -> dict[str, Any] | None:
+def _entry_digest(entry: Mapping[str, Any]) -> str:
+    return hashlib.sha256(json.dumps(entry, sort_keys=True).encode("utf-8")).hexdigest()
+
+
+def _write_cached(path: Path, key: str, entry: Mapping[str, Any]) -> None:
+    """A cache entry with its key and the SHA-256 of its content (checked when it is read)."""
+    atomic_write_text(path, json.dumps({"key": key, "sha256": _entry_digest(entry), "entry": entry}))
+
+
+def _load_cached(path: Path, key: str) -> dict[str, Any] | None:
+    """The cached entry at ``path``, or None when there is none or it cannot be trusted: not
+    JSON (truncated), another key, or content whose digest is not the recorded one (edited by
+    hand). An untrusted entry is recomputed and overwritten, never used."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
+        record = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
+    if not isinstance(record, dict) or record.get("key") != key or not isinstance(record.get("entry"), dict):
+        return None
+    entry = record["entry"]
+    return entry if record.get("sha256") == _entry_digest(entry) else None
 
 
 def extract_features(
@@ -161,7 +177,7 @@ def extract_features(
             }
         )
         cached_path = Path(cache_dir) / f"{descriptor}-{key}.json" if cache_dir is not None else None
-        entry = _load_cached(cached_path) if cached_path is not None and cached_path.exists() else None
+        entry = _load_cached(cached_path, key) if cached_path is not None and cached_path.exists() else None
         computed = entry is None
         if entry is None:
             entry = compute_descriptor(
@@ -169,7 +185,7 @@ def extract_features(
                 float(norm["cube_side"]), object_seed, source,
             )
             if cached_path is not None:
-                atomic_write_text(cached_path, json.dumps(entry))
+                _write_cached(cached_path, key, entry)
         descriptors[descriptor] = {**entry, "params": dparams, "cache_key": key, "computed": computed}
 
     t0 = time.perf_counter()

@@ -7,6 +7,10 @@ library versions that wrote it, and a SHA-256 over the metadata and every entry 
 payload. Loading checks that checksum, then refuses any type outside :data:`ALLOWED_TYPES`
 (skops reports the types a file would construct before constructing them), so a modified or
 foreign file fails with a clear :class:`~cloudsig.errors.CloudsigError` instead of running.
+
+A model from another version is refused, never silently mis-applied (:func:`check_versions`):
+loading needs the cloudsig release (major.minor) that wrote it, whose feature pipeline the
+model's columns describe, and the scikit-learn release (major.minor) whose estimators it holds.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from typing import Any
 from cloudsig.atomic import atomic_write
 from cloudsig.errors import CloudsigError
 
-__all__ = ["ALLOWED_TYPES", "METADATA_ENTRY", "load_model", "read_metadata", "save_model"]
+__all__ = ["ALLOWED_TYPES", "METADATA_ENTRY", "check_versions", "load_model", "read_metadata", "save_model"]
 
 #: Name of the metadata entry inside the skops zip.
 METADATA_ENTRY = "cloudsig-metadata.json"
@@ -161,6 +165,28 @@ def _open_envelope(path: str | os.PathLike[str]) -> dict[str, Any]:
     return envelope
 
 
+def _release(version: str) -> tuple[str, ...]:
+    return tuple(str(version).split(".")[:2])
+
+
+def check_versions(path: str | os.PathLike[str], saved_with: Mapping[str, Any]) -> None:
+    """Refuse a model written by another cloudsig or scikit-learn release (major.minor).
+
+    A cloudsig release fixes the feature pipeline that the model's columns come from, and a
+    scikit-learn release the estimators' internals; patch releases change neither. The message
+    names both versions, so the user can retrain (``make reproduce``) or install the other one.
+    """
+    installed = _versions()
+    for package in ("cloudsig", "scikit-learn"):
+        wrote = str(saved_with.get(package, "unknown"))
+        if _release(wrote) != _release(installed[package]):
+            raise CloudsigError(
+                f"{path}: model written with {package} {wrote}, this is {package} "
+                f"{installed[package]}: retrain it with this version (make reproduce) or install "
+                f"{package} {'.'.join(_release(wrote))}"
+            )
+
+
 def read_metadata(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The checked metadata of a model file, without loading the estimator."""
     return dict(_open_envelope(path)["metadata"])
@@ -173,12 +199,13 @@ def load_model(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
     ------
     CloudsigError
         The file is not a cloudsig model file (e.g. a pickle), its checksum does not match
-        (metadata or model modified), or it would construct a type outside
-        :data:`ALLOWED_TYPES`.
+        (metadata or model modified), it was written by another release
+        (:func:`check_versions`), or it would construct a type outside :data:`ALLOWED_TYPES`.
     """
     import skops.io as sio
 
     envelope = _open_envelope(path)
+    check_versions(path, envelope.get("saved_with") or {})
     try:
         untrusted = sio.get_untrusted_types(file=path)
     except Exception as exc:  # skops raises various errors on malformed schemas

@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import io
-import tokenize
 import os
+import tokenize
 
 import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.data.io.common import _read_bytes
 from cloudsig.errors import BadInputError
-
 
 #: The NPY header readers by format version (3.0 only allows UTF-8 field names: not a cloud).
 _HEADER_READERS = {

@@ -9,7 +9,6 @@ from cloudsig.data.mesh import Mesh
 from cloudsig.errors import BadInputError
 from cloudsig.pointsets import has_distinct_points
 
-
 #: Largest coordinate (metres) accepted: squared distances, areas and cubed volumes of larger
 #: coordinates overflow float64, so every descriptor would be infinite or NaN.
 MAX_COORDINATE = 1e100
