@@ -4,7 +4,7 @@ STAMP := $(VENV)/.cloudsig-installed
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 JOBS ?= 2
 
-.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz lint clean dry-run
+.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz weka-parity lint clean dry-run
 
 setup: $(STAMP)
 
@@ -39,6 +39,10 @@ bench-features: $(STAMP)  ## per-object feature timings only
 
 fuzz: $(STAMP)  ## 10 000 mutated files of every format through the readers -> results/benchmarks/fuzz.json
 	python -m cloudsig.cli fuzz --cases 10000 --workers $(JOBS)
+
+weka-parity: $(STAMP)  ## real Weka 3.6 beside cloudsig on the matrices, repeated CV -> results/reports/weka_parity.md
+	snakemake -j$(JOBS) matrices
+	python -m cloudsig.cli weka-parity
 
 bench-workflow: $(STAMP)  ## per-stage table of the last `snakemake` run here (results/benchmarks/rules)
 	python tools/bench-workflow.py --cores $(JOBS)

@@ -92,7 +92,7 @@ def test_matrix_layout(tmp_path, chair_points, feature_params, vector, n_attribu
     write_arff(frame, tmp_path / "m.arff", relation=vector)
     text = (tmp_path / "m.arff").read_text()
     assert "@ATTRIBUTE size_class {very_small,small,medium,large,very_large}" in text
-    assert text.count("\n") > n_attributes
+    assert text.count("@ATTRIBUTE") == n_attributes + 1 and "STRING" not in text  # attributes + class
 
 
 def test_failed_fit_is_an_error_or_an_exclusion(chair_points, feature_params):
@@ -141,3 +141,31 @@ def test_a_truncated_or_hand_edited_cache_entry_is_recomputed_not_trusted(tmp_pa
         assert again["descriptors"][d]["fits"] == first["descriptors"][d]["fits"]
     third = extract_features(chair_points, feature_params, object_seed=6, cache_dir=tmp_path)
     assert not any(third["descriptors"][d]["computed"] for d in DESCRIPTORS)  # rewritten, trusted again
+
+
+def test_the_arff_holds_the_learners_attributes_and_keeps_the_ids_in_comments(tmp_path, chair_points, feature_params):
+    """scipy's ARFF reader (which refuses STRING attributes, like Weka's classifiers) reads it;
+    the object ids come back from the row comments, in the Parquet matrix's order."""
+    from scipy.io import arff
+
+    from cloudsig.features.matrices import read_arff_ids, write_split_arffs
+
+    docs = _documents(chair_points, feature_params, n=4)
+    for doc, split in zip(docs, ("train", "test", "train", "test")):
+        doc["split"] = split
+    docs[1]["label"] = "mug"
+    frame, _ = build_matrix(docs, "fourier_polynomial")
+    write_arff(frame, tmp_path / "m.arff", relation="fourier_polynomial", comment="provenance\nline two")
+    data, meta = arff.loadarff(tmp_path / "m.arff")
+    assert meta.names() == [c for c in frame.columns if c not in ("object_id", "label", "split")] + ["class"]
+    assert len(data) == len(frame)
+    assert np.allclose(data["symmetry"], frame["symmetry"]) and np.allclose(data["V2.fourier.w"], frame["V2.fourier.w"])
+    assert read_arff_ids(tmp_path / "m.arff") == list(zip(frame["object_id"], frame["split"]))
+    write_split_arffs(frame, tmp_path / "train.arff", tmp_path / "test.arff", "fourier_polynomial")
+    train, train_meta = arff.loadarff(tmp_path / "train.arff")
+    test, test_meta = arff.loadarff(tmp_path / "test.arff")
+    assert len(train) == len(test) == 2
+    assert train_meta["class"][1] == test_meta["class"][1] == ("chair", "mug")  # same classes declared
+    assert [s for _, s in read_arff_ids(tmp_path / "test.arff")] == ["test", "test"]
+    with pytest.raises(CloudsigError, match="no 'train' rows"):
+        write_split_arffs(frame[frame["split"] == "test"], tmp_path / "a.arff", tmp_path / "b.arff", "x")

@@ -94,7 +94,7 @@ def test_stages_produce_their_outputs(workdir):
     for vector, n_attributes in (("fourier_polynomial", 203), ("gaussian_sinusoid_polynomial", 263)):
         frame = pd.read_parquet(results / f"matrices/{vector}.parquet")
         assert frame.shape == (24, 3 + n_attributes)
-        assert (results / f"matrices/{vector}.arff").read_text().count("@ATTRIBUTE") == n_attributes + 2
+        assert (results / f"matrices/{vector}.arff").read_text().count("@ATTRIBUTE") == n_attributes + 1
     invariance = pd.read_csv(results / "reports/invariance.csv")
     assert {"none", "pca"} == set(invariance["align"])
     summary = pd.read_csv(results / "learning/summary.csv")
@@ -264,3 +264,19 @@ def test_one_objects_json_is_a_target_and_runs_only_its_batch(workdir):
     document = json.loads(target.read_text())
     assert document["object_id"] == "chair_001"
     assert not any(entry["computed"] for entry in document["features"]["descriptors"].values())
+
+
+WEKA_JAR = Path("/usr/share/java/weka.jar")
+
+
+@pytest.mark.skipif(not WEKA_JAR.is_file(), reason="Weka is not installed (apt-get install default-jre-headless weka)")
+@pytest.mark.parametrize("classifier", [["weka.classifiers.trees.J48", "-U"], ["weka.classifiers.trees.RandomForest", "-I", "10"]])
+def test_real_weka_trains_on_the_exported_arff(workdir, classifier):
+    """The matrices open in Weka's classifiers as they are (no STRING attribute), and Weka's
+    3-fold cross-validation of J48 and RandomForest on them runs to its accuracy."""
+    for vector in ("fourier_polynomial", "gaussian_sinusoid_polynomial"):
+        arff = workdir / f"results/matrices/{vector}.arff"
+        result = subprocess.run(["java", "-Xmx1g", "-cp", str(WEKA_JAR), *classifier, "-t", str(arff), "-x", "3",
+                                 "-s", "1", "-v", "-o"], capture_output=True, text=True, timeout=300, check=False)
+        assert result.returncode == 0 and "Exception" not in result.stdout + result.stderr, result.stdout[-2000:]
+        assert "Correctly Classified Instances" in result.stdout

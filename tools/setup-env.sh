@@ -19,6 +19,18 @@ if [ "$(uname -s)" = "Linux" ] && command -v dpkg >/dev/null 2>&1; then
   fi
 fi
 
+# Weka (Debian's weka 3.6 and a Java runtime): the parity harness and the test that Weka trains
+# on the exported ARFF. Optional: without it that test skips and says what to install.
+if [ "$(uname -s)" = "Linux" ] && command -v dpkg >/dev/null 2>&1 && ! dpkg -s weka >/dev/null 2>&1; then
+  if [ "$(id -u)" = "0" ]; then
+    echo "setup: installing Debian packages default-jre-headless and weka (Weka parity checks)"
+    (apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+      default-jre-headless weka >/dev/null) || echo "setup: could not install weka; its checks will skip" >&2
+  else
+    echo "setup: optional: sudo apt-get install default-jre-headless weka  (Weka parity checks)" >&2
+  fi
+fi
+
 if [ ! -x "$VENV/bin/python" ]; then
   echo "setup: creating $VENV"
   "$PYTHON" -m venv "$VENV"

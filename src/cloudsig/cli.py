@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from collections.abc import Sequence
 
 
@@ -136,6 +137,43 @@ def _fuzz(args: argparse.Namespace) -> int:
     return 0 if report["counts"]["loaded"] + report["counts"]["clean error"] == report["cases"] else 1
 
 
+def _weka_parity(args: argparse.Namespace) -> int:
+    import pandas as pd
+
+    from cloudsig.atomic import atomic_write_text
+    from cloudsig.bench import weka
+    from cloudsig.learning.models import weka_cv_fold_ids
+
+    folder = Path(args.matrices)
+    matrices = {v: (folder / f"{v}.parquet", folder / f"{v}.arff") for v in args.vectors}
+    missing = [str(p) for pair in matrices.values() for p in pair if not p.is_file()]
+    if missing or not Path(args.jar).is_file():
+        print(f"cloudsig weka-parity: missing {', '.join(missing or [args.jar])} "
+              "(run `snakemake -j2 matrices`; Weka: `apt-get install weka`)", file=sys.stderr)
+        return 2
+    output = Path(args.output)
+    rows = weka.parity(args.jar, matrices, args.models, args.seeds)
+    summary = weka.parity_summary(rows)
+    sections = ["## Repeated 10-fold cross-validation (accuracy %, mean and sd over seeds "
+                f"{', '.join(map(str, args.seeds))}; delta = cloudsig - Weka)", "", weka.markdown_table(summary)]
+    for vector, (parquet, _) in matrices.items():
+        frame = pd.read_parquet(parquet)
+        same = all((weka.weka_folds(args.jar, frame, 10, s) == weka_cv_fold_ids(frame["label"].to_numpy(), 10, s)).all()
+                   for s in args.seeds)
+        folds = pd.DataFrame([r for m in args.fold_models for r in weka.per_fold(args.jar, frame, m)])
+        sections += ["", f"## {vector}: the same folds on both sides", "",
+                     f"Weka's `-x 10 -s <seed>` folds equal cloudsig's (`weka_cv_fold_ids`) for seeds "
+                     f"{', '.join(map(str, args.seeds))}: **{'yes' if same else 'no'}**.", "",
+                     weka.markdown_table(folds)]
+        output.parent.mkdir(parents=True, exist_ok=True)
+        folds.to_csv(output.with_name(f"{output.name}_{vector}_folds.csv"), index=False)
+    pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
+    summary.to_csv(output.with_suffix(".csv"), index=False)
+    atomic_write_text(output.with_suffix(".md"), "\n".join(sections) + "\n")
+    print(f"weka parity: {len(rows)} runs -> {output.with_suffix('.md')}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cloudsig", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -178,6 +216,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=2048, help="address-space limit of a worker (default: %(default)s)")
     p.add_argument("--output", default="results/benchmarks/fuzz.json", help="report (default: %(default)s)")
     p.set_defaults(func=_fuzz)
+
+    p = sub.add_parser("weka-parity", help="the models run by real Weka (3.6) beside cloudsig's, same data")
+    p.add_argument("--jar", default="/usr/share/java/weka.jar", help="Weka's jar (default: Debian's, %(default)s)")
+    p.add_argument("--matrices", default="results/matrices", help="folder of the matrices (default: %(default)s)")
+    p.add_argument("--vectors", nargs="+", default=["fourier_polynomial", "gaussian_sinusoid_polynomial"])
+    p.add_argument("--models", nargs="+", default=["tree", "forest", "bagging_tree", "boosting_tree",
+                                                   "bagging_forest", "boosting_forest"],
+                   help="models of both sides (default: %(default)s; the network's take Weka ~20 min a run)")
+    p.add_argument("--fold-models", nargs="+", default=["tree", "forest"], help="models compared fold by fold")
+    p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3, 4, 5])
+    p.add_argument("--output", default="results/reports/weka_parity", help="report stem (default: %(default)s)")
+    p.set_defaults(func=_weka_parity)
     return parser
 
 

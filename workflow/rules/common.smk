@@ -68,6 +68,8 @@ PLAN = _synthetic_plan() if SYNTHETIC else None
 OBJECTS = _listed_objects()
 #: The per-object jobs' batches: stable under adding or removing an object (cloudsig.batches).
 BATCHES = batch_objects(OBJECTS, config["execution"]["objects_per_job"])
+#: Whether the dataset comes with a train/test split (a folder dataset's train/ and test/ folders).
+HOLDOUT = any(row["split"] in ("train", "test") for row in OBJECTS.values())
 
 
 wildcard_constraints:
@@ -218,12 +220,19 @@ def dataset_targets():
     return [LAYOUT.manifest, LAYOUT.excluded, LAYOUT.contact_sheet("png")]
 
 
+def matrix_outputs():
+    """A vector's matrix as Parquet and ARFF, its excluded objects, and for a dataset with a
+    train/test split the two ARFF halves (what a Weka user trains and tests on)."""
+    outputs = {"parquet": LAYOUT.matrix("parquet"), "arff": LAYOUT.matrix("arff"), "excluded": LAYOUT.matrix_excluded}
+    if HOLDOUT:
+        outputs |= {"train_arff": LAYOUT.matrix("train.arff"), "test_arff": LAYOUT.matrix("test.arff")}
+    return outputs
+
+
 def feature_targets():
     """Both matrices of Table 4.3 (whatever learning.vectors says) and the invariance report."""
-    return [
-        *(LAYOUT.matrix(ext).format(vector=v) for v in VECTOR_NAMES for ext in ("parquet", "arff")),
-        LAYOUT.invariance,
-    ]
+    exts = ["parquet", "arff"] + (["train.arff", "test.arff"] if HOLDOUT else [])
+    return [*(LAYOUT.matrix(ext).format(vector=v) for v in VECTOR_NAMES for ext in exts), LAYOUT.invariance]
 
 
 def model_run_inputs(wildcards):

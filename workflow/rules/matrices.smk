@@ -1,4 +1,5 @@
-# Phase 2 output (Table 4.3): the two feature matrices, Parquet for Python and ARFF for Weka.
+# Phase 2 output (Table 4.3): the two feature matrices, Parquet for Python and ARFF for Weka
+# (and, for a dataset with a train/test split, the ARFF of each half).
 
 
 rule matrix:
@@ -6,9 +7,7 @@ rule matrix:
         manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        parquet=LAYOUT.matrix("parquet"),
-        arff=LAYOUT.matrix("arff"),
-        excluded=LAYOUT.matrix_excluded,
+        **matrix_outputs(),
     params:
         code=code_digest("matrix"),
         on_bad_object=config["dataset"]["on_bad_object"],

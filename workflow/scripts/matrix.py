@@ -9,7 +9,7 @@ def main(snakemake):
     from cloudsig.batches import indexed_files
     from cloudsig.data.dataset import write_table
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.features.matrices import build_matrix, write_arff, write_parquet
+    from cloudsig.features.matrices import build_matrix, write_arff, write_parquet, write_split_arffs
     from cloudsig.provenance import code_version
 
     documents, excluded = [], []
@@ -30,7 +30,10 @@ def main(snakemake):
         "parameters": snakemake.params.features,
     }
     write_parquet(frame, snakemake.output.parquet, provenance)
-    write_arff(frame, snakemake.output.arff, relation=vector, comment=json.dumps(provenance, sort_keys=True))
+    comment = json.dumps(provenance, sort_keys=True)
+    write_arff(frame, snakemake.output.arff, relation=vector, comment=comment)
+    if "train_arff" in snakemake.output.keys():
+        write_split_arffs(frame, snakemake.output.train_arff, snakemake.output.test_arff, vector, comment)
     write_table(
         [{"object_id": o, "reason": r} for o, r in excluded], ("object_id", "reason"), snakemake.output.excluded
     )

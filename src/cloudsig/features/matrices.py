@@ -102,35 +102,73 @@ def write_parquet(frame: "pd.DataFrame", path: str | Path, provenance: Mapping[s
         pq.write_table(table, handle, compression="zstd")
 
 
-def write_arff(frame: "pd.DataFrame", path: str | Path, relation: str, comment: str = "") -> None:  # noqa: F821
-    """Write the matrix as Weka ARFF: size class and label nominal, coefficients numeric."""
+#: The comment line that carries a row's object id and split, just before the row: Weka and
+#: other ARFF readers skip comments, so the file holds only what the learners use.
+ROW_COMMENT = "% object {object_id} split {split}"
+
+
+def write_arff(
+    frame: "pd.DataFrame",  # noqa: F821
+    path: str | Path,
+    relation: str,
+    comment: str = "",
+    labels: Sequence[str] | None = None,
+) -> None:
+    """Write the matrix as Weka ARFF, the learners' attributes and the class only.
+
+    ``size_class`` and the class are nominal, every coefficient numeric; Weka's J48,
+    RandomForest and MultilayerPerceptron train on the file as it is. Each data row follows a
+    comment line ``% object <id> split <split>`` (:data:`ROW_COMMENT`), so the rows can be told
+    apart and matched to the Parquet matrix (:func:`read_arff_ids`). ``labels`` are the class
+    values to declare (default: those present), so that a train and a test file of one split
+    declare the same classes, as Weka requires.
+    """
+    attributes = [c for c in frame.columns if c not in ID_COLUMNS]
     lines = [f"% {line}" for line in comment.splitlines()]
-    lines.append(f"@RELATION {relation}")
-    lines.append("")
-    lines.append("@ATTRIBUTE object_id STRING")
-    for column in frame.columns:
-        if column in ("object_id", "label", "split"):
-            continue
+    lines += [f"@RELATION {_arff_quote(relation)}", ""]
+    for column in attributes:
         if column == "size_class":
             lines.append("@ATTRIBUTE size_class {" + ",".join(SIZE_CLASSES) + "}")
         else:
             lines.append(f"@ATTRIBUTE '{column}' NUMERIC")
-    labels = sorted(frame["label"].unique())
-    lines.append("@ATTRIBUTE class {" + ",".join(_arff_quote(v) for v in labels) + "}")
-    lines.append("")
-    lines.append("@DATA")
-    attributes = [c for c in frame.columns if c not in ("object_id", "label", "split")]
-    for record in frame.itertuples(index=False, name=None):
-        values = dict(zip(frame.columns, record))
-        fields = [_arff_quote(values["object_id"])]
-        for column in attributes:
-            value = values[column]
-            fields.append(str(value) if column == "size_class" else repr(float(value)))
-        fields.append(_arff_quote(values["label"]))
-        lines.append(",".join(fields))
+    classes = sorted(frame["label"].unique()) if labels is None else list(labels)
+    lines.append("@ATTRIBUTE class {" + ",".join(_arff_quote(v) for v in classes) + "}")
+    lines += ["", "@DATA"]
+    split = frame["split"] if "split" in frame.columns else ["all"] * len(frame)
+    for record, object_id, row_split in zip(frame[attributes + ["label"]].itertuples(index=False, name=None),
+                                            frame["object_id"], split):
+        *values, label = record
+        fields = [str(v) if c == "size_class" else repr(float(v)) for c, v in zip(attributes, values)]
+        lines.append(ROW_COMMENT.format(object_id=object_id, split=row_split))
+        lines.append(",".join([*fields, _arff_quote(label)]))
     atomic_write_text(path, "\n".join(lines) + "\n")
 
 
+def write_split_arffs(
+    frame: "pd.DataFrame", train_path: str | Path, test_path: str | Path, relation: str, comment: str = ""  # noqa: F821
+) -> None:
+    """The train and the test rows of a holdout dataset (column ``split``) as two ARFF files
+    that declare the same classes (Weka's ``-t train.arff -T test.arff``)."""
+    labels = sorted(frame["label"].unique())
+    for split, path in (("train", train_path), ("test", test_path)):
+        rows = frame[frame["split"] == split]
+        if rows.empty:
+            raise CloudsigError(f"{path}: the matrix has no '{split}' rows")
+        write_arff(rows, path, f"{relation}-{split}", comment, labels=labels)
+
+
+def read_arff_ids(path: str | Path) -> list[tuple[str, str]]:
+    """``(object_id, split)`` of each data row of an ARFF written by :func:`write_arff`, in order."""
+    prefix, _, _ = ROW_COMMENT.partition("{object_id}")
+    out = []
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
+        if line.startswith(prefix):
+            object_id, _, split = line[len(prefix):].partition(" split ")
+            out.append((object_id, split))
+    return out
+
+
 def _arff_quote(value: str) -> str:
+    """An ARFF name or nominal value: bare when it is letters, digits and ``_``, quoted otherwise."""
     text = str(value)
-    return text if text.replace("_", "").isalnum() else "'" + text.replace("'", "\\'") + "'"
+    return text if text.replace("_", "").isalnum() else "'" + text.replace("\\", "\\\\").replace("'", "\\'") + "'"
