@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 from collections.abc import Sequence
+from pathlib import Path
 
 
 def _printable(text: str) -> str:
@@ -138,11 +138,7 @@ def _fuzz(args: argparse.Namespace) -> int:
 
 
 def _weka_parity(args: argparse.Namespace) -> int:
-    import pandas as pd
-
-    from cloudsig.atomic import atomic_write_text
-    from cloudsig.bench import weka
-    from cloudsig.learning.models import weka_cv_fold_ids
+    from cloudsig.bench.weka import parity_report
 
     folder = Path(args.matrices)
     matrices = {v: (folder / f"{v}.parquet", folder / f"{v}.arff") for v in args.vectors}
@@ -151,26 +147,8 @@ def _weka_parity(args: argparse.Namespace) -> int:
         print(f"cloudsig weka-parity: missing {', '.join(missing or [args.jar])} "
               "(run `snakemake -j2 matrices`; Weka: `apt-get install weka`)", file=sys.stderr)
         return 2
-    output = Path(args.output)
-    rows = weka.parity(args.jar, matrices, args.models, args.seeds)
-    summary = weka.parity_summary(rows)
-    sections = ["## Repeated 10-fold cross-validation (accuracy %, mean and sd over seeds "
-                f"{', '.join(map(str, args.seeds))}; delta = cloudsig - Weka)", "", weka.markdown_table(summary)]
-    for vector, (parquet, _) in matrices.items():
-        frame = pd.read_parquet(parquet)
-        same = all((weka.weka_folds(args.jar, frame, 10, s) == weka_cv_fold_ids(frame["label"].to_numpy(), 10, s)).all()
-                   for s in args.seeds)
-        folds = pd.DataFrame([r for m in args.fold_models for r in weka.per_fold(args.jar, frame, m)])
-        sections += ["", f"## {vector}: the same folds on both sides", "",
-                     f"Weka's `-x 10 -s <seed>` folds equal cloudsig's (`weka_cv_fold_ids`) for seeds "
-                     f"{', '.join(map(str, args.seeds))}: **{'yes' if same else 'no'}**.", "",
-                     weka.markdown_table(folds)]
-        output.parent.mkdir(parents=True, exist_ok=True)
-        folds.to_csv(output.with_name(f"{output.name}_{vector}_folds.csv"), index=False)
-    pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
-    summary.to_csv(output.with_suffix(".csv"), index=False)
-    atomic_write_text(output.with_suffix(".md"), "\n".join(sections) + "\n")
-    print(f"weka parity: {len(rows)} runs -> {output.with_suffix('.md')}")
+    report = parity_report(args.jar, matrices, args.models, args.seeds, args.fold_models, Path(args.output))
+    print(f"weka parity -> {report}")
     return 0
 
 

@@ -72,7 +72,7 @@ def weka_classifier(model: str, hyperparameters: Mapping[str, Any] | None = None
 
 
 _CORRECT = re.compile(r"Correctly Classified Instances\s+(\d+)\s+([\d.]+)\s*%")
-_WEIGHTED = re.compile(r"Weighted Avg\.\s+(.*)$", re.M)
+_WEIGHTED = re.compile(r"Weighted Avg\.\s+(.*)$", re.MULTILINE)
 
 
 def _java(jar: str | Path, arguments: Sequence[str], timeout: float, memory_mb: int) -> tuple[str, float]:
@@ -218,7 +218,12 @@ def per_fold(
     :func:`weka_folds` checks against Weka's): per test fold, Weka's and cloudsig's accuracy (%)
     of ``model`` trained on the other folds. What is left of a difference is the learners'."""
     from cloudsig.features.matrices import write_arff
-    from cloudsig.learning.models import attribute_columns, build_model, encode_features, weka_cv_fold_ids
+    from cloudsig.learning.models import (
+        attribute_columns,
+        build_model,
+        encode_features,
+        weka_cv_fold_ids,
+    )
 
     fold_of = weka_cv_fold_ids(frame["label"].to_numpy(), folds, seed)
     labels = sorted(frame["label"].unique())
@@ -246,3 +251,41 @@ def markdown_table(frame: Any, digits: int = 2) -> str:
     body = ["| " + " | ".join(f"{v:.{digits}f}" if isinstance(v, float) else str(v) for v in row) + " |"
             for row in frame.itertuples(index=False, name=None)]
     return "\n".join([header, rule, *body])
+
+
+def parity_report(
+    jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path]], models: Sequence[str],
+    seeds: Sequence[int], fold_models: Sequence[str], output: Path,
+) -> Path:
+    """Run :func:`parity`, the fold check and :func:`per_fold`; write ``<output>.csv`` (summary),
+    ``<output>.runs.csv``, ``<output>_<vector>_folds.csv`` and ``<output>.md``; return the last."""
+    import pandas as pd
+
+    from cloudsig.atomic import atomic_write_text
+    from cloudsig.learning.models import weka_cv_fold_ids
+
+    output.parent.mkdir(parents=True, exist_ok=True)
+    rows = parity(jar, matrices, models, seeds)
+    summary = parity_summary(rows)
+    pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
+    summary.to_csv(output.with_suffix(".csv"), index=False)
+    sections = [f"## Repeated 10-fold cross-validation (accuracy %, mean and sd over seeds "
+                f"{', '.join(map(str, seeds))}; delta = cloudsig - Weka; noise = its standard error)",
+                "", markdown_table(summary)]
+    for vector, (parquet, _) in matrices.items():
+        frame = pd.read_parquet(parquet)
+        labels = frame["label"].to_numpy()
+        same = all(np.array_equal(weka_folds(jar, frame, 10, s), weka_cv_fold_ids(labels, 10, s)) for s in seeds)
+        folds = pd.DataFrame([r for m in fold_models for r in per_fold(jar, frame, m)])
+        folds.to_csv(output.with_name(f"{output.name}_{vector}_folds.csv"), index=False)
+        difference = (folds["cloudsig_accuracy"] - folds["weka_accuracy"]).abs()
+        means = folds.groupby("model", sort=False).agg(weka_accuracy=("weka_accuracy", "mean"),
+                                                       cloudsig_accuracy=("cloudsig_accuracy", "mean"))
+        means["mean_abs_fold_difference"] = difference.groupby(folds["model"], sort=False).mean()
+        sections += ["", f"## {vector}: both sides on the same folds (seed 1)", "",
+                     f"Weka's `-x 10 -s <seed>` folds are cloudsig's (`weka_cv_fold_ids`) for seeds "
+                     f"{', '.join(map(str, seeds))}: **{'yes' if same else 'no'}**.", "",
+                     markdown_table(means.reset_index()), "", markdown_table(folds)]
+    path = output.with_suffix(".md")
+    atomic_write_text(path, "\n".join(sections) + "\n")
+    return path

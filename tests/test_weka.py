@@ -1,0 +1,54 @@
+"""The Weka parity harness (cloudsig.bench.weka): Weka's command line of each model, and, where
+Debian's Weka is installed, Weka's own folds against cloudsig's Weka-faithful assignment."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from cloudsig.bench.weka import _evaluation, weka_classifier, weka_folds
+from cloudsig.learning.models import weka_cv_fold_ids
+
+WEKA_JAR = Path("/usr/share/java/weka.jar")
+
+
+def test_weka_command_lines_follow_the_dissertations_settings():
+    assert weka_classifier("tree") == ["weka.classifiers.trees.J48", "-U", "-M", "2"]
+    assert weka_classifier("forest", seed=3) == ["weka.classifiers.trees.RandomForest", "-I", "10", "-K", "0", "-S", "3"]
+    mlp = weka_classifier("mlp")
+    assert mlp[0] == "weka.classifiers.functions.MultilayerPerceptron"
+    assert mlp[1:] == ["-L", "0.3", "-M", "0.2", "-N", "500", "-V", "0", "-S", "1", "-E", "20", "-H", "a"]
+    assert weka_classifier("bagging_forest")[:9] == ["weka.classifiers.meta.Bagging", "-P", "100", "-S", "1", "-I", "10",
+                                                    "-W", "weka.classifiers.trees.RandomForest"]
+    assert weka_classifier("boosting_tree", {"boosting": {"n_estimators": 7}})[:6] == [
+        "weka.classifiers.meta.AdaBoostM1", "-S", "1", "-I", "7", "-W"]
+    stacking = weka_classifier("stacking_mlp", {"mlp": {"epochs": 50}})
+    assert stacking[:3] == ["weka.classifiers.meta.Stacking", "-X", "10"] and stacking.count("-B") == 3
+    assert stacking[stacking.index("-M") + 1].startswith("weka.classifiers.functions.MultilayerPerceptron")
+    assert "-N 50" in stacking[stacking.index("-M") + 1]
+
+
+def test_reading_wekas_evaluation():
+    text = """=== Stratified cross-validation ===
+Correctly Classified Instances         155               51.6667 %
+=== Detailed Accuracy By Class ===
+Weighted Avg.    0.517     0.012      0.514     0.517     0.505      0.767
+"""
+    assert _evaluation(text) == {"accuracy": 51.6667, "weighted_roc_auc": 0.767}
+    with pytest.raises(RuntimeError, match="cannot read Weka's evaluation"):
+        _evaluation("weka.core.UnsupportedAttributeTypeException: Cannot handle string attributes!")
+
+
+@pytest.mark.skipif(not WEKA_JAR.is_file(), reason="Weka is not installed (apt-get install default-jre-headless weka)")
+@pytest.mark.parametrize("seed", [1, 4])
+def test_cloudsigs_folds_are_wekas_folds(seed):
+    """The claim of the Weka-faithful splitter, checked against Weka itself: every row lands in
+    the test fold Weka's ``-x 10 -s seed`` gives it."""
+    rng = np.random.default_rng(seed)
+    labels = np.repeat([f"c{i}" for i in range(7)], [13, 9, 30, 4, 11, 20, 6])
+    frame = pd.DataFrame({"object_id": [f"o{i}" for i in range(len(labels))], "label": labels, "split": "all",
+                          "size_class": rng.choice(["small", "medium"], len(labels)), "symmetry": rng.random(len(labels))})
+    assert np.array_equal(weka_folds(WEKA_JAR, frame, 10, seed), weka_cv_fold_ids(labels, 10, seed))
