@@ -9,7 +9,7 @@ corrupt file ends in a :class:`~cloudsig.errors.BadInputError`, never in a crash
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -119,21 +119,35 @@ def _read_ply(
     """
     source = str(path)
     data = _read_bytes(path)
-    fmt, elements, offset = _ply_header(data, source)
+    fmt, elements, body_offset = _ply_header(data, source)
     if fmt == "ascii":
-        return _read_ascii_body(data[offset:], elements, want_faces, source)
+        return _read_ascii_body(data[body_offset:], elements, want_faces, source)
     order = "<" if fmt == "binary_little_endian" else ">"
+    offset = body_offset
+
+    def read_element(element: _PlyElement) -> tuple[dict[str, Any], Any]:
+        nonlocal offset
+        if all(prop[0] == "scalar" for prop in element.properties):
+            table, offset = _binary_scalars(data, offset, element, order, source)
+            return {name: table[name] for name in table.dtype.names or ()}, None
+        columns, corners, offset = _binary_rows(data, offset, element, order, source)
+        return columns, corners
+
+    return _collect_elements(elements, want_faces, source, read_element)
+
+
+def _collect_elements(
+    elements: Sequence[_PlyElement], want_faces: bool, source: str,
+    read_element: Callable[[_PlyElement], tuple[dict[str, Any], Any]],
+) -> tuple[NDArray[np.float64], NDArray[np.int64] | None]:
+    """Read the elements in order until the vertices (and faces) are in; the others are read
+    only to get past them."""
     vertices: NDArray[np.float64] | None = None
     faces: NDArray[np.int64] | None = None
     for element in elements:
         if vertices is not None and (faces is not None or not want_faces):
             break
-        if all(prop[0] == "scalar" for prop in element.properties):
-            table, offset = _binary_scalars(data, offset, element, order, source)
-            columns = {name: table[name] for name in table.dtype.names or ()}
-            corners = None
-        else:
-            columns, corners, offset = _binary_rows(data, offset, element, order, source)
+        columns, corners = read_element(element)
         if element.name == "vertex":
             vertices = _vertex_columns(columns, source)
         elif element.name == "face" and want_faces:
@@ -247,24 +261,18 @@ def _read_ascii_body(
     except UnicodeDecodeError:
         raise BadInputError(source, "cannot parse as PLY: ASCII body holds non-ASCII bytes") from None
     position = 0
-    vertices: NDArray[np.float64] | None = None
-    faces: NDArray[np.int64] | None = None
-    for element in elements:
-        if vertices is not None and (faces is not None or not want_faces):
-            break
+
+    def read_element(element: _PlyElement) -> tuple[dict[str, Any], Any]:
+        nonlocal position
         try:
             columns, corners, position = _ascii_element(tokens, position, element)
         except (ValueError, IndexError, OverflowError):
             raise BadInputError(
                 source, f"cannot parse as PLY: the {_label(element)} hold a non-number or run past the end"
             ) from None
-        if element.name == "vertex":
-            vertices = _vertex_columns(columns, source)
-        elif element.name == "face" and want_faces:
-            faces = _faces_of(corners, element, source)
-    if vertices is None:
-        raise BadInputError(source, "cannot parse as PLY: no vertex element")
-    return vertices, faces
+        return columns, corners
+
+    return _collect_elements(elements, want_faces, source, read_element)
 
 
 def _ascii_element(
