@@ -52,3 +52,40 @@ def test_cloudsigs_folds_are_wekas_folds(seed):
     frame = pd.DataFrame({"object_id": [f"o{i}" for i in range(len(labels))], "label": labels, "split": "all",
                           "size_class": rng.choice(["small", "medium"], len(labels)), "symmetry": rng.random(len(labels))})
     assert np.array_equal(weka_folds(WEKA_JAR, frame, 10, seed), weka_cv_fold_ids(labels, 10, seed))
+
+
+@pytest.mark.slow
+def test_a_holdout_dataset_gets_train_and_test_arffs_weka_can_use(tmp_path):
+    """A folder dataset with train/ and test/ folders: the matrix rule also writes the two ARFF
+    halves, which declare the same classes, so Weka trains on one and tests on the other."""
+    import subprocess
+    import sys
+
+    from workflow_copy import copy_workflow
+
+    from cloudsig.features.matrices import read_arff_ids
+
+    rng = np.random.default_rng(0)
+    root = tmp_path / "dataset"
+    for class_name, scale in (("ball", 1.0), ("plate", 0.2)):
+        for split in ("train", "test"):
+            folder = root / class_name / split
+            folder.mkdir(parents=True)
+            for i in range(3):
+                points = rng.normal(size=(300, 3)) * (1.0, 1.0, scale)
+                np.savetxt(folder / f"{class_name}_{split}_{i}.xyz", points)
+    workdir = copy_workflow(tmp_path / "run")
+    overlay = workdir / "holdout.yaml"
+    overlay.write_text(f"dataset: {{kind: folder, root: {root}, extensions: ['.xyz']}}\nevaluation: {{protocol: holdout}}\n")
+    targets = [f"results/matrices/fourier_polynomial.{part}.arff" for part in ("train", "test")]
+    result = subprocess.run([sys.executable, "-m", "snakemake", *targets, "-j2", "--configfile", str(overlay)],
+                            cwd=workdir, capture_output=True, text=True, timeout=600, check=False)
+    assert result.returncode == 0, result.stderr[-3000:]
+    train, test = (workdir / t for t in targets)
+    assert {s for _, s in read_arff_ids(train)} == {"train"} and {s for _, s in read_arff_ids(test)} == {"test"}
+    declared = [line for line in train.read_text().splitlines() if line.startswith("@ATTRIBUTE class")]
+    assert declared == [line for line in test.read_text().splitlines() if line.startswith("@ATTRIBUTE class")]
+    if WEKA_JAR.is_file():
+        weka = subprocess.run(["java", "-cp", str(WEKA_JAR), "weka.classifiers.trees.J48", "-U", "-t", str(train),
+                               "-T", str(test), "-v", "-o"], capture_output=True, text=True, timeout=300, check=False)
+        assert "Correctly Classified Instances" in weka.stdout, weka.stdout[-2000:] + weka.stderr[-2000:]
