@@ -105,13 +105,12 @@ def seed_files(folder: str | os.PathLike[str]) -> list[Path]:
                                "property float y\nproperty float z\nelement face 6\n"
                                "property list uchar int vertex_indices\nend_header\n" + v_text
                                + "".join(f"3 {a} {b} {c}\n" for a, b, c in faces) + "4 0 1 4 2\n").encode()
-    quad = np.array([[0, 1, 4, 2]], dtype="<i4")
     files["mesh_polygons.ply"] = (b"ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty double x\n"
                                   b"property double y\nproperty double z\nproperty uchar red\nelement face 6\n"
                                   b"property list uchar int vertex_indices\nproperty float quality\nend_header\n")
     files["mesh_polygons.ply"] += b"".join(struct.pack("<3dB", *v, 200) for v in vertices)
-    files["mesh_polygons.ply"] += b"".join(row + struct.pack("<f", 0.5) for row in
-                                           [struct.pack("<B3i", 3, *f) for f in faces] + [struct.pack("<B4i", 4, *quad[0])])
+    polygons = [struct.pack("<B3i", 3, *f) for f in faces] + [struct.pack("<B4i", 4, 0, 1, 4, 2)]
+    files["mesh_polygons.ply"] += b"".join(row + struct.pack("<f", 0.5) for row in polygons)  # quality
     files["pcd_ascii.pcd"] = _pcd_header(len(cloud), "ascii") + "".join(
         f"{x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in cloud).encode()
     files["pcd_binary.pcd"] = _pcd_header(len(cloud), "binary") + cloud.astype("<f4").tobytes()

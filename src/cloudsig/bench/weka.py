@@ -160,7 +160,7 @@ def _cloudsig_cv(frame: Any, model: str, hyperparameters: Mapping[str, Any] | No
     start = time.perf_counter()
     metrics, _ = run_model(frame, model, hyperparameters,
                            {"protocol": "cv", "folds": folds, "repeats": 1, "seed": seed, "stratification": "weka"})
-    return {"accuracy": 100.0 * float(metrics["accuracy"]) if metrics["accuracy"] <= 1 else float(metrics["accuracy"]),
+    return {"accuracy": 100.0 * float(metrics["accuracy"]),  # run_model's accuracy is a fraction
             "weighted_roc_auc": float(metrics["weighted_roc_auc"]), "time_s": time.perf_counter() - start}
 
 
@@ -244,15 +244,6 @@ def per_fold(
     return rows
 
 
-def markdown_table(frame: Any, digits: int = 2) -> str:
-    """A DataFrame as a Markdown table (numbers rounded)."""
-    header = "| " + " | ".join(map(str, frame.columns)) + " |"
-    rule = "|" + "---|" * len(frame.columns)
-    body = ["| " + " | ".join(f"{v:.{digits}f}" if isinstance(v, float) else str(v) for v in row) + " |"
-            for row in frame.itertuples(index=False, name=None)]
-    return "\n".join([header, rule, *body])
-
-
 def parity_report(
     jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path]], models: Sequence[str],
     seeds: Sequence[int], fold_models: Sequence[str], output: Path,
@@ -262,7 +253,11 @@ def parity_report(
     import pandas as pd
 
     from cloudsig.atomic import atomic_write_text
+    from cloudsig.figures.tables import to_markdown
     from cloudsig.learning.models import weka_cv_fold_ids
+
+    def markdown_table(frame: Any) -> str:
+        return to_markdown(frame.round(2)).rstrip("\n")
 
     output.parent.mkdir(parents=True, exist_ok=True)
     rows = parity(jar, matrices, models, seeds)
