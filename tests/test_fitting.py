@@ -163,7 +163,10 @@ def test_nonuniform_x_is_accepted():
     x = np.sort(np.random.default_rng(3).uniform(0, math.pi, 64))
     y = 0.03 * np.sin(5.0 * x + 0.2) + 0.03
     assert fit_fourier(x, y).r2 > 0.999
-    assert fit_sin(x, y, order=3).r2 > 0.999
+    # sin8 has no constant term, and its frequencies are bounded away from 0: a pure sum
+    # of sinusoids is the case it must fit exactly on scattered x
+    y_sin = 0.03 * np.sin(5.0 * x + 0.2) + 0.02 * np.sin(9.0 * x)
+    assert fit_sin(x, y_sin, order=3).r2 > 0.999
 
 
 # ---------------------------------------------------------------------------- poly55
@@ -340,3 +343,80 @@ def test_chunked_poly_fit_equals_the_one_shot_solve(monkeypatch):
     assert chunked.r2 == pytest.approx(one_shot.r2, rel=1e-12)
     line = np.column_stack([np.linspace(-0.5, 0.5, 3000), np.zeros(3000), np.linspace(0, 1, 3000)])
     assert fitting.fit_poly_surface(line).rank < 21
+
+
+# ---------------------------------------------------------------------------- well-posed fits
+def _finite_difference_jacobian(problem, theta, h=1e-6):
+    num = np.empty((problem.fun(theta).size, theta.size))
+    for k in range(theta.size):
+        e = np.zeros_like(theta)
+        e[k] = h
+        num[:, k] = (problem.fun(theta + e) - problem.fun(theta - e)) / (2 * h)
+    return num
+
+
+def test_nonnegative_projection_and_gap_coordinates_have_exact_jacobians():
+    u = np.linspace(0.0, 1.0, 40)
+    v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
+    gauss = fitting.solver._VarPro(v, *fitting.gaussian._gauss_basis(u, 4), nonnegative=True)
+    theta = np.array([0.1, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])
+    np.testing.assert_allclose(gauss.jac(theta), _finite_difference_jacobian(gauss, theta), rtol=1e-5, atol=1e-7)
+    assert (gauss.lin >= 0).all() and (gauss.lin == 0).any()  # the far-right component is off
+    sin = fitting.sinusoid._OrderedFrequencies(
+        fitting.solver._VarPro(v, *fitting.sinusoid._sin_basis(u, 3)), 3, math.pi, math.pi, 60.0
+    )
+    d = np.array([0.5, 2.0, 1.0])
+    np.testing.assert_allclose(sin.frequencies(d), [math.pi + 0.5, 2 * math.pi + 2.5, 3 * math.pi + 3.5])
+    np.testing.assert_allclose(sin.jac(d), _finite_difference_jacobian(sin, d), rtol=1e-5, atol=1e-7)
+
+
+def test_gauss_switches_off_a_component_with_no_mass_and_keeps_it_in_its_slice():
+    # order 4: slices of width ~0.25; mass only in slices 1 and 3
+    a, b, c = (0.08, 0.05), (0.12, 0.62), (0.05, 0.06)
+    res = fit_gauss(X01, _gauss_mixture(a, b, c), order=4)
+    got = res.coefficients.reshape(4, 3)
+    assert res.r2 > 1 - 1e-8
+    np.testing.assert_allclose(got[[0, 2]], np.array([a, b, c]).T, rtol=1e-3, atol=1e-6)
+    spacing = X01[1] - X01[0]
+    edges = np.linspace(-spacing / 2, 1 + spacing / 2, 5)
+    for i in (1, 3):  # off: a = 0, centred in its slice, narrowest width
+        assert got[i, 0] == 0.0
+        assert got[i, 1] == pytest.approx(0.5 * (edges[i] + edges[i + 1]))
+        assert got[i, 2] == pytest.approx(spacing)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_gauss8_on_noisy_histograms_has_no_sub_bin_width_and_no_negative_amplitude(seed):
+    x, y = _box_d1_histogram(seed=seed, n=2000)  # 2 000 samples for 64 bins: visibly noisy
+    res = fit_gauss(x, y)
+    coefficients = res.coefficients.reshape(8, 3)
+    spacing = x[1] - x[0]
+    assert (coefficients[:, 0] >= 0).all()
+    assert (coefficients[:, 2] >= spacing * (1 - 1e-9)).all()
+    edges = np.linspace(x[0] - spacing / 2, x[-1] + spacing / 2, 9)
+    assert ((coefficients[:, 1] >= edges[:-1] - 1e-12) & (coefficients[:, 1] <= edges[1:] + 1e-12)).all()
+    assert res.r2 > 0.9
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_sin8_frequencies_are_sorted_apart_above_the_floor_and_do_not_cancel(seed):
+    x, y = _box_d1_histogram(seed=seed, n=2000)  # a positive histogram: the sin model has no constant
+    res = fit_sin(x, y)
+    a, b = res.coefficients[0::3], res.coefficients[1::3]
+    span, spacing = x[-1] - x[0], x[1] - x[0]
+    cycle = 2 * math.pi / span
+    assert b[0] >= 0.5 * cycle * (1 - 1e-9)
+    assert (np.diff(b) >= 0.5 * cycle * (1 - 1e-9)).all()
+    assert b[-1] <= math.pi / spacing * (1 + 1e-9)
+    assert np.abs(a).max() < 10 * y.max()  # no pair of huge cancelling amplitudes
+    assert res.r2 > 0.8
+
+
+def test_sin_recovers_a_sum_whose_frequencies_meet_the_bounds():
+    x = np.linspace(0.0, 2.0, 64)
+    cycle = 2 * math.pi / 2.0
+    a, b, c = (0.03, 0.02, 0.01), (0.75 * cycle, 1.5 * cycle, 4.0 * cycle), (0.4, -2.0, 1.0)
+    y = sum(ai * np.sin(bi * x + ci) for ai, bi, ci in zip(a, b, c))
+    res = fit_sin(x, y, order=3)
+    got = res.coefficients.reshape(3, 3)
+    np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-5, atol=1e-6)

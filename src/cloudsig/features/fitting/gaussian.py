@@ -94,21 +94,44 @@ def _separate_duplicates(
     return np.concatenate([b, c])
 
 
-def _even_start(data: _Scaled, n: int, width_factor: float) -> NDArray[np.float64]:
-    lo, hi = float(data.u[0]), float(data.u[-1])
-    spacing = (hi - lo) / n
-    b = lo + spacing * (np.arange(n) + 0.5)
-    return np.concatenate([b, np.full(n, spacing * width_factor)])
+#: Narrowest Gaussian, in bin spacings: a component narrower than one bin fits the sampling
+#: noise of single bins, not the shape of the distribution (c is the 1/e half width).
+GAUSS_MIN_WIDTH_BINS = 1.0
+
+
+def _slice_bounds(lo: float, hi: float, n: int, c_min: float, c_max: float) -> tuple[NDArray, NDArray]:
+    """Bounds of ``(b, c)``: centre i in the i-th of n equal slices of ``[lo, hi]``, width in
+    ``[c_min, c_max]``."""
+    edges = np.linspace(lo, hi, n + 1)
+    lb = np.concatenate([edges[:-1], np.full(n, c_min)])
+    ub = np.concatenate([edges[1:], np.full(n, c_max)])
+    return lb, ub
+
+
+def _by_centre(start: NDArray[np.float64], n: int) -> NDArray[np.float64]:
+    """A ``(b, c)`` start with its components sorted by centre (component i then starts in or
+    nearest to slice i)."""
+    order = np.argsort(start[:n], kind="stable")
+    return np.concatenate([start[:n][order], start[n:][order]])
 
 
 def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """Fit MATLAB's ``gauss<order>``: ``sum_i a_i exp(-((x - b_i)/c_i)^2)`` (Appendix A.1).
 
-    Variable projection over ``(b, c)`` (``a`` by linear least squares), trust-region
-    reflective with the analytic Jacobian, from MATLAB's peak-peeling start point; on failure
-    from evenly spaced centres with widths 1, 2 and 0.5 times their spacing.  Bounds:
-    ``c`` in ``[0.1 * bin spacing, 4 * x range]``, ``b`` in the x range padded by half of it on
-    each side.  Output sorted by centre ``b``; ``c > 0``.
+    Variable projection over ``(b, c)``, trust-region reflective with the analytic Jacobian.
+    The fit is posed so that every coefficient means the same thing for every histogram:
+
+    * amplitudes ``a >= 0`` (non-negative least squares inside the projection): a histogram is
+      a mixture of non-negative bumps, and no two components can cancel;
+    * the support (the x range widened by half a bin on each side) is cut into ``order``
+      equal slices, and centre ``b_i`` stays in slice i: Gaussian i describes the i-th part of
+      the distribution, whatever the others do;
+    * widths ``c`` in ``[GAUSS_MIN_WIDTH_BINS * bin spacing, 4 * x range]``: no sub-bin spikes.
+
+    Starts: one Gaussian at the centre of each slice with the slice's width; on failure
+    MATLAB's peak-peeling start sorted by centre, then the slice centres with widths 2 and 0.5
+    times the slice width.  A component the fit switches off (``a = 0``) is reported with
+    ``b`` = its slice's centre and ``c`` = the narrowest width, so that it does not move.
 
     Parameters
     ----------
@@ -120,7 +143,8 @@ def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     Returns
     -------
     FitResult
-        Coefficients ``a1 b1 c1 ... an bn cn`` in the units of ``x`` and ``y``.
+        Coefficients ``a1 b1 c1 ... an bn cn`` in the units of ``x`` and ``y``, ordered by
+        slice (so by centre).
 
     Raises
     ------
@@ -129,26 +153,26 @@ def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """
     n = _check_order(order)
     data = _prepare(x, y)
-    lo, hi = float(data.u[0]), float(data.u[-1])
-    width = hi - lo
-    c_min = 0.1 * data.spacing
-    lb = np.concatenate([np.full(n, lo - 0.5 * width), np.full(n, c_min)])
-    ub = np.concatenate([np.full(n, hi + 0.5 * width), np.full(n, 4.0 * width)])
+    lo, hi = float(data.u[0]) - 0.5 * data.spacing, float(data.u[-1]) + 0.5 * data.spacing
+    c_min = GAUSS_MIN_WIDTH_BINS * data.spacing
+    lb, ub = _slice_bounds(lo, hi, n, c_min, 4.0 * float(data.u[-1] - data.u[0]))
+    slice_centres = 0.5 * (lb[:n] + ub[:n])
+    slice_width = float(ub[0] - lb[0])
     basis, dbasis = _gauss_basis(data.u, n)
-    problem = _VarPro(data.v, basis, dbasis)
+    problem = _VarPro(data.v, basis, dbasis, nonnegative=True)
     starts = [
-        ("peak peeling", _gauss_peel_start(data, n, c_min)),
-        ("even centres, width = spacing", _even_start(data, n, 1.0)),
-        ("even centres, width = 2 spacing", _even_start(data, n, 2.0)),
-        ("even centres, width = spacing/2", _even_start(data, n, 0.5)),
+        ("slice centres, width = slice", np.concatenate([slice_centres, np.full(n, slice_width)])),
+        ("peak peeling, by centre", _by_centre(_gauss_peel_start(data, n, c_min), n)),
+        ("slice centres, width = 2 slices", np.concatenate([slice_centres, np.full(n, 2 * slice_width)])),
+        ("slice centres, width = slice/2", np.concatenate([slice_centres, np.full(n, 0.5 * slice_width)])),
     ]
     attempt, tried, log = _run_starts(problem, starts, lb, ub)
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
-        b = at.theta[:n] * data.xrange
-        c = np.abs(at.theta[n:]) * data.xrange
         a = at.lin * data.yscale
-        idx = np.lexsort((c, b))
-        return np.stack([a[idx], b[idx], c[idx]], axis=1).reshape(-1)
+        live = a > 0.0
+        b = np.where(live, at.theta[:n], slice_centres) * data.xrange
+        c = np.where(live, np.abs(at.theta[n:]), c_min) * data.xrange
+        return np.stack([a, b, c], axis=1).reshape(-1)
 
     return _finish("gauss", n, data, attempt, tried, log, convert)

@@ -127,14 +127,32 @@ class _VarPro:
     The Jacobian is the full Golub-Pereyra form
     ``J_k = P_perp D_k lin - (Phi^+)^T D_k^T f`` with ``D_k = dPhi/dtheta_k``, evaluated with
     the sparsity of ``D_k`` (each nonlinear parameter moves only a few columns).
+
+    ``nonnegative=True`` constrains the linear coefficients to ``>= 0`` (a mixture of
+    non-negative components, as a histogram is): the active columns are the passive set of the
+    non-negative least-squares solution, and the projection and its Jacobian are those of the
+    active columns (locally the same problem; a column at zero has a zero Jacobian).
     """
 
-    def __init__(self, v: NDArray[np.float64], basis: BasisFn, dbasis: DBasisFn) -> None:
+    def __init__(
+        self, v: NDArray[np.float64], basis: BasisFn, dbasis: DBasisFn, nonnegative: bool = False
+    ) -> None:
         self.v = v
         self.basis = basis
         self.dbasis = dbasis
+        self.nonnegative = nonnegative
         self.n_solves = 0
         self._key: bytes | None = None
+
+    def _active_columns(self, phi: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """The columns whose linear coefficient is free: all, or the passive set of the
+        non-negative least-squares solution (the columns with a positive coefficient)."""
+        if not self.nonnegative:
+            return np.ones(phi.shape[1], dtype=bool)
+        from scipy.optimize import nnls
+
+        coefficients = nnls(phi, self.v, maxiter=50 * phi.shape[1])[0]
+        return coefficients > 0.0
 
     def _solve(self, theta: NDArray[np.float64]) -> None:
         key = theta.tobytes()
@@ -142,15 +160,19 @@ class _VarPro:
             return
         self.n_solves += 1
         phi = self.basis(theta)
-        u_, s, vt = np.linalg.svd(phi, full_matrices=False)
+        active = self._active_columns(phi)
+        u_, s, vt = np.linalg.svd(phi[:, active], full_matrices=False)
         rcond = max(phi.shape) * _EPS if INNER_RCOND is None else INNER_RCOND
         tol = (s[0] if s.size else 0.0) * rcond
         r = int(np.count_nonzero(s > tol)) if s.size and s[0] > 0.0 else 0
         ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
-        lin = vr @ ((ur.T @ self.v) / sr)
+        lin = np.zeros(phi.shape[1])
+        lin[active] = vr @ ((ur.T @ self.v) / sr)
+        pinv_t = np.zeros(phi.shape)
+        pinv_t[:, active] = (ur / sr) @ vr.T  # (Phi^+)^T; zero for the inactive columns
         self.f = phi @ lin - self.v
-        self.lin, self.ur, self.sr, self.vr, self.rank = lin, ur, sr, vr, r
-        self.n_lin = phi.shape[1]
+        self.lin, self.ur, self.pinv_t, self.rank = lin, ur, pinv_t, r
+        self.n_lin = int(np.count_nonzero(active))
         self._key = key
 
     def fun(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -163,8 +185,7 @@ class _VarPro:
         da = np.einsum("mkq,kq->mk", g, self.lin[cols])  # D_k lin, (m, K)
         jac = da - self.ur @ (self.ur.T @ da)
         gtf = np.einsum("mkq,m->kq", g, self.f)  # D_k^T f, nonzero entries only
-        pinv_t = (self.ur / self.sr) @ self.vr.T  # (Phi^+)^T, (m, p)
-        jac -= np.einsum("mkq,kq->mk", pinv_t[:, cols], gtf)
+        jac -= np.einsum("mkq,kq->mk", self.pinv_t[:, cols], gtf)
         return jac
 
     def linear(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, int]:
