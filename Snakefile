@@ -3,6 +3,7 @@
 #   snakemake -j2 matrices        up to the two feature matrices and the invariance report
 #   snakemake -j2 learning        up to the learning summary, impact tables and saved models
 #   snakemake -j2 figures         re-draw every figure and table from cached results
+#   snakemake -j2 reports         the coefficient-stability report and the population x bins ablation
 #   snakemake --report results/report.html
 from snakemake.utils import min_version
 
@@ -22,6 +23,7 @@ include: "workflow/rules/features.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/learning.smk"
 include: "workflow/rules/impact.smk"
+include: "workflow/rules/reports.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 
@@ -37,6 +39,8 @@ rule all:
         feature_targets(),
         learning_targets(),
         figure_targets(),
+        stability_targets(),
+        ablation_targets(),
 
 
 rule matrices:
@@ -52,3 +56,9 @@ rule learning:
 rule figures:
     input:
         figure_targets(),
+
+
+rule reports:
+    input:
+        stability_targets(),
+        ablation_targets(),

@@ -67,6 +67,16 @@ invariance:
   n_objects: 12           # objects sampled for the invariance report
   n_trials: 3             # random rotations / translations / scalings per object
 
+stability:                # coefficient stability report (results/reports/stability.*)
+  n_objects: 100          # objects sampled, spread over classes (two per class here)
+  n_repeats: 3            # re-computations per object: new tuple seed and a random rotation each
+
+ablation:                 # population x bins (results/reports/ablation_population_bins.*)
+  sampling_rates: [0.5, 2.0, 10.0]   # tuples per point: 0.5 N (the dissertation), 2 N, 10 N
+  bins: [32, 64, 128]
+  model: bagging_tree     # the fixed model evaluated on both vectors for every setting
+  max_per_class: null     # null = every object; or a cap per class and split (large datasets)
+
 learning:
   vectors: [fourier_polynomial, gaussian_sinusoid_polynomial]
   models: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest,

@@ -30,6 +30,8 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "cloud": ("cloudsig.data.clouds",),
     "features": ("cloudsig.features.extraction",),
     "invariance": ("cloudsig.features.invariance",),
+    "stability": ("cloudsig.features.stability", "cloudsig.figures.reports"),
+    "ablation": ("cloudsig.learning.ablation", "cloudsig.figures.reports"),
     "matrix": ("cloudsig.features.matrices",),
     "learning": ("cloudsig.learning.study",),
     "figures": ("cloudsig.figures", "cloudsig.figures.plots", "cloudsig.figures.contact_sheet"),

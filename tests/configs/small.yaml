@@ -19,6 +19,14 @@ descriptors:
 invariance:
   n_objects: 2
   n_trials: 1
+stability:
+  n_objects: 6
+  n_repeats: 2
+ablation:
+  sampling_rates: [0.5, 2.0]
+  bins: [32]
+  model: tree
+  max_per_class: null
 learning:
   models: [tree, forest, boosting_tree, mlp, stacking_tree, stacking_mlp]
   hyperparameters:

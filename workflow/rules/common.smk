@@ -206,6 +206,50 @@ def invariance_rows(wildcards):
     return expand(LAYOUT.invariance_object, object=picked)
 
 
+def _sampled_objects(n_objects):
+    """A deterministic sample of ``n_objects`` object ids spread over classes."""
+    from cloudsig.features.invariance import pick_objects
+
+    rows = manifest()
+    return pick_objects([(oid, rows[oid]["class"]) for oid in sorted(rows)], n_objects, config["seed"])
+
+
+def stability_parts():
+    """The stability report's sampled objects cut into jobs of about objects_per_job
+    re-computations each: a list of object-id lists."""
+    picked = _sampled_objects(config["stability"]["n_objects"])
+    per_part = max(1, config["execution"]["objects_per_job"] // config["stability"]["n_repeats"])
+    return [picked[i : i + per_part] for i in range(0, len(picked), per_part)]
+
+
+def stability_part_files(wildcards):
+    return expand(LAYOUT.stability_part, part=range(len(stability_parts())))
+
+
+def stability_part_objects(wildcards):
+    """``(object_id, class, seed)`` of one part's objects."""
+    rows = manifest()
+    return [(o, rows[o]["class"], int(OBJECTS[o]["seed"])) for o in stability_parts()[int(wildcards.part)]]
+
+
+def stability_part_clouds(wildcards):
+    return [LAYOUT.cloud.format(object=o) for o, _, _ in stability_part_objects(wildcards)]
+
+
+def ablation_setting_names():
+    from cloudsig.learning.ablation import settings
+
+    return settings(config["ablation"]["sampling_rates"], config["ablation"]["bins"])
+
+
+def ablation_targets():
+    return [LAYOUT.ablation(ext) for ext in ("csv", "md", "png")]
+
+
+def stability_targets():
+    return [LAYOUT.stability(kind) for kind in ("attributes", "groups", "table", "figure")]
+
+
 def invariance_object_seed(wildcards):
     """The object's seed, as its features were computed with (the shared reference)."""
     return OBJECTS[wildcards.object]["seed"]

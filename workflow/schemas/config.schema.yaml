@@ -160,6 +160,36 @@ properties:
     properties:
       n_objects: {type: integer, minimum: 1, description: Objects sampled for the invariance report.}
       n_trials: {type: integer, minimum: 1, description: Random transforms per object.}
+  stability:
+    type: object
+    additionalProperties: false
+    description: The coefficient-stability report (results/reports/stability.*).
+    properties:
+      n_objects: {type: integer, minimum: 2, description: Objects sampled for the report, spread over classes.}
+      n_repeats: {type: integer, minimum: 2, description: Re-computations per object (new tuple seed, random rotation).}
+  ablation:
+    type: object
+    additionalProperties: false
+    description: The population x bins ablation (results/reports/ablation_population_bins.*).
+    properties:
+      sampling_rates:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0, maximum: 100}
+        description: Populations, as tuples per point (0.5 = the dissertation's 50 %).
+      bins:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 8, maximum: 4096}
+        description: Histogram bin counts.
+      model:
+        enum: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest, boosting_tree, boosting_mlp,
+               boosting_forest, stacking_tree, stacking_mlp, stacking_forest]
+        description: The fixed model evaluated on both vectors for every setting.
+      max_per_class:
+        type: [integer, "null"]
+        minimum: 1
+        description: null = every object; or a cap per class (and split) on the objects the ablation uses.
   learning:
     type: object
     additionalProperties: false

@@ -66,6 +66,25 @@ class Layout:
     def invariance(self) -> str:
         return self._p("reports/invariance.csv")
 
+    @property
+    def stability_part(self) -> str:
+        return self._p("reports/stability/part_{part}.parquet")
+
+    def stability(self, kind: str) -> str:
+        """The stability report: ``attributes`` (csv, one row per attribute), ``groups``
+        (csv, per descriptor and fit family), ``table`` (md) or ``figure`` (png)."""
+        names = {"attributes": "stability.csv", "groups": "stability_groups.csv",
+                 "table": "stability.md", "figure": "stability.png"}
+        return self._p(f"reports/{names[kind]}")
+
+    @property
+    def ablation_setting(self) -> str:
+        return self._p("reports/ablation/{setting}.json")
+
+    def ablation(self, ext: str) -> str:
+        """The population x bins ablation: ``csv``, ``md`` or ``png``."""
+        return self._p(f"reports/ablation_population_bins.{ext}")
+
     def matrix(self, ext: str = "parquet") -> str:
         """A vector's matrix: ``parquet`` (what the learners read) or ``arff`` (for Weka)."""
         return self._p(f"matrices/{{vector}}.{ext}")

@@ -57,7 +57,8 @@ def _jsonable(value: Any) -> Any:
     raise TypeError(f"not JSON serializable: {type(value).__name__}")
 
 
-def _evaluation(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
+def evaluation_settings(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
+    """The evaluation section of a configuration and the seed, as :func:`run_model` takes them."""
     cv = evaluation.get("cv", {})
     return {
         "protocol": evaluation.get("protocol", "cv"),
@@ -83,7 +84,7 @@ def write_base_layers(
     from cloudsig.learning.stacking import layers_to_frame
 
     frame = read_matrix(matrix_path)
-    layers = compute_base_layers(frame, hyperparameters, _evaluation(evaluation, seed), n_threads=threads)
+    layers = compute_base_layers(frame, hyperparameters, evaluation_settings(evaluation, seed), n_threads=threads)
     table = layers_to_frame(layers, frame["object_id"].to_numpy())
     write_parquet(table, layers_path, {**provenance, "hyperparameters": dict(hyperparameters)})
 
@@ -117,7 +118,7 @@ def run_and_write(
         table = pd.read_parquet(base_layers_path)
         layers = layers_from_frame(table, frame["object_id"].to_numpy(), str(base_layers_path))
     metrics, predictions = run_model(
-        frame, model, hyperparameters, _evaluation(evaluation, seed), columns=columns,
+        frame, model, hyperparameters, evaluation_settings(evaluation, seed), columns=columns,
         n_threads=threads, base_layers=layers,
     )
     metrics = {**metrics, "model": model, "shared_base_layer": layers is not None,
@@ -228,7 +229,7 @@ def impact_analysis(
     for group in groups:
         kept = impact_columns(columns, analysis, group)
         metrics, _ = run_model(
-            frame, best["model"], hyperparameters, _evaluation(evaluation, seed), columns=kept, n_threads=threads
+            frame, best["model"], hyperparameters, evaluation_settings(evaluation, seed), columns=kept, n_threads=threads
         )
         details[group] = metrics
         rows.append(
