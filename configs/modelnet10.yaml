@@ -17,3 +17,5 @@ evaluation:
 invariance:
   n_objects: 10
   n_trials: 1
+ablation:
+  max_per_class: 60       # the nine settings re-fit every distribution: 600 training objects (60 a class), 10-fold CV

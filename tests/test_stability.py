@@ -132,3 +132,14 @@ def test_cap_per_class_keeps_the_first_objects_of_each_class_and_split():
     assert len(kept) == 8
     assert [d["object_id"] for d in kept if d["label"] == "a" and d["split"] == "test"] == ["a_0", "a_1"]
     assert len(cap_per_class(documents, None)) == 12
+
+
+def test_a_split_dataset_chooses_settings_by_cross_validation_on_its_training_objects():
+    from cloudsig.learning.ablation import training_documents
+
+    documents = [{"object_id": f"o{i}", "split": "train" if i % 3 else "test"} for i in range(9)]
+    chosen, evaluation = training_documents(documents, {"protocol": "holdout", "cv": {"folds": 10}})
+    assert [d["object_id"] for d in chosen] == ["o1", "o2", "o4", "o5", "o7", "o8"]
+    assert evaluation == {"protocol": "cv", "cv": {"folds": 10}}
+    unsplit = [{"object_id": "a", "split": "all"}]
+    assert training_documents(unsplit, {"protocol": "cv"}) == (unsplit, {"protocol": "cv"})

@@ -115,6 +115,30 @@ def test_stages_produce_their_outputs(workdir):
         assert (results / f"models/{vector}.skops").stat().st_size > 0
 
 
+def test_stability_report_and_ablation(workdir):
+    """Both signature reports are made; the ablation's own setting re-computes the run's
+    descriptors exactly, so its tree scores what the run's tree scored."""
+    reports = workdir / "results/reports"
+    small = yaml.safe_load((workdir / SMALL).read_text())
+    stability = pd.read_csv(reports / "stability.csv")
+    assert {"gauss", "sin", "fourier", "poly"} <= set(stability["family"])
+    assert stability["noise_share"].between(0, 1).all() and stability["class_share"].between(0, 1).all()
+    groups = pd.read_csv(reports / "stability_groups.csv")
+    assert len(groups[groups["descriptor"] == "D1"]) == 2  # gauss and fourier
+    assert "Coefficient stability" in (reports / "stability.md").read_text()
+    assert (reports / "stability.png").stat().st_size > 10_000
+    ablation = pd.read_csv(reports / "ablation_population_bins.csv")
+    grid = {(r, b) for r in small["ablation"]["sampling_rates"] for b in small["ablation"]["bins"]}
+    assert set(zip(ablation["sampling_rate"], ablation["bins"])) == grid
+    assert len(ablation) == 2 * len(grid) and (ablation["n_objects"] == 24).all()
+    assert (ablation["feature_seconds_per_object"] > 0).all()
+    own = ablation[(ablation["sampling_rate"] == 0.5) & (ablation["bins"] == 32)]
+    for row in own.itertuples():
+        run = json.loads((workdir / f"results/learning/runs/{row.vector}/tree.json").read_text())
+        assert row.accuracy == pytest.approx(run["accuracy"], abs=1e-12)
+    assert (reports / "ablation_population_bins.png").stat().st_size > 10_000
+
+
 def test_figures_tables_summary_and_report(workdir):
     from cloudsig.figures.summary import load_dissertation_numbers
 

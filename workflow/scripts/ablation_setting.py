@@ -14,7 +14,8 @@ def main(snakemake):
     from cloudsig.data.io import read_ply_points
     from cloudsig.features.extraction import read_feature_document
     from cloudsig.learning.ablation import (
-        cap_per_class, evaluate_vectors, parse_setting, recompute_distributions, with_setting,
+        cap_per_class, evaluate_vectors, parse_setting, recompute_distributions, training_documents,
+        with_setting,
     )
     from cloudsig.provenance import code_version
 
@@ -22,7 +23,9 @@ def main(snakemake):
     sampling_rate, bins = parse_setting(snakemake.wildcards.setting)
     params = with_setting(snakemake.params.features, sampling_rate, bins)
     documents = [read_feature_document(path) for path in indexed_files(snakemake.input.feature_batches)]
-    documents = cap_per_class([d for d in documents if "excluded" not in d], settings["max_per_class"])
+    documents, evaluation = training_documents([d for d in documents if "excluded" not in d],
+                                               snakemake.params.evaluation)
+    documents = cap_per_class(documents, settings["max_per_class"])
     start = time.perf_counter()
     feature_seconds, recomputed = 0.0, []
     for document in documents:
@@ -32,13 +35,14 @@ def main(snakemake):
         feature_seconds += seconds
         recomputed.append(changed)
     rows = evaluate_vectors(recomputed, snakemake.params.vectors, settings["model"],
-                            snakemake.params.model_hyperparameters, snakemake.params.evaluation,
+                            snakemake.params.model_hyperparameters, evaluation,
                             int(snakemake.params.seed))
     result = {
         "setting": snakemake.wildcards.setting,
         "sampling_rate": sampling_rate,
         "bins": bins,
         "n_objects": len(recomputed),
+        "evaluation": evaluation,
         "feature_seconds": feature_seconds,
         "feature_seconds_per_object": feature_seconds / max(len(recomputed), 1),
         "wall_seconds": time.perf_counter() - start,

@@ -4,7 +4,9 @@ The dissertation fixes the shape distributions' population at 50 % of the points
 does not give the number of bins. The ablation re-computes every object's ten distributions and
 their curve fits with another population (``sampling_rate`` tuples per point) and bin count,
 keeps the features that do not depend on them (bounding box, size class, symmetry, Poly(5,5)),
-builds both feature vectors and evaluates one fixed model on each with the run's protocol.
+builds both feature vectors and evaluates one fixed model on each: with the run's
+cross-validation, and on a dataset with a train/test split by cross-validation on the training
+objects only (the test split is never used to choose a setting).
 """
 
 from __future__ import annotations
@@ -53,6 +55,18 @@ def cap_per_class(documents: Sequence[Mapping[str, Any]], cap: int | None) -> li
             counts[key] = counts.get(key, 0) + 1
             kept.append(document)
     return kept
+
+
+def training_documents(
+    documents: Sequence[Mapping[str, Any]], evaluation: Mapping[str, Any]
+) -> tuple[list[Mapping[str, Any]], dict[str, Any]]:
+    """The objects and the evaluation an ablation may choose settings on: a dataset with a
+    train/test split gives its training objects, cross-validated with the run's folds, so that
+    no setting is ever chosen on the test split; any other dataset all objects, as configured."""
+    train = [d for d in documents if d.get("split") == "train"]
+    if not train:
+        return list(documents), dict(evaluation)
+    return train, {**dict(evaluation), "protocol": "cv"}
 
 
 def with_setting(params: Mapping[str, Any], sampling_rate: float, bins: int) -> dict[str, Any]:
