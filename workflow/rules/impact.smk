@@ -95,6 +95,7 @@ rule final_model:
         features=feature_params(),
         cloud=config["cloud"],
         units=config["dataset"]["units"],
+        max_bytes=max_file_bytes(config["dataset"]),
     log:
         log_path("impact", "{vector}.final_model"),
     benchmark:

@@ -16,6 +16,7 @@ def main(snakemake):
             "features": snakemake.params.features,
             "cloud": snakemake.params.cloud,
             "units": snakemake.params.units,
+            "max_bytes": snakemake.params.max_bytes,
         },
         output_path=snakemake.output.model,
     )
