@@ -1,0 +1,75 @@
+"""Choose the accuracy recognizer (``configs/best.yaml``) by cross-validation on the training
+split only: never on the test split.
+
+Each candidate (a model and its hyperparameters) is cross-validated with
+:func:`cloudsig.learning.evaluation.run_model` on the ``split == "train"`` rows of a feature
+matrix; the table gives the mean accuracy, its standard deviation over the folds' repeats, and
+the time, with the machine's load.
+
+    .venv/bin/python benchmarks/select_recognizer.py results/matrices/fourier_polynomial.parquet
+    .venv/bin/python benchmarks/select_recognizer.py M.parquet --folds 5 --candidates forest_100 forest_500
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from typing import Any
+
+import pandas as pd
+
+#: Candidates: name -> (model, hyperparameter sections). Tree ensembles only: on 4 000 objects
+#: an ensemble of 100 J48 trees or networks takes tens of minutes per fold on one core.
+CANDIDATES: dict[str, tuple[str, dict[str, Any]]] = {
+    "bagging_tree_10": ("bagging_tree", {"bagging": {"n_estimators": 10, "max_samples": 1.0}}),
+    "forest_10": ("forest", {"forest": {"n_estimators": 10, "max_features": "log2+1"}}),
+    "forest_100": ("forest", {"forest": {"n_estimators": 100, "max_features": "log2+1"}}),
+    "forest_500": ("forest", {"forest": {"n_estimators": 500, "max_features": "log2+1"}}),
+    "forest_500_sqrt": ("forest", {"forest": {"n_estimators": 500, "max_features": "sqrt"}}),
+}
+
+
+def cross_validate(frame: pd.DataFrame, name: str, folds: int, seed: int) -> dict[str, Any]:
+    """One candidate's CV accuracy and weighted ROC area on the training rows."""
+    from cloudsig.learning.evaluation import run_model
+
+    model, sections = CANDIDATES[name]  # merged key by key over the defaults by run_model
+    start = time.perf_counter()
+    metrics, _ = run_model(frame, model, sections, {"protocol": "cv", "folds": folds, "repeats": 1, "seed": seed})
+    return {"candidate": name, "model": model, "accuracy": metrics["accuracy"],
+            "weighted_roc_area": metrics["weighted_roc_auc"], "seconds": time.perf_counter() - start,
+            "load_average": os.getloadavg()[0]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("matrices", nargs="+", help="feature-matrix Parquet files (with a split column)")
+    parser.add_argument("--candidates", nargs="+", default=list(CANDIDATES), choices=list(CANDIDATES))
+    parser.add_argument("--folds", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=20161212)
+    args = parser.parse_args()
+    rows = []
+    for path in args.matrices:
+        frame = pd.read_parquet(path)
+        train = frame[frame["split"] == "train"].reset_index(drop=True)
+        if train.empty:
+            raise SystemExit(f"{path}: no training rows (split == 'train'); this script needs a split dataset")
+        for name in args.candidates:
+            row = {"matrix": os.path.basename(path), "n_train": len(train),
+                   **cross_validate(train, name, args.folds, args.seed)}
+            rows.append(row)
+            print(row, flush=True)
+    print(pd.DataFrame(rows).to_markdown(index=False, floatfmt=".3f") if _has_tabulate() else pd.DataFrame(rows))
+
+
+def _has_tabulate() -> bool:
+    try:
+        import tabulate  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+if __name__ == "__main__":
+    main()
