@@ -420,3 +420,33 @@ def test_sin_recovers_a_sum_whose_frequencies_meet_the_bounds():
     res = fit_sin(x, y, order=3)
     got = res.coefficients.reshape(3, 3)
     np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("class_name", ["boot", "chair", "clip", "glass_bottle", "truck"])
+def test_default_data_histograms_get_no_sub_bin_gaussian_and_no_near_zero_frequency(repo_root, class_name):
+    """The default configuration's shape distributions of five embedded objects (Chapter 4's
+    examples): every Gaussian at least one bin wide and every sinusoid frequency at least half a
+    cycle over the support and half a cycle from the next."""
+    import yaml
+
+    from cloudsig.data import generator
+    from cloudsig.data.sampling import sample_surface
+    from cloudsig.features.extraction import extract_features, feature_params
+
+    config = yaml.safe_load((repo_root / "config.yaml").read_text())
+    seed = generator.object_seed(config["seed"], f"{class_name}_001")
+    mesh = generator.generate_object(class_name, seed)
+    points = sample_surface(mesh, config["cloud"]["n_points"], np.random.default_rng(seed))
+    document = extract_features(points, feature_params(config), seed)
+    for name, entry in document["descriptors"].items():
+        edges = np.asarray(entry["histogram"]["edges"])
+        width, span = edges[1] - edges[0], edges[-1] - edges[0]
+        for model, fit in entry["fits"].items():
+            c = np.asarray(fit["coefficients"], dtype=float)
+            if model == "gauss":
+                assert (c[2::3] >= width * (1 - 1e-9)).all(), (name, c[2::3] / width)
+                assert (c[0::3] >= 0).all(), name
+            if model == "sin":
+                half_cycle = np.pi / span
+                assert c[1] >= half_cycle * (1 - 1e-9), (name, c[1::3])
+                assert (np.diff(c[1::3]) >= half_cycle * (1 - 1e-9)).all(), (name, c[1::3])
