@@ -22,6 +22,7 @@ dependencies:
       - skops==0.16.0
       - threadpoolctl==3.8.0
       - pyyaml==6.0.4
+      - tqdm==4.70.1
       - jsonschema==4.26.0
       - pytest==9.2.0
       - -e ..

@@ -451,7 +451,7 @@ def test_a_renamed_copy_gets_the_identical_prediction(small_run, tmp_path):
     shutil.copy(mesh, renamed)
     result = predict(str(model), str(mesh), str(renamed), "--json", "--top", "100")
     assert result.returncode == 0, text(result.stderr)
-    first, second = json.loads(result.stdout)
+    first, second = [json.loads(line) for line in result.stdout.splitlines()]
     assert first["ok"] and len(first["top"]) == len(read_metadata(model)["classes"])
     assert (first["predicted"], first["top"]) == (second["predicted"], second["top"])
 
@@ -510,6 +510,6 @@ def test_leave_one_out_object_is_recognized(small_run, tmp_path, object_id):
     mesh = small_run / manifest.loc[object_id, "path"]
     result = predict(str(model), str(mesh), "--json")
     assert result.returncode == 0, text(result.stderr)
-    (answer,) = json.loads(result.stdout)
+    (answer,) = [json.loads(line) for line in result.stdout.splitlines()]
     assert answer["ok"], answer
     assert answer["predicted"] == manifest.loc[object_id, "class"], answer["top"]

@@ -1,4 +1,4 @@
-"""The ``cloudsig`` command line: predict, inspect features, plot distributions, benchmark, fuzz the readers."""
+"""The ``cloudsig`` command line: predict, model cards, features, plots, benchmarks, fuzzing."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 
 def _printable(text: str) -> str:
@@ -18,60 +19,181 @@ def _printable(text: str) -> str:
         return text.encode("utf-8", "backslashreplace").decode("utf-8")
 
 
+def _progress(total: int, enabled: bool) -> Any:
+    """A progress bar on a terminal (tqdm, on stderr); None when stderr is not a terminal."""
+    if not enabled or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="file", file=sys.stderr, leave=False)
+
+
+def _prediction_line(result: dict) -> str:
+    ranked = ", ".join(f"{t['class']} {t['probability']:.3f}" for t in result["top"])
+    return f"{result['file']}: {result['predicted']}  ({ranked})"
+
+
+def _csv_rows(result: dict, top: int) -> list[str]:
+    cells = [result["file"], "ok" if result["ok"] else "error", result.get("predicted", "")]
+    for rank in range(top):
+        entry = result["top"][rank] if result["ok"] and rank < len(result["top"]) else None
+        cells += [entry["class"], f"{entry['probability']:.6f}"] if entry else ["", ""]
+    cells.append(result.get("error", ""))
+    return cells
+
+
 def _predict(args: argparse.Namespace) -> int:
+    import csv
+
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.predict import predict_files
+    from cloudsig.learning.predict import expand_inputs, iter_predictions
 
     try:
-        results = predict_files(args.model, args.files, top=args.top)
+        files = expand_inputs(args.files, recursive=args.recursive)
+        results = iter_predictions(args.model, files, top=args.top, jobs=args.jobs)
+        bar = _progress(len(files), not args.quiet)
+        writer = csv.writer(sys.stdout, lineterminator="\n") if args.csv else None
+        if writer is not None:
+            writer.writerow(["file", "status", "predicted"]
+                            + [f"{kind}_{rank + 1}" for rank in range(args.top) for kind in ("class", "probability")]
+                            + ["error"])
+        all_ok = True
+        for result in results:
+            all_ok &= bool(result["ok"])
+            if bar is not None:
+                bar.update(1)
+            if writer is not None:
+                writer.writerow([_printable(c) for c in _csv_rows(result, args.top)])
+            elif args.json:
+                print(_printable(json.dumps(result)))  # one JSON object per line, as it finishes
+            elif result["ok"]:
+                print(_printable(_prediction_line(result)))
+            if not result["ok"]:
+                print(_printable(f"error: {result['error']}"), file=sys.stderr)
+            sys.stdout.flush()
+        if bar is not None:
+            bar.close()
     except CloudsigError as error:
         print(_printable(f"cloudsig predict: {error}"), file=sys.stderr)
         return 2
-    if args.json:
-        print(json.dumps(results, indent=1))
-    for result in results:
-        if not result["ok"]:
-            print(_printable(f"error: {result['error']}"), file=sys.stderr)
-        elif not args.json:
-            ranked = ", ".join(f"{t['class']} {t['probability']:.3f}" for t in result["top"])
-            print(_printable(f"{result['file']}: {result['predicted']}  ({ranked})"))
-    return 0 if all(r["ok"] for r in results) else 1
+    return 0 if all_ok else 1
+
+
+def _positive(text: str) -> int:
+    """argparse type: an integer of at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def feature_pipeline(config_path: str | None, model_path: str | None, units: str | None) -> tuple[dict, int]:
+    """The pipeline and seed ``cloudsig features`` uses: a model file's stored settings
+    (``--model``), a configuration file (``--config``), or the packaged defaults (the workflow's
+    ``config.yaml`` defaults), so that the command works from any directory."""
+    from cloudsig.features.extraction import feature_params
+
+    if model_path is not None:
+        from cloudsig.learning.persistence import read_metadata
+        from cloudsig.learning.predict import model_pipeline
+
+        pipeline, seed = model_pipeline(model_path, read_metadata(model_path))
+    else:
+        config = read_config(config_path) if config_path is not None else packaged_defaults()
+        pipeline = {"features": feature_params(config), "cloud": config["cloud"],
+                    "units": config["dataset"]["units"],
+                    "max_bytes": int(config["dataset"].get("max_file_mb", 256)) * 1024 * 1024}
+        seed = int(config["seed"])
+    if units is not None:
+        pipeline = {**pipeline, "units": units}
+    return pipeline, seed
+
+
+def packaged_defaults() -> dict:
+    """The feature settings packaged with cloudsig (``cloudsig/catalog/feature_defaults.yaml``)."""
+    from importlib import resources
+
+    import yaml
+
+    text = resources.files("cloudsig.catalog").joinpath("feature_defaults.yaml").read_text(encoding="utf-8")
+    return yaml.safe_load(text)
 
 
 def _features(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
-    from cloudsig.features.extraction import feature_params
     from cloudsig.learning.predict import file_features
 
-    config = load_config(args.config)
-    pipeline = {
-        "features": feature_params(config),
-        "cloud": config["cloud"],
-        "units": args.units or config["dataset"]["units"],
-    }
     try:
-        features = file_features(args.file, pipeline, int(config["seed"]))
-    except CloudsigError as error:
-        print(f"cloudsig features: {error}", file=sys.stderr)
-        return 1
-    text = json.dumps({"file": args.file, "features": features}, indent=1)
-    if args.output:
-        from cloudsig.atomic import atomic_write_text
+        if args.config is not None and args.model is not None:
+            raise CloudsigError("give --config or --model, not both")
+        pipeline, seed = feature_pipeline(args.config, args.model, args.units)
+        features = file_features(args.file, pipeline, seed)
+        text = json.dumps({"file": args.file, "features": features}, indent=1)
+        if args.output:
+            from cloudsig.atomic import atomic_write_text
 
-        atomic_write_text(args.output, text)
-    else:
-        print(text)
+            atomic_write_text(args.output, text)
+        else:
+            print(text)
+    except CloudsigError as error:
+        print(_printable(f"cloudsig features: {error}"), file=sys.stderr)
+        return 1
     return 0
 
 
+def read_feature_file(path: str) -> tuple[dict, str]:
+    """The features and a title from a workflow feature JSON or ``cloudsig features`` output;
+    a :class:`CloudsigError` naming the file when it is missing, not JSON or not features."""
+    from cloudsig.errors import CloudsigError
+
+    try:
+        with open(path, encoding="utf-8") as handle:
+            document = json.load(handle)
+    except FileNotFoundError:
+        raise CloudsigError(f"{path}: file not found") from None
+    except OSError as error:
+        raise CloudsigError(f"{path}: cannot read: {error.strerror or error}") from None
+    except (ValueError, UnicodeDecodeError) as error:
+        raise CloudsigError(f"{path}: not a JSON file ({error})") from None
+    features = document.get("features", document) if isinstance(document, dict) else None
+    if not isinstance(features, dict) or not isinstance(features.get("descriptors"), dict):
+        raise CloudsigError(f"{path}: not a feature document (no 'descriptors'; make one with `cloudsig features FILE -o out.json`)")
+    title = document.get("object_id") or document.get("file") or path
+    return features, str(title)
+
+
 def _plot(args: argparse.Namespace) -> int:
+    from cloudsig.errors import CloudsigError
     from cloudsig.figures.plots import plot_distributions
 
-    with open(args.features, encoding="utf-8") as handle:
-        document = json.load(handle)
-    features = document.get("features", document)
-    title = document.get("object_id") or document.get("file") or args.features
-    plot_distributions(features, args.output, title=str(title))
+    try:
+        if Path(args.output).suffix.lower() not in (".png", ".pdf", ".svg"):
+            raise CloudsigError(f"{args.output}: the output must end in .png, .pdf or .svg")
+        features, title = read_feature_file(args.features)
+        try:
+            plot_distributions(features, args.output, title=title)
+        except (KeyError, TypeError, ValueError) as error:
+            raise CloudsigError(f"{args.features}: incomplete feature document ({type(error).__name__}: {error})") from None
+    except CloudsigError as error:
+        print(_printable(f"cloudsig plot-distributions: {error}"), file=sys.stderr)
+        return 1
+    return 0
+
+
+def _info(args: argparse.Namespace) -> int:
+    from cloudsig.errors import CloudsigError
+    from cloudsig.learning.card import format_card, model_card
+    from cloudsig.learning.persistence import read_metadata
+
+    try:
+        card = model_card(read_metadata(args.model))
+    except CloudsigError as error:
+        print(_printable(f"cloudsig info: {error}"), file=sys.stderr)
+        return 2
+    print(json.dumps(card, indent=1) if args.json else _printable(format_card(card, args.model)))
     return 0
 
 
@@ -83,14 +205,12 @@ def load_config(path: str) -> dict:
         return yaml.safe_load(handle)
 
 
-def bench_feature_params(path: str) -> dict:
-    """The feature parameters (:func:`cloudsig.features.extraction.feature_params`) of the
-    configuration file at ``path`` (``cloudsig bench --config``); a :class:`CloudsigError`
-    whose one-line message names the file when it is missing, unreadable or lacks a section."""
+def read_config(path: str) -> dict:
+    """:func:`load_config` with a one-line :class:`CloudsigError` naming the file when it is
+    missing, unreadable, not YAML or not a mapping."""
     import yaml
 
     from cloudsig.errors import CloudsigError
-    from cloudsig.features.extraction import FEATURE_SECTIONS, feature_params
 
     try:
         config = load_config(path)
@@ -103,6 +223,17 @@ def bench_feature_params(path: str) -> dict:
         raise CloudsigError(f"config file {path} is not valid YAML: {reason}") from None
     if not isinstance(config, dict):
         raise CloudsigError(f"config file {path} does not hold a mapping of sections")
+    return config
+
+
+def bench_feature_params(path: str) -> dict:
+    """The feature parameters (:func:`cloudsig.features.extraction.feature_params`) of the
+    configuration file at ``path`` (``cloudsig bench --config``); a :class:`CloudsigError`
+    whose one-line message names the file when it is missing, unreadable or lacks a section."""
+    from cloudsig.errors import CloudsigError
+    from cloudsig.features.extraction import FEATURE_SECTIONS, feature_params
+
+    config = read_config(path)
     missing = [key for key in FEATURE_SECTIONS if key not in config]
     if missing:
         raise CloudsigError(f"config file {path} lacks the feature section(s) {', '.join(missing)}")
@@ -152,31 +283,67 @@ def _weka_parity(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cloudsig", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+EXAMPLES = """examples:
+  cloudsig info results/models/fourier_polynomial.skops
+  cloudsig predict results/models/fourier_polynomial.skops scans/ --recursive -j 2 --csv > predictions.csv
+  cloudsig features mug.obj --units mm -o mug.json
+  cloudsig features mug.obj --model results/models/fourier_polynomial.skops -o mug.json
+  cloudsig plot-distributions mug.json -o mug.png
+"""
 
-    p = sub.add_parser("predict", help="classify mesh or cloud files with a saved model")
+
+def build_parser() -> argparse.ArgumentParser:
+    from cloudsig import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="cloudsig",
+        description="Recognize objects from their 3D point clouds: predict with a saved model, show a "
+                    "model's card, compute and plot one file's signature, benchmark, fuzz the readers.",
+        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"cloudsig {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("predict", help="classify mesh or cloud files with a saved model",
+                       description="Classify mesh or cloud files with a saved model: one result per file, "
+                                   "printed as soon as it is done, in the order given.")
     p.add_argument("model", help="a model file written by the workflow (results/models/*.skops)")
-    p.add_argument("files", nargs="+", help="mesh (.off .ply .obj .stl) or cloud (.ply .pcd .xyz .npy) files")
-    p.add_argument("--top", type=int, default=5, help="number of ranked classes to print")
-    p.add_argument("--json", action="store_true", help="print machine-readable JSON")
+    p.add_argument("files", nargs="+", help="mesh (.off .ply .obj .stl) or cloud (.ply .pcd .xyz .npy) files, "
+                                            "or folders of them")
+    p.add_argument("-r", "--recursive", action="store_true", help="also take the files in sub-folders of a folder")
+    p.add_argument("-j", "--jobs", type=_positive, default=1, help="worker processes (default: %(default)s)")
+    p.add_argument("--top", type=_positive, default=5, help="ranked classes per file, at least 1 (default: %(default)s)")
+    out = p.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="one JSON object per file and line")
+    out.add_argument("--csv", action="store_true", help="CSV with a header row, one row per file")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on a terminal")
     p.set_defaults(func=_predict)
 
-    p = sub.add_parser("features", help="compute one file's feature document")
-    p.add_argument("file")
-    p.add_argument("--config", default="config.yaml")
-    p.add_argument("--units", choices=["m", "cm", "mm"], default=None)
+    p = sub.add_parser("info", help="a saved model's card: classes, features, model, accuracy, provenance")
+    p.add_argument("model", help="a model file written by the workflow (results/models/*.skops)")
+    p.add_argument("--json", action="store_true", help="print the card as JSON")
+    p.set_defaults(func=_info)
+
+    p = sub.add_parser("features", help="compute one file's feature document (JSON)",
+                       description="Compute one file's feature document with the settings of a model "
+                                   "file (--model), a configuration (--config) or, by default, the packaged "
+                                   "defaults (the workflow's config.yaml defaults).")
+    p.add_argument("file", help="a mesh or cloud file")
+    p.add_argument("--config", default=None, help="a workflow configuration file (default: the packaged defaults)")
+    p.add_argument("--model", default=None, help="take every setting from this model file instead")
+    p.add_argument("--units", choices=["m", "cm", "mm"], default=None,
+                   help="units of the file's coordinates (default: the settings' dataset.units)")
     p.add_argument("-o", "--output", default=None, help="write JSON here instead of stdout")
     p.set_defaults(func=_features)
 
     p = sub.add_parser("plot-distributions", help="the ten distributions of one object with both fits")
     p.add_argument("features", help="a results/features/*.json (or `cloudsig features` output)")
-    p.add_argument("-o", "--output", required=True, help="PNG or PDF path")
+    p.add_argument("-o", "--output", required=True, help="PNG, PDF or SVG path")
     p.set_defaults(func=_plot)
 
     p = sub.add_parser("bench", help="benchmarks (results under results/benchmarks/)")
-    p.add_argument("what", choices=["features", "all"])
+    p.add_argument("what", choices=["features", "all"],
+                   help="features: per-object feature timings; all: also scaling and the workflow summary")
     p.add_argument("--config", default="config.yaml",
                    help="configuration whose feature parameters are benchmarked (default: %(default)s)")
     p.add_argument("--output", default="results/benchmarks", help="where to write (default: %(default)s)")

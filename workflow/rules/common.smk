@@ -12,7 +12,7 @@ from cloudsig.catalog.layout import RESULTS as LAYOUT
 from cloudsig.catalog.models import MODEL_FAMILIES, MODELS as MODEL_CATALOG, hyperparameter_sections
 from cloudsig.config import check_config, validate_schema
 from cloudsig.data.dataset import max_file_bytes
-from cloudsig.features.extraction import feature_params as features_of_config
+from cloudsig.features.extraction import cache_key, feature_params as features_of_config
 from cloudsig.provenance import code_digest
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -66,6 +66,12 @@ def _listed_objects():
 PLAN = _synthetic_plan() if SYNTHETIC else None
 #: object id -> its row (class, split, seed, path), for every object the per-object jobs plan.
 OBJECTS = _listed_objects()
+#: A short hash of the configuration sections that decide a trained model (all but the
+#: figures, the execution and the reports): the model card names it.
+CONFIG_DIGEST = cache_key(
+    {k: v for k, v in config.items() if k not in ("figures", "execution", "invariance", "stability", "ablation")}
+)
+
 #: The per-object jobs' batches: stable under adding or removing an object (cloudsig.batches).
 BATCHES = batch_objects(OBJECTS, config["execution"]["objects_per_job"])
 #: Whether the dataset comes with a train/test split (a folder dataset's train/ and test/ folders).

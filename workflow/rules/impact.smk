@@ -96,6 +96,9 @@ rule final_model:
         cloud=config["cloud"],
         units=config["dataset"]["units"],
         max_bytes=max_file_bytes(config["dataset"]),
+        evaluation=config["evaluation"],
+        dataset=config["dataset"],
+        config_digest=CONFIG_DIGEST,
     log:
         log_path("impact", "{vector}.final_model"),
     benchmark:

@@ -19,6 +19,8 @@ def main(snakemake):
             "max_bytes": snakemake.params.max_bytes,
         },
         output_path=snakemake.output.model,
+        card={"evaluation": snakemake.params.evaluation, "dataset": snakemake.params.dataset,
+              "config_digest": snakemake.params.config_digest},
     )
 
 

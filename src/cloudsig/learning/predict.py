@@ -9,7 +9,7 @@ features and the same prediction.
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -103,41 +103,121 @@ def model_pipeline(model_path: str, metadata: Mapping[str, Any]) -> tuple[dict[s
     return pipeline, int(metadata["seed"])
 
 
-def predict_files(model_path: str, files: Sequence[str], top: int = 5) -> list[dict[str, Any]]:
-    """Predicted class and top-``top`` probabilities per file; a failing file gets its error."""
-    import pandas as pd
+def expand_inputs(paths: Sequence[str], recursive: bool = False) -> list[str]:
+    """The files to recognize: each file as given, each folder's mesh and cloud files (by
+    extension, :data:`cloudsig.data.io.DEFAULT_EXTENSIONS`) in name order, and with
+    ``recursive`` those of its sub-folders too. A path that does not exist is kept, so that its
+    prediction reports it.
 
+    Raises
+    ------
+    CloudsigError
+        A folder that holds no input file.
+    """
+    from pathlib import Path
+
+    from cloudsig.data.io import DEFAULT_EXTENSIONS
     from cloudsig.errors import CloudsigError
-    from cloudsig.features.matrices import attribute_names, attribute_values
-    from cloudsig.learning.models import encode_features
-    from cloudsig.learning.persistence import load_model
 
-    estimator, metadata = load_model(model_path)
-    pipeline, seed = model_pipeline(model_path, metadata)
-    columns = list(metadata["columns"])
-    results: list[dict[str, Any]] = []
-    for path in files:
+    files: list[str] = []
+    for path in paths:
+        folder = Path(path)
+        if not folder.is_dir():
+            files.append(str(path))
+            continue
+        candidates = folder.rglob("*") if recursive else folder.iterdir()
+        found = sorted(str(f) for f in candidates if f.is_file() and f.suffix.lower() in DEFAULT_EXTENSIONS)
+        if not found:
+            where = "or its sub-folders " if recursive else ""
+            raise CloudsigError(f"{path}: no mesh or cloud file ({' '.join(DEFAULT_EXTENSIONS)}) in this folder {where}")
+        files += found
+    return files
+
+
+class Recognizer:
+    """A loaded model file and its stored pipeline: recognizes one file at a time."""
+
+    def __init__(self, model_path: str) -> None:
+        from cloudsig.learning.persistence import load_model
+
+        self.estimator, self.metadata = load_model(model_path)
+        self.pipeline, self.seed = model_pipeline(model_path, self.metadata)
+        self.columns = list(self.metadata["columns"])
+        self.classes = [str(c) for c in self.estimator.classes_]
+
+    def predict(self, path: str, top: int = 5) -> dict[str, Any]:
+        """The predicted class and top-``top`` probabilities of one file, or its error line."""
+        from cloudsig.errors import CloudsigError
+
         try:
-            features = file_features(path, pipeline, seed)
-            if attribute_names(features, metadata["vector"]) != columns:
-                raise CloudsigError(f"{path}: feature layout differs from the model's")
-            frame = pd.DataFrame([attribute_values(features, metadata["vector"])], columns=columns)
-            if frame.isna().any(axis=None):
-                raise CloudsigError(f"{path}: a curve fit failed, features incomplete")
-            proba = estimator.predict_proba(encode_features(frame, columns))[0]
-            order = np.argsort(-proba, kind="stable")[:top]
-            classes = [str(c) for c in estimator.classes_]
-            results.append(
-                {
-                    "file": str(path),
-                    "ok": True,
-                    "predicted": classes[order[0]],
-                    "top": [{"class": classes[i], "probability": float(proba[i])} for i in order],
-                }
-            )
+            proba = self._probabilities(path)
         except (CloudsigError, OSError, ValueError) as error:
             message = str(error)
             if not message.startswith(f"{path}: "):  # every error line names its file
                 message = f"{path}: {message}"
-            results.append({"file": str(path), "ok": False, "error": message})
-    return results
+            return {"file": str(path), "ok": False, "error": message}
+        order = np.argsort(-proba, kind="stable")[:top]
+        return {
+            "file": str(path),
+            "ok": True,
+            "predicted": self.classes[order[0]],
+            "top": [{"class": self.classes[i], "probability": float(proba[i])} for i in order],
+        }
+
+    def _probabilities(self, path: str) -> Any:
+        import pandas as pd
+
+        from cloudsig.errors import CloudsigError
+        from cloudsig.features.matrices import attribute_names, attribute_values
+        from cloudsig.learning.models import encode_features
+
+        vector = self.metadata["vector"]
+        features = file_features(path, self.pipeline, self.seed)
+        if attribute_names(features, vector) != self.columns:
+            raise CloudsigError(f"{path}: feature layout differs from the model's")
+        frame = pd.DataFrame([attribute_values(features, vector)], columns=self.columns)
+        if frame.isna().any(axis=None):
+            raise CloudsigError(f"{path}: a curve fit failed, features incomplete")
+        return self.estimator.predict_proba(encode_features(frame, self.columns))[0]
+
+
+_WORKER: Recognizer | None = None
+
+
+def _start_worker(model_path: str) -> None:
+    global _WORKER
+    _WORKER = Recognizer(model_path)
+
+
+def _predict_in_worker(path: str, top: int) -> dict[str, Any]:
+    assert _WORKER is not None
+    return _WORKER.predict(path, top)
+
+
+def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1) -> Iterator[dict[str, Any]]:
+    """Predictions of ``files`` in their order, each yielded as soon as it (and every file
+    before it) is done; with ``jobs > 1`` the files are recognized by that many worker
+    processes, each loading the model once. The results do not depend on ``jobs``.
+
+    Raises
+    ------
+    CloudsigError
+        The model file cannot be loaded (before any file is read).
+    """
+    if top < 1:
+        raise ValueError(f"top must be at least 1, got {top}")
+    recognizer = Recognizer(model_path)  # fails early and clearly on a bad model file
+    if jobs <= 1 or len(files) <= 1:
+        for path in files:
+            yield recognizer.predict(path, top)
+        return
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=min(jobs, len(files)), initializer=_start_worker,
+                             initargs=(model_path,)) as pool:
+        yield from pool.map(_predict_in_worker, files, [top] * len(files))
+
+
+def predict_files(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1) -> list[dict[str, Any]]:
+    """Predicted class and top-``top`` probabilities per file; a failing file gets its error."""
+    return list(iter_predictions(model_path, files, top, jobs))

@@ -262,12 +262,20 @@ def train_final_model(
     seed: int,
     pipeline: Mapping[str, Any],
     output_path: str | Path,
+    card: Mapping[str, Any] | None = None,
 ) -> None:
-    """Retrain the vector's best model on all objects and save it with everything predict needs."""
+    """Retrain the vector's best model on all objects and save it with everything predict needs
+    and the facts of its model card (:mod:`cloudsig.learning.card`).
+
+    ``card`` holds the configuration's ``evaluation`` and ``dataset`` sections and its digest
+    (``config_digest``); without it the file carries no card facts.
+    """
+    from cloudsig.learning.card import card_metadata
     from cloudsig.learning.persistence import save_model
 
     frame = read_matrix(matrix_path)
-    model_name = best_model_of(best_path, vector)["model"]
+    best = best_model_of(best_path, vector)
+    model_name = best["model"]
     estimator, columns = fit_on_all_objects(frame, model_name, hyperparameters, seed)
     metadata = {
         "vector": vector,
@@ -280,4 +288,7 @@ def train_final_model(
         "n_training_objects": len(frame),
         "code": code_version(),
     }
+    if card is not None:
+        metadata.update(card_metadata(frame["label"], best, card["evaluation"], card["dataset"],
+                                      card["config_digest"]))
     save_model(output_path, estimator, metadata)
