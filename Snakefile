@@ -30,6 +30,11 @@ include: "workflow/rules/report.smk"
 
 onstart:
     release_default_job_rate_limit(workflow)
+    record_progress_plan()
+
+
+onsuccess:
+    print(run_summary_line())
 
 
 rule all:

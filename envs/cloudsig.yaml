@@ -1,5 +1,10 @@
-# Conda environment for cloudsig, pinned to the same versions as requirements.txt.
-# Use with `snakemake --use-conda` or `conda env create -f envs/cloudsig.yaml`.
+# Conda environment of the workflow's jobs (`snakemake --use-conda`; every rule names it).
+# It carries what the jobs import, pinned to the versions of requirements.txt: the scientific
+# stack, skops, pyyaml, jsonschema, tqdm, and snakemake itself (a job unpickles the `snakemake`
+# object its script receives). Not here: the SLURM executor plugins and pytest, which only the
+# process that runs `snakemake` or the tests needs. cloudsig is not installed into it either:
+# the jobs' glue (workflow/scripts/_glue.py) imports it from this repository's src/, the code
+# whose digest decided what to re-run, wherever Snakemake keeps its copy of this file.
 name: cloudsig
 channels:
   - conda-forge
@@ -9,8 +14,6 @@ dependencies:
   - pip
   - pip:
       - snakemake==9.27.1
-      - snakemake-executor-plugin-slurm==2.8.0
-      - snakemake-executor-plugin-slurm-jobstep==0.6.1
       - numpy==2.4.6
       - scipy==1.17.1
       - scikit-learn==1.9.1
@@ -22,7 +25,5 @@ dependencies:
       - skops==0.16.0
       - threadpoolctl==3.8.0
       - pyyaml==6.0.4
-      - tqdm==4.70.1
       - jsonschema==4.26.0
-      - pytest==9.2.0
-      - -e ..
+      - tqdm==4.70.1

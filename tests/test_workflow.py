@@ -8,6 +8,7 @@ descriptor's parameters change.
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -34,7 +35,8 @@ def snakemake(workdir: Path, *args: str, timeout: int = 600) -> subprocess.Compl
 def workdir(tmp_path_factory, repo_root) -> Path:
     target = tmp_path_factory.mktemp("workflow")
     copy_workflow(target)
-    snakemake(target)
+    first = snakemake(target)
+    (target / "first_run.log").write_text(first.stdout + first.stderr, encoding="utf-8")
     return target
 
 
@@ -113,6 +115,17 @@ def test_stages_produce_their_outputs(workdir):
             table = pd.read_csv(results / f"impact/{vector}/{analysis}.csv")
             assert len(table) == 8
         assert (results / f"models/{vector}.skops").stat().st_size > 0
+
+
+def test_the_run_shows_the_per_object_progress_and_ends_with_a_summary_line(workdir):
+    log = (workdir / "first_run.log").read_text(encoding="utf-8")
+    progress = re.findall(r"^features: (\d+)/24 objects \((\d+) %\)", log, flags=re.MULTILINE)
+    assert progress and progress[-1] == ("24", "100")
+    counts = [int(done) for done, _ in progress]
+    assert counts == sorted(counts) and len(set(counts)) == len(counts)  # one line per batch, growing
+    assert re.search(r"^clouds: 24/24 objects", log, flags=re.MULTILINE)
+    assert re.search(r"^features: \d+/24 objects \(\d+ %\), about \d+", log, flags=re.MULTILINE)
+    assert "cloudsig: 24/24 objects have features" in log
 
 
 def test_stability_report_and_ablation(workdir):

@@ -153,3 +153,48 @@ def indexed_files(index_paths: Iterable[str]) -> list[str]:
         with open(path, encoding="utf-8") as handle:
             files += list(json.load(handle)["objects"].values())
     return files
+
+
+def write_progress_plan(path: str, stages: Mapping[str, Mapping[str, int]]) -> None:
+    """Record, when a run starts, each per-object stage's batch index files and their object
+    counts, with the start time: what :func:`progress_line` reads to say how far the stage is."""
+    import json
+
+    from cloudsig.atomic import atomic_write_text
+
+    atomic_write_text(path, json.dumps({"started": time.time(), "stages": {s: dict(b) for s, b in stages.items()}}))
+
+
+def progress_line(plan_path: str, stage: str) -> str | None:
+    """``"<stage>: 125/300 objects (42 %), about 1 min 40 s left"`` from the run's progress
+    plan and the batch indexes written so far; None when there is no plan (a job run outside a
+    workflow that recorded one). The time left extrapolates the objects this run has done."""
+    import json
+    import os
+
+    try:
+        with open(plan_path, encoding="utf-8") as handle:
+            plan = json.load(handle)
+        batches = plan["stages"][stage]
+    except (OSError, ValueError, KeyError):
+        return None
+    started = float(plan["started"])
+    total = sum(batches.values())
+    done = done_now = 0
+    for index, count in batches.items():
+        try:
+            modified = os.stat(index).st_mtime
+        except OSError:
+            continue
+        done += count
+        done_now += count if modified >= started else 0
+    elapsed = time.time() - started
+    line = f"{stage}: {done}/{total} objects ({100 * done / max(total, 1):.0f} %)"
+    if done_now and done < total:
+        line += f", about {_duration((total - done) * elapsed / done_now)} left"
+    return line
+
+
+def _duration(seconds: float) -> str:
+    minutes, secs = divmod(int(round(seconds)), 60)
+    return f"{minutes} min {secs:02d} s" if minutes else f"{secs} s"

@@ -18,6 +18,7 @@ for batch in BATCHES:
             clouds=[LAYOUT.cloud.format(object=o) for o in batch.objects],
         params:
             batch=batch.name,
+            progress_plan=PROGRESS_PLAN,
             objects=list(batch.objects),
             rows=batch_rows(batch),
             raw_files=raw_files_digest(batch),

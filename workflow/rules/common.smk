@@ -74,6 +74,9 @@ CONFIG_DIGEST = cache_key(
 
 #: The per-object jobs' batches: stable under adding or removing an object (cloudsig.batches).
 BATCHES = batch_objects(OBJECTS, config["execution"]["objects_per_job"])
+#: Where a run records its per-object batches when it starts (cloudsig.batches.progress_line).
+PROGRESS_PLAN = ".snakemake/cloudsig/progress.json"
+
 #: Whether the dataset comes with a train/test split (a folder dataset's train/ and test/ folders).
 HOLDOUT = any(row["split"] in ("train", "test") for row in OBJECTS.values())
 
@@ -83,6 +86,27 @@ wildcard_constraints:
     vector="|".join(VECTORS),
     model="|".join(MODELS),
     group="|".join(GROUPS),
+
+
+def record_progress_plan():
+    """The per-object stages' batch indexes and sizes, for the progress lines of their jobs."""
+    from cloudsig.batches import write_progress_plan
+
+    stages = {stage: {batch_index(stage, b): len(b.objects) for b in BATCHES} for stage in ("clouds", "features")}
+    write_progress_plan(PROGRESS_PLAN, stages)
+
+
+def run_summary_line():
+    """One line at the end of a run: the objects, how many were excluded and why to look where."""
+    excluded = 0
+    if Path(LAYOUT.excluded).exists():
+        with open(LAYOUT.excluded, encoding="utf-8") as handle:
+            excluded = max(sum(1 for _ in handle) - 1, 0)
+    done = sum(len(b.objects) for b in BATCHES if Path(batch_index("features", b)).exists())
+    text = f"cloudsig: {done}/{len(OBJECTS)} objects have features"
+    if excluded:
+        text += f"; {excluded} excluded ({LAYOUT.excluded})"
+    return text
 
 
 def release_default_job_rate_limit(workflow):

@@ -15,6 +15,7 @@ for batch in BATCHES:
             features=[LAYOUT.features.format(object=o) for o in batch.objects],
         params:
             batch=batch.name,
+            progress_plan=PROGRESS_PLAN,
             objects=list(batch.objects),
             rows=batch_rows(batch),
             features=feature_params(),

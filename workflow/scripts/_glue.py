@@ -1,4 +1,5 @@
-"""What every rule script shares: its log file and one-line error messages.
+"""What every rule script shares: the repository's cloudsig on the import path, its log file
+and one-line error messages.
 
 A :class:`cloudsig.errors.CloudsigError` (bad input, bad config) is printed as one line to the
 job's log and to the terminal, and the job exits with status 1; Snakemake then removes the
@@ -7,6 +8,13 @@ job's outputs, so no partial file is left. Any other exception keeps its traceba
 
 import sys
 import traceback
+from pathlib import Path
+
+#: The repository's package: jobs import cloudsig from here, so that a job in Snakemake's conda
+#: environment (which carries the dependencies only) runs the code the workflow was planned with.
+REPOSITORY_SRC = Path(__file__).resolve().parents[2] / "src"
+if REPOSITORY_SRC.is_dir() and str(REPOSITORY_SRC) not in sys.path:
+    sys.path.insert(0, str(REPOSITORY_SRC))
 
 
 def run(snakemake, main):

@@ -14,7 +14,7 @@ def main(snakemake):
 
     import numpy as np
 
-    from cloudsig.batches import run_batch, write_batch_index
+    from cloudsig.batches import progress_line, run_batch, write_batch_index
     from cloudsig.data.clouds import make_cloud
     from cloudsig.data.dataset import read_table
     from cloudsig.data.io import provenance_comment, write_ply_points
@@ -43,6 +43,9 @@ def main(snakemake):
 
     run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
     write_batch_index(snakemake.output.index, snakemake.params.batch, outputs)
+    line = progress_line(snakemake.params.progress_plan, "clouds")
+    if line is not None:
+        print(line, file=sys.__stderr__, flush=True)  # the terminal: the stage's progress
 
 
 run(snakemake, main)  # noqa: F821

@@ -9,7 +9,7 @@ def main(snakemake):
     import sys
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.batches import run_batch, write_batch_index
+    from cloudsig.batches import progress_line, run_batch, write_batch_index
     from cloudsig.data.io import read_ply_points, read_ply_provenance
     from cloudsig.features.extraction import extract_features
     from cloudsig.provenance import code_version
@@ -49,6 +49,9 @@ def main(snakemake):
 
     run_batch(snakemake.params.objects, compute, exclude, snakemake.params.on_bad_object, log=sys.stderr)
     write_batch_index(snakemake.output.index, snakemake.params.batch, outputs)
+    line = progress_line(snakemake.params.progress_plan, "features")
+    if line is not None:
+        print(line, file=sys.__stderr__, flush=True)  # the terminal: the stage's progress
 
 
 run(snakemake, main)  # noqa: F821
