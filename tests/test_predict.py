@@ -18,6 +18,8 @@ cross-validated accuracy within sampling noise.
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
 import os
@@ -513,3 +515,48 @@ def test_leave_one_out_object_is_recognized(small_run, tmp_path, object_id):
     (answer,) = [json.loads(line) for line in result.stdout.splitlines()]
     assert answer["ok"], answer
     assert answer["predicted"] == manifest.loc[object_id, "class"], answer["top"]
+
+
+@pytest.mark.slow
+def test_predict_with_two_workers_streams_the_same_results_in_order(small_run, tmp_path):
+    """-j 2 gives exactly -j 1's results, in the order of the files; a folder and a bad file
+    among the inputs; --csv has a header and one row per file."""
+    model = train(small_run, tmp_path / "model.skops")
+    meshes = small_run / "results/dataset/meshes"
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat nonsense\n")
+    files = [str(meshes / "mug_001.ply"), str(bad), str(meshes / "chair_002.ply"), str(meshes / "car_003.ply")]
+    one = predict(str(model), *files, "--json", "-j", "1")
+    two = predict(str(model), *files, "--json", "-j", "2")
+    assert one.returncode == two.returncode == 1  # the bad file
+    lines_one = [json.loads(line) for line in text(one.stdout).splitlines()]
+    assert lines_one == [json.loads(line) for line in text(two.stdout).splitlines()]
+    assert [r["file"] for r in lines_one] == files and not lines_one[1]["ok"]
+    assert text(two.stderr).count("error: ") == 1 and "bad.ply" in text(two.stderr)
+    table = predict(str(model), str(meshes), "--csv", "--top", "2", "-j", "2")
+    assert table.returncode == 0, text(table.stderr)
+    rows = list(csv.reader(io.StringIO(text(table.stdout))))
+    assert rows[0] == ["file", "status", "predicted", "class_1", "probability_1", "class_2", "probability_2", "error"]
+    assert len(rows) == 1 + len(list(meshes.glob("*.ply"))) and all(r[1] == "ok" for r in rows[1:])
+
+
+def test_results_stream_before_the_last_file_is_done(monkeypatch):
+    """iter_predictions yields each file's result before it starts the next file."""
+    from cloudsig.learning import predict as module
+
+    started: list[str] = []
+
+    class FakeRecognizer:
+        def __init__(self, model_path):
+            pass
+
+        def predict(self, path, top):
+            started.append(path)
+            return {"file": path, "ok": True}
+
+    monkeypatch.setattr(module, "Recognizer", FakeRecognizer)
+    stream = module.iter_predictions("model.skops", ["a", "b", "c"])
+    assert next(stream)["file"] == "a" and started == ["a"]
+    assert next(stream)["file"] == "b" and started == ["a", "b"]
+    with pytest.raises(ValueError, match="top must be at least 1"):
+        next(module.iter_predictions("model.skops", ["a"], top=0))

@@ -128,6 +128,24 @@ def test_the_run_shows_the_per_object_progress_and_ends_with_a_summary_line(work
     assert "cloudsig: 24/24 objects have features" in log
 
 
+@pytest.mark.parametrize("vector", ["fourier_polynomial", "gaussian_sinusoid_polynomial"])
+def test_the_model_card_shows_the_summary_row_of_the_model_that_was_chosen(workdir, vector):
+    model = workdir / f"results/models/{vector}.skops"
+    result = subprocess.run([sys.executable, "-m", "cloudsig.cli", "info", str(model), "--json"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    card = json.loads(result.stdout)
+    summary = pd.read_csv(workdir / "results/learning/summary.csv")
+    row = summary[(summary["vector"] == vector) & (summary["model"] == card["model"])].iloc[0]
+    assert card["selection"]["accuracy"] == pytest.approx(row["accuracy"], abs=1e-6)
+    assert card["selection"]["weighted_roc_auc"] == pytest.approx(row["weighted_roc_auc"], abs=1e-6)
+    assert card["selection"]["protocol"] == "cv" and sum(card["classes"].values()) == card["n_training_objects"] == 24
+    assert card["n_attributes"] == (203 if vector == "fourier_polynomial" else 263)
+    text = subprocess.run([sys.executable, "-m", "cloudsig.cli", "info", str(model)],
+                          capture_output=True, text=True, timeout=300).stdout
+    assert f"accuracy {row['accuracy']:.4f}" in text
+
+
 def test_stability_report_and_ablation(workdir):
     """Both signature reports are made; the ablation's own setting re-computes the run's
     descriptors exactly, so its tree scores what the run's tree scored."""
