@@ -42,7 +42,8 @@ def test_version_and_help_with_examples(capsys):
     assert "examples:" in text and "cloudsig info" in text and "``" not in text
 
 
-@pytest.mark.parametrize("command", ["predict", "features", "bench", "info", "plot-distributions", "fuzz"])
+@pytest.mark.parametrize("command", ["predict", "features", "bench", "info", "plot-distributions", "fuzz",
+                                     "weka-parity"])
 def test_every_argument_has_help(command):
     from cloudsig.cli import build_parser
 

@@ -365,12 +365,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("weka-parity", help="the models run by real Weka (3.6) beside cloudsig's, same data")
     p.add_argument("--jar", default="/usr/share/java/weka.jar", help="Weka's jar (default: Debian's, %(default)s)")
     p.add_argument("--matrices", default="results/matrices", help="folder of the matrices (default: %(default)s)")
-    p.add_argument("--vectors", nargs="+", default=["fourier_polynomial", "gaussian_sinusoid_polynomial"])
+    p.add_argument("--vectors", nargs="+", default=["fourier_polynomial", "gaussian_sinusoid_polynomial"],
+                   help="feature vectors (default: %(default)s)")
     p.add_argument("--models", nargs="+", default=["tree", "forest", "bagging_tree", "boosting_tree",
                                                    "bagging_forest", "boosting_forest"],
                    help="models of both sides (default: %(default)s; the network's take Weka ~20 min a run)")
     p.add_argument("--fold-models", nargs="+", default=["tree", "forest"], help="models compared fold by fold")
-    p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3, 4, 5])
+    p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3, 4, 5],
+                   help="cross-validation seeds, the same on both sides (default: %(default)s)")
     p.add_argument("--output", default="results/reports/weka_parity", help="report stem (default: %(default)s)")
     p.set_defaults(func=_weka_parity)
     return parser
