@@ -21,7 +21,7 @@ CUBE = DATA / "modelnet_quirk_cube.off"
 
 
 def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "cloudsig.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "cloudsig.cli", *args], capture_output=True, text=True, check=False,
                           cwd=cwd, timeout=300)
 
 

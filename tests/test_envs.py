@@ -31,7 +31,7 @@ def test_the_env_pins_what_requirements_pins_for_the_jobs_and_installs_no_path(r
     expected = [p for p in pins if _name(p) not in NOT_FOR_JOBS]
     pip = env_pip_list(repo_root)
     assert sorted(pip) == sorted(expected)
-    assert not [p for p in pip if p.startswith("-") or "/" in p or p.startswith(".")]
+    assert not [p for p in pip if p.startswith(("-", ".")) or "/" in p]
 
 
 @pytest.mark.slow

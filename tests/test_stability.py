@@ -15,7 +15,13 @@ from cloudsig.features.stability import (
     stability_table,
     variance_shares,
 )
-from cloudsig.learning.ablation import cap_per_class, parse_setting, setting_name, settings, with_setting
+from cloudsig.learning.ablation import (
+    cap_per_class,
+    parse_setting,
+    setting_name,
+    settings,
+    with_setting,
+)
 
 
 def _design(class_effects, object_effects, noise):

@@ -14,7 +14,11 @@ def main(snakemake):
     from cloudsig.data.io import read_ply_points
     from cloudsig.features.extraction import read_feature_document
     from cloudsig.learning.ablation import (
-        cap_per_class, evaluate_vectors, parse_setting, recompute_distributions, training_documents,
+        cap_per_class,
+        evaluate_vectors,
+        parse_setting,
+        recompute_distributions,
+        training_documents,
         with_setting,
     )
     from cloudsig.provenance import code_version

@@ -130,7 +130,7 @@ def variance_shares(
     return {"noise_share": noise / total, "class_share": between / total, "fisher_ratio": fisher}
 
 
-def stability_table(rows: "pd.DataFrame", ranks: bool = True) -> "pd.DataFrame":  # noqa: F821
+def stability_table(rows: pd.DataFrame, ranks: bool = True) -> pd.DataFrame:  # noqa: F821
     """Per attribute: descriptor, family, noise share, class share, Fisher ratio.
 
     ``rows`` has one row per (object, repeat) with columns ``object_id``, ``class`` and one
@@ -148,7 +148,7 @@ def stability_table(rows: "pd.DataFrame", ranks: bool = True) -> "pd.DataFrame":
     return pd.DataFrame.from_records(records)
 
 
-def group_summary(table: "pd.DataFrame") -> "pd.DataFrame":  # noqa: F821
+def group_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
     """Median noise share, class share and Fisher ratio per (descriptor, family), with the
     number of attributes and of attributes whose noise exceeds their class signal."""
     grouped = table.groupby(["descriptor", "family"], sort=False)
@@ -164,7 +164,7 @@ def group_summary(table: "pd.DataFrame") -> "pd.DataFrame":  # noqa: F821
     return summary
 
 
-def family_summary(table: "pd.DataFrame") -> "pd.DataFrame":  # noqa: F821
+def family_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
     """Median noise share, class share and Fisher ratio per fit family (all descriptors)."""
     return table.groupby("family", sort=True).agg(
         attributes=("attribute", "size"),

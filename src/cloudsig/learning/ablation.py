@@ -131,7 +131,7 @@ def evaluate_vectors(
                 "model": model,
                 "accuracy": float(metrics["accuracy"]),
                 "weighted_roc_area": float(metrics["weighted_roc_auc"]),
-                "n_objects": int(len(frame)),
+                "n_objects": len(frame),
                 "n_excluded": len(excluded),
             }
         )

@@ -46,7 +46,7 @@ def card_metadata(
         },
         "dataset": {key: dataset.get(key) for key in ("kind", "root", "units", "classes", "max_per_class")},
         "config_digest": str(config_digest),
-        "trained_at": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "trained_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }
 
 
