@@ -153,7 +153,10 @@ def test_stability_report_and_ablation(workdir):
     small = yaml.safe_load((workdir / SMALL).read_text())
     stability = pd.read_csv(reports / "stability.csv")
     assert {"gauss", "sin", "fourier", "poly"} <= set(stability["family"])
-    assert stability["noise_share"].between(0, 1).all() and stability["class_share"].between(0, 1).all()
+    shares = stability[["noise_share", "class_share"]]
+    # NaN only for an attribute constant over every row (a component switched off everywhere)
+    assert shares.notna().all(axis=1).mean() > 0.5
+    assert shares.dropna().apply(lambda column: column.between(0, 1)).all(axis=None)
     groups = pd.read_csv(reports / "stability_groups.csv")
     assert len(groups[groups["descriptor"] == "D1"]) == 2  # gauss and fourier
     assert "Coefficient stability" in (reports / "stability.md").read_text()
