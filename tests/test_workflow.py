@@ -166,10 +166,11 @@ def test_stability_report_and_ablation(workdir):
     assert set(zip(ablation["sampling_rate"], ablation["bins"])) == grid
     assert len(ablation) == 2 * len(grid) and (ablation["n_objects"] == 24).all()
     assert (ablation["feature_seconds_per_object"] > 0).all()
-    own = ablation[(ablation["sampling_rate"] == 0.5) & (ablation["bins"] == 32)]
-    for row in own.itertuples():
-        run = json.loads((workdir / f"results/learning/runs/{row.vector}/tree.json").read_text())
-        assert row.accuracy == pytest.approx(run["accuracy"], abs=1e-12)
+    own = json.loads((reports / "ablation/rate0.5_bins32.json").read_text())  # exact, unlike the CSV
+    assert len(own["rows"]) == 2
+    for row in own["rows"]:
+        run = json.loads((workdir / f"results/learning/runs/{row['vector']}/tree.json").read_text())
+        assert row["accuracy"] == run["accuracy"]
     assert (reports / "ablation_population_bins.png").stat().st_size > 10_000
 
 
