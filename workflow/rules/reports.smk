@@ -35,10 +35,8 @@ rule stability:
         attributes=LAYOUT.stability("attributes"),
         groups=LAYOUT.stability("groups"),
         table=LAYOUT.stability("table"),
-        figure=LAYOUT.stability("figure"),
     params:
         stability=config["stability"],
-        style=FIG_STYLE,
         code=code_digest("stability"),
     log:
         log_path("reports", "stability"),
@@ -52,6 +50,26 @@ rule stability:
         "../../envs/cloudsig.yaml"
     script:
         "../scripts/stability.py"
+
+
+rule fig_stability:
+    input:
+        groups=LAYOUT.stability("groups"),
+    output:
+        figure=LAYOUT.stability("figure"),
+    params:
+        style=FIG_STYLE,
+        code=code_digest("figures"),
+    log:
+        log_path("figures", "fig_stability"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
+    script:
+        "../scripts/fig_stability.py"
 
 
 rule ablation_setting:
@@ -93,9 +111,7 @@ rule ablation:
     output:
         csv=LAYOUT.ablation("csv"),
         md=LAYOUT.ablation("md"),
-        png=LAYOUT.ablation("png"),
     params:
-        style=FIG_STYLE,
         code=code_digest("ablation"),
     log:
         log_path("reports", "ablation"),
@@ -107,3 +123,23 @@ rule ablation:
         "../../envs/cloudsig.yaml"
     script:
         "../scripts/ablation.py"
+
+
+rule fig_ablation:
+    input:
+        csv=LAYOUT.ablation("csv"),
+    output:
+        png=LAYOUT.ablation("png"),
+    params:
+        style=FIG_STYLE,
+        code=code_digest("figures"),
+    log:
+        log_path("figures", "fig_ablation"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../../envs/cloudsig.yaml"
+    script:
+        "../scripts/fig_ablation.py"

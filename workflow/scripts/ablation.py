@@ -1,4 +1,5 @@
-"""Rule ablation: the population x bins settings gathered into one table and one figure."""
+"""Rule ablation: the population x bins settings gathered into one table (CSV and Markdown;
+its figure is rule fig_ablation)."""
 
 from _glue import run
 
@@ -9,7 +10,7 @@ def main(snakemake):
     import pandas as pd
 
     from cloudsig.atomic import atomic_write, atomic_write_text
-    from cloudsig.figures.reports import ablation_markdown, plot_ablation
+    from cloudsig.learning.ablation import ablation_markdown
 
     records = []
     for path in snakemake.input.settings:
@@ -22,7 +23,6 @@ def main(snakemake):
     with atomic_write(snakemake.output.csv, "w") as handle:
         frame.to_csv(handle, index=False, float_format="%.6g")
     atomic_write_text(snakemake.output.md, ablation_markdown(frame))
-    plot_ablation(frame, snakemake.output.png, snakemake.params.style)
 
 
 run(snakemake, main)  # noqa: F821

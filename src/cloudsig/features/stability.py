@@ -172,3 +172,49 @@ def family_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
         class_share=("class_share", "median"),
         fisher_ratio=("fisher_ratio", "median"),
     ).reset_index()
+
+
+#: Fit families in the order the report lists them.
+FAMILY_ORDER = ("gauss", "sin", "fourier", "poly", "symmetry")
+
+
+def family_rank(family: str) -> int:
+    """The place of a fit family in :data:`FAMILY_ORDER` (unknown ones last)."""
+    return FAMILY_ORDER.index(family) if family in FAMILY_ORDER else len(FAMILY_ORDER)
+
+
+def _rounded(frame: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
+    out = frame.copy()
+    for column in ("noise_share", "class_share"):
+        out[column] = out[column].round(3)
+    out["fisher_ratio"] = out["fisher_ratio"].round(2)
+    return out
+
+
+def stability_markdown(table: pd.DataFrame, groups: pd.DataFrame, rows: pd.DataFrame,  # noqa: F821
+                       settings: Mapping[str, Any]) -> str:
+    """The stability report as Markdown: how it was measured, the per-family medians and the
+    per-descriptor table."""
+    from cloudsig.figures.tables import to_markdown
+
+    n_objects = rows["object_id"].nunique()
+    n_classes = rows["class"].nunique()
+    intro = (
+        f"{n_objects} objects of {n_classes} classes, {int(settings['n_repeats'])} re-computations "
+        "each (a new seed for the shape distributions' tuples and a random rotation each time). "
+        "Per attribute, on ranks: noise share = variance between the repeats of one object / "
+        "total; class share = variance between class means / total; Fisher ratio = mean square "
+        "between classes / mean square within objects. Medians over each group's attributes; "
+        "'noisier' counts the attributes whose noise share exceeds their class share."
+    )
+    families = family_summary(table).sort_values("family", key=lambda s: s.map(family_rank))
+    return "\n".join(
+        [
+            "# Coefficient stability",
+            "",
+            intro,
+            "",
+            to_markdown(_rounded(families), title="By fit family"),
+            to_markdown(_rounded(groups), title="By descriptor and fit family"),
+        ]
+    )

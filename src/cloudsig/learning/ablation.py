@@ -136,3 +136,20 @@ def evaluate_vectors(
             }
         )
     return rows
+
+
+def ablation_markdown(frame: pd.DataFrame) -> str:  # noqa: F821
+    """The ablation as Markdown: accuracy per (population, bins) and vector, with the cost."""
+    from cloudsig.figures.tables import to_markdown
+
+    columns = ["sampling_rate", "bins", "vector", "model", "accuracy", "weighted_roc_area",
+               "n_objects", "n_excluded", "feature_seconds_per_object", "load_average"]
+    shown = frame[columns].copy()
+    shown["accuracy"] = shown["accuracy"].round(3)
+    shown["weighted_roc_area"] = shown["weighted_roc_area"].round(3)
+    shown["feature_seconds_per_object"] = shown["feature_seconds_per_object"].round(3)
+    shown["load_average"] = shown["load_average"].round(2)
+    note = ("sampling_rate: tuples per point (0.5 = the dissertation's 50 %). "
+            "feature_seconds_per_object: the ten distributions and their curve fits of one object, "
+            "one core, measured at the load average shown (the 1-minute load when the job ended).")
+    return to_markdown(shown, title="Population x bins ablation", note=note)
