@@ -98,7 +98,11 @@ def test_a_second_run_on_a_running_folder_is_refused_by_the_lock(tmp_path):
         second = subprocess.run([sys.executable, "-m", "snakemake", "results/learning/summary.csv", *options],
                                 cwd=workdir, capture_output=True, text=True, timeout=120)
         assert second.returncode != 0
-        assert "Directory cannot be locked" in second.stdout + second.stderr, (second.stdout + second.stderr)[-2000:]
+        # Refused either by the lock or, when the first run's jobs are already running, by their
+        # outputs being marked incomplete (Snakemake checks those before it locks): both stop
+        # the second run before it executes anything.
+        said = second.stdout + second.stderr
+        assert "Directory cannot be locked" in said or "IncompleteFilesException" in said, said[-2000:]
         assert first.poll() is None
     finally:
         first.terminate()
