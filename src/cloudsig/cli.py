@@ -94,6 +94,7 @@ def feature_pipeline(config_path: str | None, model_path: str | None, units: str
     """The pipeline and seed ``cloudsig features`` uses: a model file's stored settings
     (``--model``), a configuration file (``--config``), or the packaged defaults (the workflow's
     ``config.yaml`` defaults), so that the command works from any directory."""
+    from cloudsig.data.dataset import max_file_bytes
     from cloudsig.features.extraction import feature_params
 
     if model_path is not None:
@@ -105,7 +106,7 @@ def feature_pipeline(config_path: str | None, model_path: str | None, units: str
         config = read_config(config_path) if config_path is not None else packaged_defaults()
         pipeline = {"features": feature_params(config), "cloud": config["cloud"],
                     "units": config["dataset"]["units"],
-                    "max_bytes": int(config["dataset"].get("max_file_mb", 256)) * 1024 * 1024}
+                    "max_bytes": max_file_bytes(config["dataset"])}
         seed = int(config["seed"])
     if units is not None:
         pipeline = {**pipeline, "units": units}
