@@ -80,27 +80,42 @@ def test_evaluate_formulas():
 
 
 # ---------------------------------------------------------------------------- gauss
-def test_gauss_recovers_three_components_and_gauss8_fits():
-    a, b, c = (0.10, 0.05, 0.08), (0.2, 0.5, 0.8), (0.05, 0.10, 0.07)
+def _grid(x: np.ndarray, order: int) -> np.ndarray:
+    """The gauss centres of ``order`` components on ``x``: the slice centres of the support."""
+    spacing = (x[-1] - x[0]) / (x.size - 1)
+    return fitting.gaussian.slice_centres(x[0] - spacing / 2, x[-1] + spacing / 2, order)
+
+
+def test_gauss_recovers_three_components_on_the_grid_and_gauss8_fits():
+    a, b, c = (0.10, 0.05, 0.08), _grid(X01, 3), (0.05, 0.10, 0.07)
     y = _gauss_mixture(a, b, c)
     res = fit_gauss(X01, y, order=3)
     assert res.status == "ok" and res.model == "gauss" and res.order == 3
     got = res.coefficients.reshape(3, 3)
     np.testing.assert_allclose(got[:, 0], a, rtol=1e-4)
-    np.testing.assert_allclose(got[:, 1], b, atol=1e-5)
+    np.testing.assert_allclose(got[:, 1], b, atol=1e-12)
     np.testing.assert_allclose(got[:, 2], c, rtol=1e-4)
     assert res.r2 > 1 - 1e-9
-    res8 = fit_gauss(X01, y)
-    assert res8.coefficients.size == 24 and res8.r2 > 0.999
+    a8, b8, c8 = np.linspace(0.02, 0.09, 8), _grid(X01, 8), np.linspace(0.03, 0.07, 8)
+    res8 = fit_gauss(X01, _gauss_mixture(a8, b8, c8))
+    np.testing.assert_allclose(res8.coefficients.reshape(8, 3), np.array([a8, b8, c8]).T, rtol=1e-4, atol=1e-9)
 
 
 def test_gauss_recovers_overlapping_pair_in_descriptor_units():
     x = np.linspace(0.0, math.sqrt(3), 64)
-    a, b, c = (0.04, 0.025), (0.6, 1.0), (0.25, 0.3)
+    a, b, c = (0.04, 0.025), _grid(x, 2), (0.45, 0.6)
     y = _gauss_mixture(a, b, c, x)
     res = fit_gauss(x, y, order=2)
     got = res.coefficients.reshape(2, 3)
     np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-3, atol=1e-5)
+
+
+def test_gauss_centres_do_not_follow_an_off_grid_peak():
+    """Component i describes slice i of every histogram: an off-grid peak changes the
+    amplitudes and widths, never the centres."""
+    res = fit_gauss(X01, _gauss_mixture((0.1,), (0.43,), (0.08,)), order=4)
+    np.testing.assert_allclose(res.coefficients[1::3], _grid(X01, 4), atol=1e-12)
+    assert res.status == "ok" and res.r2 > 0.5  # the price: a peak between two centres is smeared
 
 
 def test_gauss_canonical_order():
@@ -238,7 +253,7 @@ def test_failed_fit_has_nan_coefficients_and_none_in_dict(monkeypatch):
 
     monkeypatch.setattr(scipy.optimize, "least_squares", boom)
     res = fit_gauss(X01, _gauss_mixture((0.1,), (0.5,), (0.1,)))
-    assert res.status == "failed" and res.n_starts == 4
+    assert res.status == "failed" and res.n_starts == 3
     assert np.isnan(res.coefficients).all() and math.isnan(res.r2)
     assert "synthetic failure" in res.message
     d = res.to_dict()
@@ -254,7 +269,7 @@ def test_not_converged_keeps_best_coefficients(monkeypatch):
     monkeypatch.setattr(fitting.solver, "STALL_WINDOW", 0)
     x, y = _box_d1_histogram()
     res = fit_gauss(x, y)
-    assert res.status == "not_converged" and res.n_starts == 4
+    assert res.status == "not_converged" and res.n_starts == 3
     assert np.isfinite(res.coefficients).all() and np.isfinite(res.r2)
 
 
@@ -294,12 +309,18 @@ def test_input_validation():
         fit_gauss(X01, X01, order=0)
 
 
+#: The R² each model reaches on the box's D1 histogram. gauss8 on its fixed grid of eight
+#: centres, each at most two slices wide, cannot follow the histogram's sharp rise at the
+#: box's half-height (docs/deviations.md, "Well-posed Gaussian and sinusoid fits").
+BOX_D1_R2 = {"gauss": 0.75, "sin": 0.95, "fourier": 0.95}
+
+
 @pytest.mark.parametrize("model", ["gauss", "sin", "fourier"])
 def test_realistic_d1_histogram_fits_well(model):
     x, y = _box_d1_histogram()
     res = {"gauss": fit_gauss, "sin": fit_sin, "fourier": fit_fourier}[model](x, y)
     assert res.status in ("ok", "not_converged")
-    assert res.r2 > 0.95
+    assert res.r2 > BOX_D1_R2[model]
     r2, rmse = fitting.goodness_of_fit(y, evaluate(model, res, x))
     assert r2 == pytest.approx(res.r2) and rmse == pytest.approx(res.rmse)
 
@@ -308,7 +329,7 @@ def test_realistic_d1_histogram_fits_well(model):
 @pytest.mark.parametrize(
     "make, theta",
     [
-        (lambda u: fitting.gaussian._gauss_basis(u, 4), np.array([0.2, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])),
+        (lambda u: fitting.gaussian._gauss_basis(u, np.array([0.2, 0.4, 0.6, 0.9])), np.array([0.1, 0.2, 0.15, 0.3])),
         (lambda u: fitting.sinusoid._sin_basis(u, 3), np.array([3.0, 7.0, 12.0])),
         (lambda u: fitting.fourier._fourier_basis(u, 4), np.array([3.3])),
     ],
@@ -358,8 +379,8 @@ def _finite_difference_jacobian(problem, theta, h=1e-6):
 def test_nonnegative_projection_and_gap_coordinates_have_exact_jacobians():
     u = np.linspace(0.0, 1.0, 40)
     v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
-    gauss = fitting.solver._VarPro(v, *fitting.gaussian._gauss_basis(u, 4), nonnegative=True)
-    theta = np.array([0.1, 0.4, 0.6, 0.9, 0.1, 0.2, 0.15, 0.3])
+    gauss = fitting.solver._VarPro(v, *fitting.gaussian._gauss_basis(u, np.array([0.1, 0.4, 0.6, 0.9])), nonnegative=True)
+    theta = np.array([0.1, 0.2, 0.15, 0.3])
     np.testing.assert_allclose(gauss.jac(theta), _finite_difference_jacobian(gauss, theta), rtol=1e-5, atol=1e-7)
     assert (gauss.lin >= 0).all() and (gauss.lin == 0).any()  # the far-right component is off
     sin = fitting.sinusoid._OrderedFrequencies(
@@ -371,17 +392,17 @@ def test_nonnegative_projection_and_gap_coordinates_have_exact_jacobians():
 
 
 def test_gauss_switches_off_a_component_with_no_mass_and_keeps_it_in_its_slice():
-    # order 4: slices of width ~0.25; mass only in slices 1 and 3
-    a, b, c = (0.08, 0.05), (0.12, 0.62), (0.05, 0.06)
+    # order 4: slices of width ~0.25; mass only on the centres of slices 1 and 3
+    grid = _grid(X01, 4)
+    a, b, c = (0.08, 0.05), grid[[0, 2]], (0.05, 0.06)
     res = fit_gauss(X01, _gauss_mixture(a, b, c), order=4)
     got = res.coefficients.reshape(4, 3)
     assert res.r2 > 1 - 1e-8
     np.testing.assert_allclose(got[[0, 2]], np.array([a, b, c]).T, rtol=1e-3, atol=1e-6)
     spacing = X01[1] - X01[0]
-    edges = np.linspace(-spacing / 2, 1 + spacing / 2, 5)
-    for i in (1, 3):  # off: a = 0, centred in its slice, narrowest width
+    for i in (1, 3):  # off: a = 0, at its slice's centre, narrowest width
         assert got[i, 0] == 0.0
-        assert got[i, 1] == pytest.approx(0.5 * (edges[i] + edges[i + 1]))
+        assert got[i, 1] == pytest.approx(grid[i])
         assert got[i, 2] == pytest.approx(spacing)
 
 
@@ -393,9 +414,8 @@ def test_gauss8_on_noisy_histograms_has_no_sub_bin_width_and_no_negative_amplitu
     spacing = x[1] - x[0]
     assert (coefficients[:, 0] >= 0).all()
     assert (coefficients[:, 2] >= spacing * (1 - 1e-9)).all()
-    edges = np.linspace(x[0] - spacing / 2, x[-1] + spacing / 2, 9)
-    assert ((coefficients[:, 1] >= edges[:-1] - 1e-12) & (coefficients[:, 1] <= edges[1:] + 1e-12)).all()
-    assert res.r2 > 0.9
+    np.testing.assert_allclose(coefficients[:, 1], _grid(x, 8), atol=1e-12)
+    assert res.r2 > BOX_D1_R2["gauss"]
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
