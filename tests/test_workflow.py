@@ -154,7 +154,8 @@ def test_stability_report_and_ablation(workdir):
     stability = pd.read_csv(reports / "stability.csv")
     assert {"gauss", "sin", "fourier", "poly"} <= set(stability["family"])
     shares = stability[["noise_share", "class_share"]]
-    # NaN only for an attribute constant over every row (a component switched off everywhere)
+    # NaN only for an attribute constant over every row: the gauss centres (fixed on the slice
+    # grid) and any component switched off everywhere
     assert shares.notna().all(axis=1).mean() > 0.5
     assert shares.dropna().apply(lambda column: column.between(0, 1)).all(axis=None)
     groups = pd.read_csv(reports / "stability_groups.csv")
