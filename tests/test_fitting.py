@@ -127,31 +127,56 @@ def test_gauss_canonical_order():
 
 
 # ---------------------------------------------------------------------------- sin
-def test_sin_recovers_two_sinusoids_with_canonical_form():
-    y = 0.05 * np.sin(6.0 * X0PI + 0.3) + 0.02 * np.sin(15.0 * X0PI - 1.0)
-    res = fit_sin(X0PI, y, order=2)
-    assert res.status == "ok"
-    got = res.coefficients.reshape(2, 3)
-    np.testing.assert_allclose(got[:, 0], [0.05, 0.02], rtol=1e-5)
-    np.testing.assert_allclose(got[:, 1], [6.0, 15.0], rtol=1e-6)
-    np.testing.assert_allclose(got[:, 2], [0.3, -1.0], atol=1e-5)
+def _frequencies(x: np.ndarray, order: int) -> np.ndarray:
+    """The sin frequencies of ``order`` components on ``x``: 0.5, 1, 2, ... cycles over the
+    support (the x range widened by half a mean spacing on each side)."""
+    support = (x[-1] - x[0]) * x.size / (x.size - 1)
+    return 2 * math.pi * np.maximum(0.5, np.arange(order)) / support
+
+
+def test_sin_cycle_grid_is_matlabs_fft_start_frequencies():
+    np.testing.assert_array_equal(fitting.sinusoid.cycle_grid(8), [0.5, 1, 2, 3, 4, 5, 6, 7])
+    np.testing.assert_array_equal(fitting.sinusoid.cycle_grid(1), [0.5])
+
+
+def test_sin_recovers_two_grid_sinusoids_with_canonical_form():
+    b = _frequencies(X0PI, 8)
+    y = 0.05 * np.sin(b[2] * X0PI + 0.3) + 0.02 * np.sin(b[5] * X0PI - 1.0)
+    res = fit_sin(X0PI, y)
+    assert res.status == "ok" and res.r2 > 1 - 1e-12
+    got = res.coefficients.reshape(8, 3)
+    np.testing.assert_allclose(got[:, 1], b, rtol=1e-12)
+    np.testing.assert_allclose(got[[2, 5], 0], [0.05, 0.02], rtol=1e-9)
+    np.testing.assert_allclose(got[[2, 5], 2], [0.3, -1.0], atol=1e-9)
+    assert np.abs(np.delete(got[:, 0], [2, 5])).max() < 1e-12
 
 
 def test_sin_negative_amplitude_becomes_phase_shift():
-    y = -0.04 * np.sin(4.0 * X0PI + 2.5)  # = 0.04 sin(4x + 2.5 - pi)
+    b = _frequencies(X0PI, 1)[0]
+    y = -0.04 * np.sin(b * X0PI + 2.5)  # = 0.04 sin(b x + 2.5 - pi)
     res = fit_sin(X0PI, y, order=1)
-    a, b, c = res.coefficients
+    a, got_b, c = res.coefficients
     assert a > 0 and -math.pi < c <= math.pi
-    np.testing.assert_allclose([a, b, c], [0.04, 4.0, 2.5 - math.pi], rtol=1e-6, atol=1e-7)
+    np.testing.assert_allclose([a, got_b, c], [0.04, b, 2.5 - math.pi], rtol=1e-9, atol=1e-12)
 
 
 def test_sin8_canonical_order():
     y = np.exp(-(((X0PI - 1.2) / 0.5) ** 2)) / 20
     res = fit_sin(X0PI, y)
     a, b, c = res.coefficients[0::3], res.coefficients[1::3], res.coefficients[2::3]
-    assert np.all(a >= 0) and np.all(b >= 0) and np.all(np.diff(b) >= 0)
+    assert np.all(a >= 0) and np.all(np.diff(b) > 0)
     assert np.all((c > -math.pi) & (c <= math.pi))
     assert res.r2 > 0.99
+
+
+def test_sin_frequencies_do_not_follow_an_off_grid_sinusoid():
+    """Component i has the same frequency on every histogram: an off-grid sinusoid changes
+    the amplitudes and phases, never the frequencies."""
+    x = np.linspace(0.0, 2.0, 64)
+    y = 0.03 * np.sin(2.6 * _frequencies(x, 8)[1] * x + 0.4)
+    res = fit_sin(x, y)
+    np.testing.assert_allclose(res.coefficients[1::3], _frequencies(x, 8), rtol=1e-12)
+    assert res.status == "ok" and res.r2 > 0.9  # spread over the neighbouring components
 
 
 # ---------------------------------------------------------------------------- fourier
@@ -178,10 +203,11 @@ def test_nonuniform_x_is_accepted():
     x = np.sort(np.random.default_rng(3).uniform(0, math.pi, 64))
     y = 0.03 * np.sin(5.0 * x + 0.2) + 0.03
     assert fit_fourier(x, y).r2 > 0.999
-    # sin8 has no constant term, and its frequencies are bounded away from 0: a pure sum
-    # of sinusoids is the case it must fit exactly on scattered x
-    y_sin = 0.03 * np.sin(5.0 * x + 0.2) + 0.02 * np.sin(9.0 * x)
-    assert fit_sin(x, y_sin, order=3).r2 > 0.999
+    # sin8 has no constant term and fixed frequencies: a sum of its own components is the
+    # case it must fit exactly on scattered x (the support uses the mean spacing)
+    b = _frequencies(x, 3)
+    y_sin = 0.03 * np.sin(b[1] * x + 0.2) + 0.02 * np.sin(b[2] * x)
+    assert fit_sin(x, y_sin, order=3).r2 > 1 - 1e-12
 
 
 # ---------------------------------------------------------------------------- poly55
@@ -376,19 +402,13 @@ def _finite_difference_jacobian(problem, theta, h=1e-6):
     return num
 
 
-def test_nonnegative_projection_and_gap_coordinates_have_exact_jacobians():
+def test_nonnegative_projection_has_an_exact_jacobian():
     u = np.linspace(0.0, 1.0, 40)
     v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
     gauss = fitting.solver._VarPro(v, *fitting.gaussian._gauss_basis(u, np.array([0.1, 0.4, 0.6, 0.9])), nonnegative=True)
     theta = np.array([0.1, 0.2, 0.15, 0.3])
     np.testing.assert_allclose(gauss.jac(theta), _finite_difference_jacobian(gauss, theta), rtol=1e-5, atol=1e-7)
     assert (gauss.lin >= 0).all() and (gauss.lin == 0).any()  # the far-right component is off
-    sin = fitting.sinusoid._OrderedFrequencies(
-        fitting.solver._VarPro(v, *fitting.sinusoid._sin_basis(u, 3)), 3, math.pi, math.pi, 60.0
-    )
-    d = np.array([0.5, 2.0, 1.0])
-    np.testing.assert_allclose(sin.frequencies(d), [math.pi + 0.5, 2 * math.pi + 2.5, 3 * math.pi + 3.5])
-    np.testing.assert_allclose(sin.jac(d), _finite_difference_jacobian(sin, d), rtol=1e-5, atol=1e-7)
 
 
 def test_gauss_switches_off_a_component_with_no_mass_and_keeps_it_in_its_slice():
@@ -419,34 +439,31 @@ def test_gauss8_on_noisy_histograms_has_no_sub_bin_width_and_no_negative_amplitu
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_sin8_frequencies_are_sorted_apart_above_the_floor_and_do_not_cancel(seed):
+def test_sin8_on_noisy_histograms_keeps_the_grid_and_does_not_cancel(seed):
     x, y = _box_d1_histogram(seed=seed, n=2000)  # a positive histogram: the sin model has no constant
     res = fit_sin(x, y)
     a, b = res.coefficients[0::3], res.coefficients[1::3]
-    span, spacing = x[-1] - x[0], x[1] - x[0]
-    cycle = 2 * math.pi / span
-    assert b[0] >= 0.5 * cycle * (1 - 1e-9)
-    assert (np.diff(b) >= 0.5 * cycle * (1 - 1e-9)).all()
-    assert b[-1] <= math.pi / spacing * (1 + 1e-9)
-    assert np.abs(a).max() < 10 * y.max()  # no pair of huge cancelling amplitudes
-    assert res.r2 > 0.8
+    np.testing.assert_allclose(b, _frequencies(x, 8), rtol=1e-12)
+    assert b[-1] <= math.pi / (x[1] - x[0])  # below Nyquist
+    assert np.abs(a).max() < 2 * y.max()  # no pair of huge cancelling amplitudes
+    assert res.status == "ok" and res.r2 > 0.8
 
 
-def test_sin_recovers_a_sum_whose_frequencies_meet_the_bounds():
+def test_sin_recovers_a_sum_with_the_half_cycle_hump():
+    """The half-cycle component is the hump that carries a histogram's mean."""
     x = np.linspace(0.0, 2.0, 64)
-    cycle = 2 * math.pi / 2.0
-    a, b, c = (0.03, 0.02, 0.01), (0.75 * cycle, 1.5 * cycle, 4.0 * cycle), (0.4, -2.0, 1.0)
+    b = _frequencies(x, 4)
+    a, c = (0.03, 0.0, 0.02, 0.01), (1.3, 0.0, -2.0, 3.0)
     y = sum(ai * np.sin(bi * x + ci) for ai, bi, ci in zip(a, b, c))
-    res = fit_sin(x, y, order=3)
-    got = res.coefficients.reshape(3, 3)
-    np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-5, atol=1e-6)
+    res = fit_sin(x, y, order=4)
+    np.testing.assert_allclose(res.coefficients.reshape(4, 3), np.array([a, b, c]).T, rtol=1e-9, atol=1e-12)
 
 
 @pytest.mark.parametrize("class_name", ["boot", "chair", "clip", "glass_bottle", "truck"])
 def test_default_data_histograms_get_no_sub_bin_gaussian_and_no_near_zero_frequency(repo_root, class_name):
     """The default configuration's shape distributions of five embedded objects (Chapter 4's
-    examples): every Gaussian at least one bin wide and every sinusoid frequency at least half a
-    cycle over the support and half a cycle from the next."""
+    examples): every Gaussian at least one bin wide, and every sinusoid on the cycle grid (the
+    lowest half a cycle over the support) with no cancelling amplitudes."""
     import yaml
 
     from cloudsig.data import generator
@@ -467,6 +484,6 @@ def test_default_data_histograms_get_no_sub_bin_gaussian_and_no_near_zero_freque
                 assert (c[2::3] >= width * (1 - 1e-9)).all(), (name, c[2::3] / width)
                 assert (c[0::3] >= 0).all(), name
             if model == "sin":
-                half_cycle = np.pi / span
-                assert c[1] >= half_cycle * (1 - 1e-9), (name, c[1::3])
-                assert (np.diff(c[1::3]) >= half_cycle * (1 - 1e-9)).all(), (name, c[1::3])
+                cycles = np.maximum(0.5, np.arange(c.size // 3))
+                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=1e-9, err_msg=name)
+                assert np.abs(c[0::3]).max() < 2 * max(entry["histogram"]["probabilities"]), name

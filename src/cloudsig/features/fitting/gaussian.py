@@ -10,7 +10,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
-from .solver import BasisFn, DBasisFn, _Attempt, _finish, _prepare, _run_starts, _VarPro
+from .solver import (
+    SWITCHED_OFF,
+    BasisFn,
+    DBasisFn,
+    _Attempt,
+    _finish,
+    _prepare,
+    _run_starts,
+    _VarPro,
+)
 
 
 def _gauss_basis(u: NDArray[np.float64], centres: NDArray[np.float64]) -> tuple[BasisFn, DBasisFn]:
@@ -32,9 +41,6 @@ def _gauss_basis(u: NDArray[np.float64], centres: NDArray[np.float64]) -> tuple[
 #: Narrowest Gaussian, in bin spacings: a component narrower than one bin fits the sampling
 #: noise of single bins, not the shape of the distribution (c is the 1/e half width).
 GAUSS_MIN_WIDTH_BINS = 1.0
-#: An amplitude at most this fraction of the largest is the round-off of a component that the
-#: non-negative solve switched off: it is reported as ``a = 0`` with the narrowest width.
-SWITCHED_OFF = 1e-9
 #: Widest Gaussian, in slices of the support (see :func:`slice_centres`): a wider component
 #: would describe the parts of the distribution that belong to its neighbours.
 GAUSS_MAX_WIDTH_SLICES = 2.0
@@ -63,7 +69,8 @@ def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
 
     Variable projection over the widths, trust-region reflective with the analytic Jacobian.
     Starts: every width one slice; on failure half a slice, then two slices.  A component
-    the fit switches off (``a = 0``) is reported with ``c`` = the narrowest width.
+    the fit switches off (``a = 0``, or at most ``SWITCHED_OFF`` of the largest amplitude) is
+    reported with ``c`` = the narrowest width.
 
     Parameters
     ----------

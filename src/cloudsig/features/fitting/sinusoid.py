@@ -1,8 +1,7 @@
 """sin8 (Appendix A.2): ``sum_i a_i sin(b_i x + c_i)``, no constant term.
 
-The sin/cos basis and its derivative, MATLAB's FFT-peak start point (``REFERENCE-NOTES.md``,
-"Curve fitting"), the phase wrap to ``(-pi, pi]`` and :func:`fit_sin`. The solver is
-:mod:`.solver`.
+The sin/cos basis and its derivative, the fixed grid of frequencies, the phase wrap to
+``(-pi, pi]`` and :func:`fit_sin`. The linear solve is :mod:`.solver`'s.
 """
 
 from __future__ import annotations
@@ -13,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
-from .solver import BasisFn, DBasisFn, _Attempt, _finish, _prepare, _run_starts, _Scaled, _VarPro
+from .solver import SWITCHED_OFF, BasisFn, DBasisFn, _Attempt, _finish, _prepare, _VarPro
 
 
 def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
@@ -38,130 +37,59 @@ def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
     return basis, dbasis
 
 
-def _sin_fft_start(data: _Scaled, n: int) -> NDArray[np.float64]:
-    """MATLAB's sin start: repeated FFT peak of the residual on a uniform grid.
-
-    Each round takes the largest |FFT| bin ``k`` of the current residual not used before,
-    adds the frequency ``b = 2 pi max(0.5, k) / (x range)``, refits the sin/cos columns of all
-    frequencies so far linearly and recomputes the residual.
-    """
-    ug, vg = data.uniform()
-    span = float(ug[-1] - ug[0])
-    basis, _ = _sin_basis(ug, 1)
-    res = vg.copy()
-    used: list[int] = []
-    freqs: list[float] = []
-    cols: list[NDArray[np.float64]] = []
-    n_bins = ug.size // 2 + 1
-    for _ in range(n):
-        spec = np.abs(np.fft.rfft(res))
-        if used:
-            spec[used] = -1.0
-        if len(used) < n_bins:
-            k = int(np.argmax(spec))
-            used.append(k)
-            b = 2.0 * math.pi * max(0.5, k) / span
-        else:  # more terms than FFT bins: use the half-bin frequencies above them
-            b = 2.0 * math.pi * (n_bins - 0.5 + (len(freqs) - n_bins + 1)) / span
-        freqs.append(b)
-        cols.append(basis(np.array([b])))
-        phi = np.concatenate(cols, axis=1)
-        lin = np.linalg.lstsq(phi, vg, rcond=None)[0]
-        res = vg - phi @ lin
-    return np.array(freqs)
-
-
 def _phase_wrap(c: NDArray[np.float64]) -> NDArray[np.float64]:
     """Wrap angles to (-pi, pi]."""
     out = np.mod(c + math.pi, 2.0 * math.pi) - math.pi
     return np.where(out <= -math.pi, out + 2.0 * math.pi, out)
 
 
-#: Lowest frequency, in cycles over the x range: half a cycle, the lowest frequency of MATLAB's
-#: own FFT start (``k = 0.5``).  Slower sinusoids are nearly constant on the data and pair up
-#: into huge cancelling amplitudes.
+#: Lowest frequency, in cycles over the support: half a cycle, the frequency MATLAB's own FFT
+#: start gives the constant FFT bin (``max(0.5, k)``).  A half-cycle sinusoid is a single hump
+#: over the support, so it carries the histogram's mean, which sin8 has no constant term for.
 SIN_MIN_CYCLES = 0.5
-#: Smallest gap between two frequencies, in cycles over the x range: two sinusoids closer than
-#: half a cycle are nearly the same column on the data and can cancel each other.
-SIN_MIN_GAP_CYCLES = 0.5
 
 
-class _OrderedFrequencies:
-    """The sin8 problem in gap coordinates: ``b_k = b_min + (k - 1) gap + sum_{j <= k} d_j``
-    with ``d >= 0``, so the frequencies are sorted, at least ``b_min`` and at least ``gap``
-    apart by construction (box bounds on ``d`` alone), and ``sum d`` is bounded so that the
-    highest frequency stays at most Nyquist."""
-
-    def __init__(self, problem: _VarPro, n: int, b_min: float, gap: float, nyquist: float) -> None:
-        self.problem = problem
-        self.offset = b_min + gap * np.arange(n)
-        room = max(nyquist - float(self.offset[-1]), 0.0)
-        self.upper = np.full(n, room / n)
-
-    def frequencies(self, d: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self.offset + np.cumsum(d)
-
-    def gaps(self, b: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The gap coordinates of sorted start frequencies, raised to the floor and the gap."""
-        b = np.sort(np.asarray(b, dtype=np.float64))
-        raised = np.maximum.accumulate(np.maximum(b - self.offset, 0.0))
-        return np.clip(np.diff(raised, prepend=0.0), 0.0, self.upper)
-
-    def fun(self, d: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self.problem.fun(self.frequencies(d))
-
-    def jac(self, d: NDArray[np.float64]) -> NDArray[np.float64]:
-        jac_b = self.problem.jac(self.frequencies(d))
-        return np.cumsum(jac_b[:, ::-1], axis=1)[:, ::-1]  # d b_k / d d_j = 1 for k >= j
-
-    def linear(self, d: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, int]:
-        return self.problem.linear(self.frequencies(d))
-
-    @property
-    def n_solves(self) -> int:
-        return self.problem.n_solves
-
-    @property
-    def n_lin(self) -> int:
-        return self.problem.n_lin
+def cycle_grid(n: int) -> NDArray[np.float64]:
+    """The frequencies of the sin8 components, in cycles over the support: MATLAB's FFT start
+    frequencies of the first ``n`` FFT bins, ``max(SIN_MIN_CYCLES, k)`` for ``k = 0 .. n-1``
+    (0.5, 1, 2, ..., 7 for sin8)."""
+    return np.maximum(SIN_MIN_CYCLES, np.arange(n, dtype=np.float64))
 
 
 def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """Fit MATLAB's ``sin<order>``: ``sum_i a_i sin(b_i x + c_i)``, no constant (Appendix A.2).
 
-    Variable projection over the frequencies ``b``; the linear part is
-    ``alpha_i sin(b_i x) + beta_i cos(b_i x)``, converted to amplitude
-    ``a_i = hypot(alpha, beta) >= 0`` and phase ``c_i = atan2(beta, alpha)`` wrapped to
-    ``(-pi, pi]``.  The fit is posed so that every coefficient means the same thing for every
-    histogram: the frequencies are sorted, at least ``SIN_MIN_CYCLES`` cycles over the x
-    range, at least ``SIN_MIN_GAP_CYCLES`` cycles apart and at most the Nyquist frequency of
-    the mean bin spacing (:class:`_OrderedFrequencies`), so no two components can cancel.
-    Start: MATLAB's FFT-peak heuristic, raised into those bounds; on failure half-integer and
-    integer numbers of cycles over the x range.  Output sorted by frequency.  See
-    :func:`fit_gauss` for parameters and errors.
+    The fit is posed so that every coefficient means the same thing for every histogram
+    (docs/deviations.md, "Fixed frequencies: sin8 on the cycle grid"): the frequencies are
+    fixed on :func:`cycle_grid`, ``b_i`` = ``cycle_grid(order)[i - 1]`` cycles over the support
+    (the x range widened by half a bin on each side, as for :func:`fit_gauss`), so component i
+    always describes the same scale of the distribution.  With free frequencies the
+    components swap scales from one sample of an object to the next, and amplitude i and
+    phase i of two objects describe different things.  The whole-cycle components are
+    orthogonal on the support; the half-cycle one is the hump that carries the mean.
+
+    With the frequencies fixed, the fit is linear least squares in
+    ``alpha_i sin(b_i x) + beta_i cos(b_i x)`` (minimum-norm truncated SVD, as the inner solve
+    of the other fits), converted to amplitude ``a_i = hypot(alpha, beta) >= 0`` and phase
+    ``c_i = atan2(beta, alpha)`` wrapped to ``(-pi, pi]``.  A component at most ``SWITCHED_OFF``
+    of the largest amplitude is round-off, and is reported as ``a_i = 0``, ``c_i = 0``.
+    Output sorted by frequency.  See :func:`fit_gauss` for parameters and errors.
     """
     n = _check_order(order)
     data = _prepare(x, y)
-    span = float(data.u[-1] - data.u[0])
-    nyquist = math.pi / data.spacing
-    cycle = 2.0 * math.pi / span
-    b_min = min(SIN_MIN_CYCLES * cycle, 0.5 * nyquist)
-    gap = min(SIN_MIN_GAP_CYCLES * cycle, max(0.9 * nyquist - b_min, 0.0) / max(n - 1, 1))
+    support = float(data.u[-1] - data.u[0]) + data.spacing
+    frequencies = 2.0 * math.pi * cycle_grid(n) / support
     basis, dbasis = _sin_basis(data.u, n)
-    problem = _OrderedFrequencies(_VarPro(data.v, basis, dbasis), n, b_min, gap, nyquist)
-    cycles = np.arange(1, n + 1)
-    starts = [
-        ("FFT peaks", problem.gaps(_sin_fft_start(data, n))),
-        ("half-integer cycles", problem.gaps(math.pi * cycles / span)),
-        ("integer cycles", problem.gaps(2.0 * math.pi * cycles / span)),
-    ]
-    attempt, tried, log = _run_starts(problem, starts, np.zeros(n), problem.upper)  # type: ignore[arg-type]
+    lin, cost, rank = _VarPro(data.v, basis, dbasis).linear(frequencies)
+    finite = bool(np.isfinite(lin).all() and math.isfinite(cost))
+    attempt = _Attempt(frequencies, lin, cost, True, rank, 2 * n, "the cycle grid (linear least squares)")
+    log = [] if finite else ["non-finite linear solve on the cycle grid"]
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         alpha, beta = at.lin[0::2] * data.yscale, at.lin[1::2] * data.yscale
         a = np.hypot(alpha, beta)
-        c = np.where(a > 0.0, _phase_wrap(np.arctan2(beta, alpha)), 0.0)
-        b = problem.frequencies(at.theta) / data.xrange
-        return np.stack([a, b, c], axis=1).reshape(-1)
+        live = a > SWITCHED_OFF * float(a.max(initial=0.0))
+        c = np.where(live, _phase_wrap(np.arctan2(beta, alpha)), 0.0)
+        return np.stack([np.where(live, a, 0.0), at.theta / data.xrange, c], axis=1).reshape(-1)
 
-    return _finish("sin", n, data, attempt, tried, log, convert)
+    return _finish("sin", n, data, attempt if finite else None, 1, log, convert)

@@ -108,6 +108,12 @@ def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
     return _Scaled(x=xs, y=ys, u=xs / xrange, v=ys / yscale, xrange=xrange, yscale=yscale)
 
 
+#: An amplitude at most this fraction of the largest is the round-off of a component that the
+#: fit switched off (the non-negative solve of gauss8, a component the data do not hold in
+#: sin8): it is reported as ``a = 0``, with the width or phase of a component that is off.
+SWITCHED_OFF = 1e-9
+
+
 # --------------------------------------------------------------------------------------------
 # Variable projection core
 # --------------------------------------------------------------------------------------------
