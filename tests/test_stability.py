@@ -110,8 +110,11 @@ def test_tables_group_by_descriptor_and_family():
     groups = group_summary(table)
     gauss = groups[groups["family"] == "gauss"].iloc[0]
     assert gauss["attributes"] == 2  # a1 (varies) and b1 (NaN)
+    assert gauss["no_shares"] == 1  # b1, which the medians skip
     assert gauss["noise_share"] < 0.1
-    assert set(family_summary(table)["family"]) == {"gauss", "poly", "symmetry"}
+    families = family_summary(table).set_index("family")
+    assert set(families.index) == {"gauss", "poly", "symmetry"}
+    assert families.loc["gauss", "no_shares"] == 1 and families.loc["poly", "no_shares"] == 0
 
 
 # ---------------------------------------------------------------------------- ablation helpers

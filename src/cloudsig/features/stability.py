@@ -148,12 +148,18 @@ def stability_table(rows: pd.DataFrame, ranks: bool = True) -> pd.DataFrame:  # 
     return pd.DataFrame.from_records(records)
 
 
+def _count_missing(values: pd.Series) -> int:  # noqa: F821
+    return int(values.isna().sum())
+
+
 def group_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
     """Median noise share, class share and Fisher ratio per (descriptor, family), with the
-    number of attributes and of attributes whose noise exceeds their class signal."""
+    number of attributes, of those without shares (constant or NaN: the medians skip them,
+    :func:`variance_shares`) and of those whose noise exceeds their class signal."""
     grouped = table.groupby(["descriptor", "family"], sort=False)
     summary = grouped.agg(
         attributes=("attribute", "size"),
+        no_shares=("noise_share", _count_missing),
         noise_share=("noise_share", "median"),
         class_share=("class_share", "median"),
         fisher_ratio=("fisher_ratio", "median"),
@@ -165,9 +171,11 @@ def group_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
 
 
 def family_summary(table: pd.DataFrame) -> pd.DataFrame:  # noqa: F821
-    """Median noise share, class share and Fisher ratio per fit family (all descriptors)."""
+    """Median noise share, class share and Fisher ratio per fit family (all descriptors), with
+    the counts of :func:`group_summary`'s first two columns."""
     return table.groupby("family", sort=True).agg(
         attributes=("attribute", "size"),
+        no_shares=("noise_share", _count_missing),
         noise_share=("noise_share", "median"),
         class_share=("class_share", "median"),
         fisher_ratio=("fisher_ratio", "median"),
@@ -204,7 +212,9 @@ def stability_markdown(table: pd.DataFrame, groups: pd.DataFrame, rows: pd.DataF
         "each (a new seed for the shape distributions' tuples and a random rotation each time). "
         "Per attribute, on ranks: noise share = variance between the repeats of one object / "
         "total; class share = variance between class means / total; Fisher ratio = mean square "
-        "between classes / mean square within objects. Medians over each group's attributes; "
+        "between classes / mean square within objects. Medians over each group's attributes that "
+        "have shares; 'no_shares' counts those that do not (constant over every row, such as "
+        "the fixed gauss centres and sin frequencies, or with a failed fit); "
         "'noisier' counts the attributes whose noise share exceeds their class share."
     )
     families = family_summary(table).sort_values("family", key=lambda s: s.map(family_rank))

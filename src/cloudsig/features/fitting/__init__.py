@@ -5,20 +5,23 @@ The dissertation names its models after MATLAB's Curve Fitting Toolbox library m
 MATLAB's ``fit`` does with them (see ``REFERENCE-NOTES.md``, "Curve fitting"):
 
 * **Separable least squares (variable projection).**  Only the nonlinear coefficients are
-  optimized (gauss: widths ``c``, the centres being fixed on the slice grid; sin: frequencies
-  ``b``; fourier: ``w``); the linear ones (amplitudes, Fourier ``a_i``/``b_i``) are the linear
-  least-squares solution for the current nonlinear ones (truncated SVD: singular values at
-  most ``solver.INNER_RCOND`` = 1e-6 times the largest are dropped).  The nonlinear problem is
-  solved with :func:`scipy.optimize.least_squares` (trust-region reflective, MATLAB's default
-  family) with the analytic Golub-Pereyra Jacobian of the projected residual.
+  optimized (gauss: widths ``c``, the centres being fixed on the slice grid; fourier: ``w``;
+  sin has none, its frequencies being fixed on the cycle grid); the linear ones (amplitudes,
+  Fourier ``a_i``/``b_i``) are the linear least-squares solution for the current nonlinear
+  ones (truncated SVD: singular values at most ``solver.INNER_RCOND`` = 1e-6 times the
+  largest are dropped).  The nonlinear problem is solved with
+  :func:`scipy.optimize.least_squares` (trust-region reflective, MATLAB's default family) with
+  the analytic Golub-Pereyra Jacobian of the projected residual.
 * **MATLAB's start-point heuristics** where they apply (gauss: widths of one slice, its
-  centres being fixed, see ``docs/deviations.md``; sin: repeated FFT peak of the residual;
-  fourier: FFT peak ``w_peak`` and the best of ``w_peak / k``, ranked together with a log
-  grid of ``w``), followed by alternative start points when an attempt fails (raises, goes
-  non-finite, or exhausts its evaluation budget).
+  centres being fixed, see ``docs/deviations.md``; sin: MATLAB's FFT start frequencies of the
+  first FFT bins, ``2 pi max(0.5, k) / range``, kept fixed; fourier: FFT peak ``w_peak`` and
+  the best of ``w_peak / k``, ranked together with a log grid of ``w``), followed by
+  alternative start points when an attempt fails (raises, goes non-finite, or exhausts its
+  evaluation budget).
 * **Canonical coefficient order** (MATLAB's is whatever its heuristic found): Gaussian i on
-  the centre of slice i of the support with ``c > 0``; sinusoids sorted by frequency with
-  ``a >= 0`` and the phase wrapped to ``(-pi, pi]``; Fourier ``w > 0``.
+  the centre of slice i of the support with ``c > 0``; sinusoid i at ``max(0.5, i - 1)``
+  cycles over the support with ``a >= 0`` and the phase wrapped to ``(-pi, pi]``; Fourier
+  ``w > 0``.
 
 Units.  ``x`` is whatever the caller passes, normally the histogram bin centres in the
 descriptor's units (cube sides for distances, radians for angles); ``y`` is the probability
