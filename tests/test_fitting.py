@@ -356,7 +356,6 @@ def test_realistic_d1_histogram_fits_well(model):
     "make, theta",
     [
         (lambda u: fitting.gaussian._gauss_basis(u, np.array([0.2, 0.4, 0.6, 0.9])), np.array([0.1, 0.2, 0.15, 0.3])),
-        (lambda u: fitting.sinusoid._sin_basis(u, 3), np.array([3.0, 7.0, 12.0])),
         (lambda u: fitting.fourier._fourier_basis(u, 4), np.array([3.3])),
     ],
 )
@@ -487,3 +486,12 @@ def test_default_data_histograms_get_no_sub_bin_gaussian_and_no_near_zero_freque
                 cycles = np.maximum(0.5, np.arange(c.size // 3))
                 np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=1e-9, err_msg=name)
                 assert np.abs(c[0::3]).max() < 2 * max(entry["histogram"]["probabilities"]), name
+
+
+def test_a_linear_problem_has_no_jacobian():
+    """sin8's problem has fixed frequencies and no basis derivative: only its linear solve applies."""
+    problem = fitting.solver._VarPro(np.sin(2.0 * X01 + 0.5), fitting.sinusoid._sin_basis(X01, 1))
+    lin, cost, rank = problem.linear(np.array([2.0]))
+    assert rank == 2 and cost < 1e-20
+    with pytest.raises(TypeError, match="no basis derivative"):
+        problem.jac(np.array([2.0]))

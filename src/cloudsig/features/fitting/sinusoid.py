@@ -1,6 +1,6 @@
 """sin8 (Appendix A.2): ``sum_i a_i sin(b_i x + c_i)``, no constant term.
 
-The sin/cos basis and its derivative, the fixed grid of frequencies, the phase wrap to
+The sin/cos basis, the fixed grid of frequencies, the phase wrap to
 ``(-pi, pi]`` and :func:`fit_sin`. The linear solve is :mod:`.solver`'s.
 """
 
@@ -12,29 +12,21 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
-from .solver import SWITCHED_OFF, BasisFn, DBasisFn, _Attempt, _finish, _prepare, _VarPro
+from .solver import SWITCHED_OFF, BasisFn, _Attempt, _finish, _prepare, _VarPro
 
 
-def _sin_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
+def _sin_basis(u: NDArray[np.float64], n: int) -> BasisFn:
+    """Columns ``sin(b_j u)``, ``cos(b_j u)`` interleaved; ``theta`` = the ``n`` frequencies."""
     uc = u[:, None]
-    m = u.size
-    cols = np.stack([2 * np.arange(n), 2 * np.arange(n) + 1], axis=1)
 
     def basis(theta: NDArray[np.float64]) -> NDArray[np.float64]:
         arg = uc * theta
-        out = np.empty((m, 2 * n))
+        out = np.empty((u.size, 2 * n))
         out[:, 0::2] = np.sin(arg)
         out[:, 1::2] = np.cos(arg)
         return out
 
-    def dbasis(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        arg = uc * theta
-        out = np.empty((m, n, 2))
-        out[:, :, 0] = uc * np.cos(arg)  # d sin(b_j u) / db_j
-        out[:, :, 1] = -uc * np.sin(arg)  # d cos(b_j u) / db_j
-        return out, cols
-
-    return basis, dbasis
+    return basis
 
 
 def _phase_wrap(c: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -79,8 +71,7 @@ def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     data = _prepare(x, y)
     support = float(data.u[-1] - data.u[0]) + data.spacing
     frequencies = 2.0 * math.pi * cycle_grid(n) / support
-    basis, dbasis = _sin_basis(data.u, n)
-    lin, cost, rank = _VarPro(data.v, basis, dbasis).linear(frequencies)
+    lin, cost, rank = _VarPro(data.v, _sin_basis(data.u, n)).linear(frequencies)
     finite = bool(np.isfinite(lin).all() and math.isfinite(cost))
     attempt = _Attempt(frequencies, lin, cost, True, rank, 2 * n, "the cycle grid (linear least squares)")
     log = [] if finite else ["non-finite linear solve on the cycle grid"]

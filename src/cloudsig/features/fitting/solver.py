@@ -141,7 +141,11 @@ class _VarPro:
     """
 
     def __init__(
-        self, v: NDArray[np.float64], basis: BasisFn, dbasis: DBasisFn, nonnegative: bool = False
+        self,
+        v: NDArray[np.float64],
+        basis: BasisFn,
+        dbasis: DBasisFn | None = None,
+        nonnegative: bool = False,
     ) -> None:
         self.v = v
         self.basis = basis
@@ -186,6 +190,8 @@ class _VarPro:
         return self.f
 
     def jac(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
+        if self.dbasis is None:
+            raise TypeError("this problem has no basis derivative: only linear() applies")
         self._solve(theta)
         g, cols = self.dbasis(theta)  # (m, K, q), (K, q)
         da = np.einsum("mkq,kq->mk", g, self.lin[cols])  # D_k lin, (m, K)
