@@ -89,6 +89,8 @@ learning:
     bagging: {n_estimators: 10, max_samples: 1.0}
     boosting: {n_estimators: 10}
     stacking: {cv_folds: 10}
+    # beyond the dissertation (configs/best.yaml's model); scikit-learn's defaults
+    gradient_boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20, l2_regularization: 0.0}
 
 evaluation:
   protocol: cv            # cv (10-fold, the dissertation) | holdout (the dataset's train/test split)

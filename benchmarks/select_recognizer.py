@@ -20,13 +20,16 @@ from typing import Any
 import pandas as pd
 
 #: Candidates: name -> (model, hyperparameter sections). Tree ensembles only: on 4 000 objects
-#: an ensemble of 100 J48 trees or networks takes tens of minutes per fold on one core.
+#: an ensemble of 100 J48 trees or networks takes tens of minutes per fold on one core. The
+#: gradient-boosted trees (beyond the dissertation) take scikit-learn's defaults but the rounds.
 CANDIDATES: dict[str, tuple[str, dict[str, Any]]] = {
     "bagging_tree_10": ("bagging_tree", {"bagging": {"n_estimators": 10, "max_samples": 1.0}}),
     "forest_10": ("forest", {"forest": {"n_estimators": 10, "max_features": "log2+1"}}),
     "forest_100": ("forest", {"forest": {"n_estimators": 100, "max_features": "log2+1"}}),
     "forest_500": ("forest", {"forest": {"n_estimators": 500, "max_features": "log2+1"}}),
     "forest_500_sqrt": ("forest", {"forest": {"n_estimators": 500, "max_features": "sqrt"}}),
+    **{f"gradient_boosting_{rounds}": ("gradient_boosting", {"gradient_boosting": {"max_iter": rounds}})
+       for rounds in (100, 300, 600)},
 }
 
 

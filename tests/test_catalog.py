@@ -40,7 +40,7 @@ def test_config_defaults_name_the_catalog(config):
 
     assert list(config["descriptors"]) == list(D.DESCRIPTOR_NAMES)
     assert config["learning"]["vectors"] == list(D.VECTOR_NAMES)
-    assert config["learning"]["models"] == list(M.MODEL_NAMES)
+    assert config["learning"]["models"] == list(M.STUDY_MODEL_NAMES)
     assert list(config["learning"]["hyperparameters"]) == list(M.HYPERPARAMETER_SECTIONS)
     assert list(DEFAULT_HYPERPARAMETERS) == list(M.HYPERPARAMETER_SECTIONS)
 
@@ -137,8 +137,9 @@ POISON = {
     "bagging": {"n_estimators": "many"},
     "boosting": {"n_estimators": "many"},
     "stacking": {"cv_folds": "many"},
+    "gradient_boosting": {"max_iter": "many"},
 }
-QUICK = {"mlp": {"epochs": 3}, "stacking": {"cv_folds": 2}}
+QUICK = {"mlp": {"epochs": 3}, "stacking": {"cv_folds": 2}, "gradient_boosting": {"max_iter": 3}}
 
 
 def _build_and_fit(model: str, hyperparameters: dict) -> None:
@@ -165,6 +166,12 @@ def test_a_model_reads_exactly_its_catalogued_sections(model):
     for section in sections:
         with pytest.raises(Exception):  # noqa: B017 - sklearn, ConfigError or ValueError
             _build_and_fit(model, _poisoned([section]))
+
+
+def test_the_study_models_are_the_twelve_of_the_dissertation():
+    assert len(M.STUDY_MODEL_NAMES) == 12 and "gradient_boosting" not in M.STUDY_MODEL_NAMES
+    assert M.MODEL_NAMES == (*M.STUDY_MODEL_NAMES, "gradient_boosting")
+    assert all("gradient_boosting" not in members for members in M.MODEL_FAMILIES.values())
 
 
 def test_hyperparameter_sections_of_a_set_of_models():

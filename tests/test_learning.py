@@ -78,7 +78,7 @@ def small() -> pd.DataFrame:
 
 # ------------------------------------------------------------------------------ models
 def test_model_names_and_defaults():
-    assert len(MODEL_NAMES) == 12 and len(set(MODEL_NAMES)) == 12
+    assert len(MODEL_NAMES) == 13 and len(set(MODEL_NAMES)) == 13  # the twelve, then gradient_boosting
     assert DEFAULT_HYPERPARAMETERS["tree"] == {
         "criterion": "entropy", "min_samples_leaf": 2, "collapse": True
     }
@@ -318,7 +318,7 @@ def test_weighted_roc_auc_matches_sklearn_and_skips_absent_classes():
 
 
 # ------------------------------------------------------------------------------ run_model
-def test_all_twelve_models_run_and_are_loadable(small, tmp_path):
+def test_every_model_runs_and_is_loadable(small, tmp_path):
     import skops.io as sio
 
     cols = attribute_columns(small)

@@ -204,8 +204,10 @@ properties:
         minItems: 1
         items:
           enum: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest, boosting_tree, boosting_mlp,
-                 boosting_forest, stacking_tree, stacking_mlp, stacking_forest]
-        description: Models to cross-validate (Chapter 5).
+                 boosting_forest, stacking_tree, stacking_mlp, stacking_forest, gradient_boosting]
+        description: >-
+          Models to cross-validate: the twelve of Chapter 5, or gradient_boosting (beyond the
+          dissertation, the model of configs/best.yaml).
       threads: {type: integer, minimum: 1, description: Threads per model run.}
       hyperparameters:
         type: object
@@ -251,6 +253,16 @@ properties:
             additionalProperties: false
             properties:
               cv_folds: {type: integer, minimum: 2}
+          gradient_boosting:
+            type: object
+            additionalProperties: false
+            description: scikit-learn's HistGradientBoostingClassifier (beyond the dissertation), early stopping off.
+            properties:
+              max_iter: {type: integer, minimum: 1, description: Boosting rounds (one tree per class each).}
+              learning_rate: {type: number, exclusiveMinimum: 0}
+              max_leaf_nodes: {type: integer, minimum: 2}
+              min_samples_leaf: {type: integer, minimum: 1}
+              l2_regularization: {type: number, minimum: 0}
   evaluation:
     type: object
     additionalProperties: false

@@ -57,6 +57,8 @@ def weka_classifier(model: str, hyperparameters: Mapping[str, Any] | None = None
 
     hp = resolve_hyperparameters(hyperparameters)
     entry = MODELS[model]
+    if entry.family == "beyond":
+        raise ValueError(f"{model} is beyond the dissertation and has no Weka counterpart")
     base = [_CLASSES[entry.base], *_primitive_options(entry.base, hp, seed)]
     if entry.family == "primitive":
         return base

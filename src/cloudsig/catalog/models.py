@@ -1,5 +1,10 @@
-"""The twelve models of Section 5.2: their family, display label and the hyperparameter
-sections (``learning.hyperparameters.<section>`` in ``config.yaml``) each one reads.
+"""The twelve models of Section 5.2, and the one model beyond the dissertation: their family,
+display label and the hyperparameter sections (``learning.hyperparameters.<section>`` in
+``config.yaml``) each one reads.
+
+The twelve (:data:`STUDY_MODEL_NAMES`) are the study's and ``config.yaml``'s default. The
+``beyond`` family holds gradient-boosted trees, which the dissertation does not use: the model of
+the accuracy overlay ``configs/best.yaml``, chosen by cross-validation on training data.
 
 The sections decide what a configuration change re-runs: the workflow gives each model run only
 the sections of its model, so changing the network's epochs re-runs the runs that train a
@@ -18,6 +23,7 @@ __all__ = [
     "MODEL_NAMES",
     "PRIMITIVES",
     "STACK_ORDER",
+    "STUDY_MODEL_NAMES",
     "Model",
     "hyperparameter_sections",
 ]
@@ -27,7 +33,15 @@ PRIMITIVES: tuple[str, ...] = ("tree", "mlp", "forest")
 #: The stack of every stacking model, bottom to top (5.2.2); the meta classifier names the model.
 STACK_ORDER: tuple[str, ...] = ("tree", "forest", "mlp")
 #: Every section of ``learning.hyperparameters``, in config order.
-HYPERPARAMETER_SECTIONS: tuple[str, ...] = ("tree", "mlp", "forest", "bagging", "boosting", "stacking")
+HYPERPARAMETER_SECTIONS: tuple[str, ...] = (
+    "tree",
+    "mlp",
+    "forest",
+    "bagging",
+    "boosting",
+    "stacking",
+    "gradient_boosting",
+)
 
 
 @dataclass(frozen=True)
@@ -73,17 +87,33 @@ def _model(family: str, base: str) -> Model:
     return Model(name, family, _label(family, base), base, _sections(family, base))
 
 
-#: The twelve models, in the order used for tie-breaking (primitive first, then bagging,
-#: boosting and stacking, each of tree, network, forest).
+#: Gradient-boosted trees (scikit-learn's histogram gradient boosting), beyond the dissertation.
+GRADIENT_BOOSTING = Model(
+    "gradient_boosting",
+    "beyond",
+    "gradient-boosted trees (beyond the dissertation)",
+    "gradient_boosting",
+    ("gradient_boosting",),
+)
+
+#: Every model, in the order used for tie-breaking: the twelve of Section 5.2 (primitive first,
+#: then bagging, boosting and stacking, each of tree, network, forest), then the one beyond it.
 MODELS: dict[str, Model] = {
     m.name: m
     for m in (
-        _model(family, base)
-        for family in ("primitive", "bagging", "boosting", "stacking")
-        for base in PRIMITIVES
+        *(
+            _model(family, base)
+            for family in ("primitive", "bagging", "boosting", "stacking")
+            for base in PRIMITIVES
+        ),
+        GRADIENT_BOOSTING,
     )
 }
 MODEL_NAMES: tuple[str, ...] = tuple(MODELS)
+#: The twelve models of the study (Section 5.2), ``config.yaml``'s default.
+STUDY_MODEL_NAMES: tuple[str, ...] = tuple(
+    name for name, m in MODELS.items() if m.family != "beyond"
+)
 #: Family -> its models: primitive (5.2.1) and the three ensembles (5.2.2).
 MODEL_FAMILIES: dict[str, tuple[str, ...]] = {
     family: tuple(m.name for m in MODELS.values() if m.family == family)

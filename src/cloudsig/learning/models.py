@@ -1,4 +1,4 @@
-"""The twelve learning models of Chapter 5, built as scikit-learn estimators.
+"""The twelve learning models of Chapter 5, and one beyond it, built as scikit-learn estimators.
 
 Section 5.2.1 (primitive models: decision tree, neural network, random forest) and 5.2.2
 (advanced models: bagging, boosting and stacking of the primitive ones). The dissertation ran
@@ -15,6 +15,9 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
 - ``bagging_X``: Bagging ``-P 100 -I 10``; ``boosting_X``: AdaBoostM1 ``-P 100 -I 10``
   (:class:`cloudsig.learning.boosting.AdaBoostM1`); ``stacking_X``: Stacking ``-X 10`` of the
   fixed stack tree + forest + mlp with ``X`` as the meta classifier.
+- ``gradient_boosting`` (beyond the dissertation, for ``configs/best.yaml``): scikit-learn's
+  ``HistGradientBoostingClassifier`` with its defaults, early stopping off so that every run
+  trains ``max_iter`` rounds on all of its training rows.
 
 Where the estimators depart from Weka, ``docs/deviations.d/learning.md`` says how and why.
 The matrix columns and their encoding live in :mod:`cloudsig.learning.columns`, the J48 tree
@@ -32,7 +35,12 @@ from typing import Any
 
 import numpy as np
 from sklearn.base import BaseEstimator
-from sklearn.ensemble import BaggingClassifier, RandomForestClassifier, StackingClassifier
+from sklearn.ensemble import (
+    BaggingClassifier,
+    HistGradientBoostingClassifier,
+    RandomForestClassifier,
+    StackingClassifier,
+)
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.impute import SimpleImputer
 from sklearn.neural_network import MLPClassifier
@@ -40,6 +48,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import MinMaxScaler
 
 from cloudsig.catalog.models import MODEL_NAMES as CATALOG_MODEL_NAMES
+from cloudsig.catalog.models import MODELS as CATALOG_MODELS
 from cloudsig.catalog.models import STACK_ORDER
 from cloudsig.errors import ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
@@ -74,10 +83,11 @@ __all__ = [
     "weka_cv_fold_ids",
 ]
 
-#: The twelve models of Section 5.2, in the order used for tie-breaking (primitive first).
+#: The twelve models of Section 5.2 then ``gradient_boosting``, in the order used for tie-breaking.
 MODEL_NAMES: list[str] = list(CATALOG_MODEL_NAMES)
 
 #: Weka defaults as the dissertation used them (Section 5.2); config.yaml copies these.
+#: ``gradient_boosting`` (not in the dissertation) takes scikit-learn's defaults.
 DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
     "tree": {"criterion": "entropy", "min_samples_leaf": 2, "collapse": True},
     "mlp": {
@@ -93,6 +103,13 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
     "bagging": {"n_estimators": 10, "max_samples": 1.0},
     "boosting": {"n_estimators": 10, "use_resampling": "auto"},
     "stacking": {"cv_folds": 10},
+    "gradient_boosting": {
+        "max_iter": 100,
+        "learning_rate": 0.1,
+        "max_leaf_nodes": 31,
+        "min_samples_leaf": 20,
+        "l2_regularization": 0.0,
+    },
 }
 
 _STACK_ORDER: tuple[str, ...] = STACK_ORDER  # bottom, middle, top (5.2.2)
@@ -242,6 +259,17 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
             n_jobs=1,
             random_state=seed,
         )
+    if name == "gradient_boosting":
+        g = hp["gradient_boosting"]
+        return HistGradientBoostingClassifier(
+            max_iter=int(g["max_iter"]),
+            learning_rate=float(g["learning_rate"]),
+            max_leaf_nodes=int(g["max_leaf_nodes"]),
+            min_samples_leaf=int(g["min_samples_leaf"]),
+            l2_regularization=float(g["l2_regularization"]),
+            early_stopping=False,
+            random_state=seed,
+        )
     raise ConfigError("learning.models", f"unknown primitive model '{name}'")
 
 
@@ -261,6 +289,7 @@ def build_model(
         ``bagging_*``, ``boosting_*``, ``stacking_*`` of one of them (5.2.2). ``stacking_X``
         stacks tree (bottom), forest and mlp (top) with ``X`` as the meta classifier, trained on
         their class-probability outputs from an internal Weka-style stratified CV.
+        ``gradient_boosting`` is beyond the dissertation (``configs/best.yaml``).
     hyper : mapping or None
         Hyperparameters by section (see :data:`DEFAULT_HYPERPARAMETERS`); missing keys take
         the defaults.
@@ -276,7 +305,7 @@ def build_model(
         raise TypeError("seed must be an int")
     seed = int(seed)
     hp = resolve_hyperparameters(hyper)
-    if "_" not in name:
+    if CATALOG_MODELS[name].family in ("primitive", "beyond"):
         return _primitive(name, hp, n_attributes, n_classes, seed)
     kind, base_name = name.split("_", 1)
     if kind == "bagging":

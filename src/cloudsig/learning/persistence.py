@@ -35,8 +35,8 @@ _FORMAT = "cloudsig-model"
 _FORMAT_VERSION = 1
 
 #: Types a cloudsig model file may contain beyond skops' default trusted set (which covers
-#: scikit-learn's estimators): exactly those the twelve models of Section 5.2 are made of
-#: (checked by the tests for all twelve). Anything else is refused. ``J48Tree`` and
+#: scikit-learn's estimators): exactly those the twelve models of Section 5.2 and
+#: ``gradient_boosting`` are made of (checked by the tests for every model). Anything else is refused. ``J48Tree`` and
 #: ``WekaStratifiedKFold`` were defined in ``cloudsig.learning.models`` until they moved to
 #: ``j48`` and ``folds``; files saved before then name the old paths, which
 #: ``cloudsig.learning.models`` still re-exports, so they stay allowed and loadable.
@@ -50,6 +50,7 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
         "cloudsig.learning.models.QuietMLPClassifier",
         "cloudsig.learning.models.WekaStratifiedKFold",
         "numpy.dtype",
+        "sklearn.ensemble._hist_gradient_boosting.predictor.TreePredictor",
         "sklearn.neural_network._stochastic_optimizers.SGDOptimizer",
         "sklearn.tree._tree.Tree",
         "sklearn.utils._bunch.Bunch",
