@@ -129,6 +129,23 @@ def test_build_model_parameters():
         build_model("tree", {"tree": {"depth": 3}}, 3, 2, 0)
 
 
+def test_gradient_boosting_takes_its_section_and_trains_every_round(small):
+    model = build_model("gradient_boosting", {"gradient_boosting": {"max_iter": 7, "learning_rate": 0.2}}, 5, 8, 4)
+    assert (model.max_iter, model.learning_rate, model.early_stopping, model.random_state) == (7, 0.2, False, 4)
+    defaults = build_model("gradient_boosting", None, 5, 8, 4)
+    assert (defaults.max_iter, defaults.max_leaf_nodes, defaults.min_samples_leaf) == (100, 31, 20)
+    X = encode_features(small, attribute_columns(small))
+    y = small["label"].to_numpy()
+    assert model.fit(X, y).n_iter_ == 7  # no early stop: every run trains max_iter rounds
+
+
+def test_gradient_boosting_is_deterministic_and_learns(small):
+    metrics_a, pred_a = run_model(small, "gradient_boosting", None, {"folds": 5, "seed": 3})
+    metrics_b, pred_b = run_model(small, "gradient_boosting", None, {"folds": 5, "seed": 3})
+    pd.testing.assert_frame_equal(pred_a, pred_b)
+    assert metrics_a["accuracy"] > 3 / small["label"].nunique()  # well above chance on a learnable signal
+
+
 # ------------------------------------------------------------------------------ J48
 def test_j48_collapse_iris_matches_weka_counts():
     X, y = load_iris(return_X_y=True)

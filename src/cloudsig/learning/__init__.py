@@ -1,6 +1,6 @@
 """Learning and feature impact (Chapter 5): models, evaluation, impact analyses, persistence.
 
-- :mod:`cloudsig.learning.models`: the twelve models of Section 5.2 (``build_model``).
+- :mod:`cloudsig.learning.models`: the twelve models of Section 5.2 and gradient-boosted trees beyond it (``build_model``).
 - :mod:`cloudsig.learning.columns`: a matrix's attribute columns and their encoding.
 - :mod:`cloudsig.learning.j48`: the J48 tree (a decision tree with J48's collapse step).
 - :mod:`cloudsig.learning.folds`: Weka's stratified folds (Java's generator), ``make_folds``.

@@ -280,7 +280,7 @@ def build_model(
     n_classes: int,
     seed: int,
 ) -> BaseEstimator:
-    """Build one of the twelve models of Section 5.2 as an unfitted scikit-learn estimator.
+    """Build one of the twelve models of Section 5.2, or ``gradient_boosting``, as an unfitted estimator.
 
     Parameters
     ----------
