@@ -16,11 +16,14 @@ descriptors:
   Ar2: {sampling_rate: 10.0, bins: 32}
   V1: {sampling_rate: 10.0, bins: 32}
   V2: {sampling_rate: 10.0, bins: 32}
-# - the model: a random forest of 500 trees (Weka's K = int(log2 M) + 1 features a split), the best
-#   of the candidates of benchmarks/select_recognizer.py by 10-fold CV on ModelNet10's training
-#   split with the faithful features (bagging of 10 trees 0.830, forests of 10 / 100 / 500 trees
-#   0.765 / 0.830 / 0.834).
+# - the model: gradient-boosted trees (scikit-learn's HistGradientBoostingClassifier, 300 rounds,
+#   its other defaults), the best of benchmarks/select_recognizer.py's candidates by 10-fold CV
+#   on ModelNet10's 3 991 training objects with these features (10 N, 32 bins):
+#     Gaussian-Sinusoid-Polynomial: 100 / 300 rounds 0.915 / 0.917; 500-tree forest 0.867;
+#     Fourier-Polynomial:           100 / 300 rounds 0.912 / 0.914; 500-tree forest 0.870.
+#   Both vectors are run; the recognizer is Gaussian-Sinusoid-Polynomial's, the better by a
+#   margin well inside one standard error (about 0.45 points).
 learning:
-  models: [forest]
+  models: [gradient_boosting]
   hyperparameters:
-    forest: {n_estimators: 500, max_features: log2+1}
+    gradient_boosting: {max_iter: 300}
