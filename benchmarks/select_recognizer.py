@@ -8,6 +8,7 @@ the time, with the machine's load.
 
     .venv/bin/python benchmarks/select_recognizer.py results/matrices/fourier_polynomial.parquet
     .venv/bin/python benchmarks/select_recognizer.py M.parquet --folds 5 --candidates forest_100 forest_500
+    .venv/bin/python benchmarks/select_recognizer.py M.parquet --all-rows   # a dataset without a split
 """
 
 from __future__ import annotations
@@ -30,6 +31,9 @@ CANDIDATES: dict[str, tuple[str, dict[str, Any]]] = {
     "forest_500_sqrt": ("forest", {"forest": {"n_estimators": 500, "max_features": "sqrt"}}),
     **{f"gradient_boosting_{rounds}": ("gradient_boosting", {"gradient_boosting": {"max_iter": rounds}})
        for rounds in (100, 300, 600)},
+    **{f"gradient_boosting_300_leaf{leaf}": ("gradient_boosting",
+                                              {"gradient_boosting": {"max_iter": 300, "min_samples_leaf": leaf}})
+       for leaf in (2, 5)},
 }
 
 
@@ -50,6 +54,8 @@ def main() -> None:
     parser.add_argument("matrices", nargs="+", help="feature-matrix Parquet files (with a split column)")
     parser.add_argument("--candidates", nargs="+", default=list(CANDIDATES), choices=list(CANDIDATES))
     parser.add_argument("--folds", type=int, default=10)
+    parser.add_argument("--all-rows", action="store_true",
+                        help="cross-validate every row of a matrix that has no training split (a CV dataset)")
     parser.add_argument("--seed", type=int, default=20161212)
     args = parser.parse_args()
     rows = []
@@ -57,7 +63,10 @@ def main() -> None:
         frame = pd.read_parquet(path)
         train = frame[frame["split"] == "train"].reset_index(drop=True)
         if train.empty:
-            raise SystemExit(f"{path}: no training rows (split == 'train'); this script needs a split dataset")
+            if args.all_rows:
+                train = frame
+            else:
+                raise SystemExit(f"{path}: no training rows (split == 'train'); pass --all-rows for a dataset without a split")
         for name in args.candidates:
             row = {"matrix": os.path.basename(path), "n_train": len(train),
                    **cross_validate(train, name, args.folds, args.seed)}
