@@ -23,6 +23,11 @@ descriptors:
 #     Fourier-Polynomial:           100 / 300 rounds 0.912 / 0.914; 500-tree forest 0.870.
 #   Both vectors are run; the recognizer is Gaussian-Sinusoid-Polynomial's, the better by a
 #   margin well inside one standard error (about 0.45 points).
+#   The model suits datasets of hundreds of objects a class. With a few objects a class the
+#   forest is better: on the embedded data (6 a class, these features, 10-fold CV) the 500-tree
+#   forest gets 0.723 (FP) / 0.737 (GSP) and boosting 0.643 / 0.653. For such data add
+#   learning: {models: [forest], hyperparameters: {forest: {n_estimators: 500}}} in a later
+#   --configfile, or re-select on the training rows with benchmarks/select_recognizer.py.
 learning:
   models: [gradient_boosting]
   hyperparameters:
