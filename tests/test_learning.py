@@ -143,6 +143,7 @@ def test_gradient_boosting_is_deterministic_and_learns(small):
     metrics_a, pred_a = run_model(small, "gradient_boosting", None, {"folds": 5, "seed": 3})
     metrics_b, pred_b = run_model(small, "gradient_boosting", None, {"folds": 5, "seed": 3})
     pd.testing.assert_frame_equal(pred_a, pred_b)
+    assert metrics_a["accuracy"] == metrics_b["accuracy"]
     assert metrics_a["accuracy"] > 3 / small["label"].nunique()  # well above chance on a learnable signal
 
 
