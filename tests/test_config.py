@@ -74,19 +74,12 @@ def test_snakemake_refuses_a_bad_overlay_before_any_job(repo_root, tmp_path):
     assert "config key 'dataset.units'" in result.stdout + result.stderr
 
 
-def _overlaid(base: dict, overlay: dict) -> dict:
-    """``overlay`` merged key by key into ``base``, as Snakemake merges ``--configfile`` files."""
-    out = copy.deepcopy(base)
-    for key, value in overlay.items():
-        out[key] = _overlaid(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
-    return out
-
-
 @pytest.mark.parametrize("name", ["best.yaml", "modelnet10.yaml"])
 def test_the_shipped_overlays_are_valid(repo_root, config, name):
     import yaml
+    from snakemake.utils import update_config  # the merge Snakemake applies to --configfile files
 
-    overlay = yaml.safe_load((repo_root / "configs" / name).read_text(encoding="utf-8"))
-    validate_schema(_overlaid(config, overlay), repo_root / SCHEMA)
+    update_config(config, yaml.safe_load((repo_root / "configs" / name).read_text(encoding="utf-8")))
+    validate_schema(config, repo_root / SCHEMA)
     if name == "best.yaml":  # on the embedded dataset; modelnet10.yaml's root lies outside the repository
-        check_config(_overlaid(config, overlay))
+        check_config(config)
