@@ -1,7 +1,10 @@
-"""Shared fixtures: the repository root, the default feature parameters, small clouds."""
+"""Shared fixtures: the repository root, the default feature parameters, small clouds, and one
+run of the small workflow configuration that several test modules read."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +12,7 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+SMALL_CONFIG = "tests/configs/small.yaml"
 
 
 @pytest.fixture(scope="session")
@@ -38,4 +42,23 @@ def chair_points() -> np.ndarray:
     from cloudsig.data.sampling import sample_surface
 
     return sample_surface(generate_object("chair", 7), 2000, np.random.default_rng(7))
+
+
+@pytest.fixture(scope="session")
+def small_workflow_run(tmp_path_factory) -> Path:
+    """``snakemake -j2`` (every default target) on the small configuration in a copy of the
+    workflow, run once per session; its log is ``first_run.log``.
+
+    Read it only: a test that changes files or re-runs Snakemake works on a copy
+    (``workflow_copy.clone_run``).
+    """
+    from workflow_copy import copy_workflow
+
+    target = copy_workflow(tmp_path_factory.mktemp("small_run") / "run")
+    command = [sys.executable, "-m", "snakemake", "-j2", "--configfile", SMALL_CONFIG]
+    result = subprocess.run(command, cwd=target, capture_output=True, text=True, timeout=1500, check=False)
+    if result.returncode != 0:
+        raise AssertionError(f"the small workflow run failed:\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
+    (target / "first_run.log").write_text(result.stdout + result.stderr, encoding="utf-8")
+    return target
 

@@ -1,9 +1,10 @@
 """Determinism: a fixed seed gives byte-identical matrices whatever ``-j``.
 
-Three runs of the small configuration in temporary copies of the repository:
+Four runs of the small configuration in temporary copies of the repository:
 
-* ``j2``: ``snakemake -j2`` up to both feature matrices and the learning summary;
-* ``j1``: the same with ``-j1`` and an overlay that restates the default seed (keeping it);
+* ``j2``: ``snakemake -j2`` of every default target (the session's ``small_workflow_run``);
+* ``j1``: ``-j1`` up to both feature matrices and the learning summary, with an overlay that
+  restates the default seed (keeping it);
 * ``seed7``: ``-j2`` up to the matrices with the overlay ``seed: 7``;
 * ``batch1``: ``-j2`` up to the matrices with one object a job (``execution.objects_per_job: 1``).
 
@@ -48,11 +49,11 @@ def run_copy(repo_root: Path, target: Path, jobs: int, targets: list[str], overl
 
 
 @pytest.fixture(scope="module")
-def runs(repo_root, tmp_path_factory) -> dict[str, Path]:
+def runs(repo_root, tmp_path_factory, small_workflow_run) -> dict[str, Path]:
     base = tmp_path_factory.mktemp("determinism")
     default_seed = yaml.safe_load((repo_root / "config.yaml").read_text())["seed"]
     return {
-        "j2": run_copy(repo_root, base / "j2", 2, [*MATRICES, SUMMARY]),
+        "j2": small_workflow_run,
         "j1": run_copy(repo_root, base / "j1", 1, [*MATRICES, SUMMARY], overlay=f"seed: {default_seed}\n"),
         "seed7": run_copy(repo_root, base / "seed7", 2, MATRICES, overlay="seed: 7\n"),
         "batch1": run_copy(repo_root, base / "batch1", 2, MATRICES, overlay="execution: {objects_per_job: 1}\n"),

@@ -16,7 +16,6 @@ import base64
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
-from workflow_copy import copy_workflow
+from workflow_copy import clone_run, copy_workflow
 
 pytestmark = pytest.mark.slow
 
@@ -87,9 +86,7 @@ def clouds(repo_root, tmp_path_factory) -> Path:
 
 
 def clone(source: Path, name: str) -> Path:
-    target = source.parent / name
-    shutil.copytree(source, target, symlinks=True)  # copy2: mtimes preserved
-    return target
+    return clone_run(source, source.parent / name)
 
 
 @pytest.fixture(scope="module")

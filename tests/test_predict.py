@@ -330,15 +330,9 @@ def test_the_input_limit_comes_from_the_pipeline(tmp_path, small_pipeline):
 
 
 @pytest.fixture(scope="module")
-def small_run(repo_root, tmp_path_factory) -> Path:
-    """The small configuration run up to the Fourier-Polynomial matrix (meshes, clouds, features)."""
-    target = tmp_path_factory.mktemp("predict") / "run"
-    target.mkdir()
-    copy_workflow(target)
-    command = [sys.executable, "-m", "snakemake", "-j2", f"results/matrices/{VECTOR}.parquet", "--configfile", SMALL]
-    result = subprocess.run(command, cwd=target, capture_output=True, text=True, timeout=1200)
-    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    return target
+def small_run(small_workflow_run) -> Path:
+    """The session's run of the small configuration (meshes, clouds, features, matrices), read only."""
+    return small_workflow_run
 
 
 def run_config(run: Path) -> dict:

@@ -1,6 +1,6 @@
 """The workflow end to end on the small configuration, in a temporary copy of the repository.
 
-One module-scoped run (6 classes x 4 objects, 1 500 points) feeds the checks: the DAG, every
+One run (6 classes x 4 objects, 1 500 points; a copy of the session's ``small_workflow_run``) feeds the checks: the DAG, every
 stage's outputs, "nothing to be done" on a second run, and a partial re-run after one
 descriptor's parameters change.
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from workflow_copy import copy_workflow
+from workflow_copy import clone_run, copy_workflow
 
 pytestmark = pytest.mark.slow
 
@@ -32,12 +32,9 @@ def snakemake(workdir: Path, *args: str, timeout: int = 600) -> subprocess.Compl
 
 
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory, repo_root) -> Path:
-    target = tmp_path_factory.mktemp("workflow")
-    copy_workflow(target)
-    first = snakemake(target)
-    (target / "first_run.log").write_text(first.stdout + first.stderr, encoding="utf-8")
-    return target
+def workdir(tmp_path_factory, small_workflow_run) -> Path:
+    """This module's own copy of the session's small run (its tests change files and re-run)."""
+    return clone_run(small_workflow_run, tmp_path_factory.mktemp("workflow") / "run")
 
 
 def job_counts(stdout: str) -> dict[str, int]:
