@@ -89,3 +89,36 @@ def test_a_holdout_dataset_gets_train_and_test_arffs_weka_can_use(tmp_path):
         weka = subprocess.run(["java", "-cp", str(WEKA_JAR), "weka.classifiers.trees.J48", "-U", "-t", str(train),
                                "-T", str(test), "-v", "-o"], capture_output=True, text=True, timeout=300, check=False)
         assert "Correctly Classified Instances" in weka.stdout, weka.stdout[-2000:] + weka.stderr[-2000:]
+
+
+@pytest.mark.skipif(not WEKA_JAR.is_file(), reason="Weka is not installed (apt-get install default-jre-headless weka)")
+def test_holdout_parity_trains_both_sides_on_the_train_rows_and_tests_on_the_test_rows(tmp_path):
+    """Three overlapping classes along one attribute: Weka's J48 and cloudsig's tree, each
+    trained on the train rows, agree with each other and are well above chance on the test rows;
+    cloudsig's figure is the one of a plain fit on the train rows (not a cross-validation)."""
+    from cloudsig.bench.weka import holdout_parity_report
+    from cloudsig.features.matrices import write_arff
+    from cloudsig.learning.models import attribute_columns, build_model, encode_features
+
+    rng = np.random.default_rng(3)
+    labels = np.repeat(["a", "b", "c"], 40)
+    frame = pd.DataFrame({"object_id": [f"o{i}" for i in range(len(labels))], "label": labels,
+                          "split": np.tile(np.repeat(["train", "test"], [30, 10]), 3),
+                          "size_class": "medium",
+                          "symmetry": np.repeat([0.0, 1.0, 2.0], 40) + rng.normal(0, 0.3, len(labels))})
+    frame.to_parquet(tmp_path / "v.parquet", index=False)
+    for part in ("train", "test"):
+        write_arff(frame[frame["split"] == part], tmp_path / f"v.{part}.arff", "v", labels=["a", "b", "c"])
+    matrices = {"v": (tmp_path / "v.parquet", tmp_path / "v.train.arff", tmp_path / "v.test.arff")}
+
+    report = holdout_parity_report(WEKA_JAR, matrices, ["tree"], [1], tmp_path / "parity")
+
+    (row,) = pd.read_csv(tmp_path / "parity.runs.csv").to_dict("records")
+    assert row["weka_accuracy"] >= 80 and row["cloudsig_accuracy"] >= 80
+    assert abs(row["weka_accuracy"] - row["cloudsig_accuracy"]) <= 10
+    train, test = frame[frame["split"] == "train"], frame[frame["split"] == "test"]
+    columns = attribute_columns(frame)
+    tree = build_model("tree", None, len(columns), 3, 1).fit(encode_features(train, columns), train["label"])
+    direct = 100 * np.mean(tree.predict(encode_features(test, columns)) == test["label"].to_numpy())
+    assert row["cloudsig_accuracy"] == pytest.approx(direct)
+    assert "(v: 30)" in report.read_text()

@@ -270,16 +270,22 @@ def _fuzz(args: argparse.Namespace) -> int:
 
 
 def _weka_parity(args: argparse.Namespace) -> int:
-    from cloudsig.bench.weka import parity_report
+    from cloudsig.bench.weka import holdout_parity_report, parity_report
 
     folder = Path(args.matrices)
-    matrices = {v: (folder / f"{v}.parquet", folder / f"{v}.arff") for v in args.vectors}
+    arffs = (".train.arff", ".test.arff") if args.holdout else (".arff",)
+    matrices = {v: (folder / f"{v}.parquet", *(folder / f"{v}{a}" for a in arffs)) for v in args.vectors}
     missing = [str(p) for pair in matrices.values() for p in pair if not p.is_file()]
     if missing or not Path(args.jar).is_file():
         print(f"cloudsig weka-parity: missing {', '.join(missing or [args.jar])} "
               "(run `snakemake -j2 matrices`; Weka: `apt-get install weka`)", file=sys.stderr)
         return 2
-    report = parity_report(args.jar, matrices, args.models, args.seeds, args.fold_models, Path(args.output))
+    if args.holdout:
+        report = holdout_parity_report(args.jar, matrices, args.models, args.seeds,
+                                       Path(args.output or "results/reports/weka_parity_holdout"))
+    else:
+        report = parity_report(args.jar, matrices, args.models, args.seeds, args.fold_models,
+                               Path(args.output or "results/reports/weka_parity"))
     print(f"weka parity -> {report}")
     return 0
 
@@ -374,7 +380,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fold-models", nargs="+", default=["tree", "forest"], help="models compared fold by fold")
     p.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3, 4, 5],
                    help="cross-validation seeds, the same on both sides (default: %(default)s)")
-    p.add_argument("--output", default="results/reports/weka_parity", help="report stem (default: %(default)s)")
+    p.add_argument("--holdout", action="store_true",
+                   help="train on the split's train rows and test on its test rows (the <vector>.train.arff "
+                        "and .test.arff of a dataset with a train/test split) instead of cross-validating")
+    p.add_argument("--output", default=None,
+                   help="report stem (default: results/reports/weka_parity, or weka_parity_holdout with --holdout)")
     p.set_defaults(func=_weka_parity)
     return parser
 

@@ -12,7 +12,9 @@ beside cloudsig's own runs of the same models on the same data (Chapter 5 was do
   ``StratifiedRemoveFolds`` builds the folds exactly as its cross-validation does), so that
   cloudsig's Weka-faithful fold assignment can be checked against Weka itself.
 - :func:`parity` puts repeated cross-validation of both sides in one table, with the spread
-  over seeds that tells a real difference from fold noise.
+  over seeds that tells a real difference from fold noise; :func:`holdout_parity` does the same
+  for a dataset with a train/test split (ModelNet10's), both sides trained on the train rows
+  and tested on the test rows.
 
 Weka 3.6 is Debian's ``weka`` package; the jar's path is an argument (the command line's
 default is Debian's ``/usr/share/java/weka.jar``).
@@ -30,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["parity", "parity_summary", "run_weka_cv", "run_weka_split", "weka_classifier", "weka_folds"]
+__all__ = ["holdout_parity", "holdout_parity_report", "parity", "parity_summary", "run_weka_cv", "run_weka_split", "weka_classifier", "weka_folds"]
 
 _CLASSES = {
     "tree": "weka.classifiers.trees.J48",
@@ -157,11 +159,16 @@ def weka_folds(jar: str | Path, frame: Any, folds: int = 10, seed: int = 1) -> n
 
 
 def _cloudsig_cv(frame: Any, model: str, hyperparameters: Mapping[str, Any] | None, folds: int, seed: int) -> dict:
+    return _cloudsig_run(frame, model, hyperparameters,
+                         {"protocol": "cv", "folds": folds, "repeats": 1, "seed": seed, "stratification": "weka"})
+
+
+def _cloudsig_run(frame: Any, model: str, hyperparameters: Mapping[str, Any] | None,
+                  evaluation: Mapping[str, Any]) -> dict:
     from cloudsig.learning.evaluation import run_model
 
     start = time.perf_counter()
-    metrics, _ = run_model(frame, model, hyperparameters,
-                           {"protocol": "cv", "folds": folds, "repeats": 1, "seed": seed, "stratification": "weka"})
+    metrics, _ = run_model(frame, model, hyperparameters, evaluation)
     return {"accuracy": 100.0 * float(metrics["accuracy"]),  # run_model's accuracy is a fraction
             "weighted_roc_auc": float(metrics["weighted_roc_auc"]), "time_s": time.perf_counter() - start}
 
@@ -182,6 +189,33 @@ def parity(
             for seed in seeds:
                 weka = run_weka_cv(jar, arff, model, hyperparameters, folds, seed)
                 ours = _cloudsig_cv(frame, model, hyperparameters, folds, seed)
+                rows.append({"vector": vector, "model": model, "seed": seed,
+                             **{f"weka_{k}": v for k, v in weka.items()},
+                             **{f"cloudsig_{k}": v for k, v in ours.items()}})
+    return rows
+
+
+def holdout_parity(
+    jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path, str | Path]], models: Sequence[str],
+    seeds: Sequence[int] = (1,), hyperparameters: Mapping[str, Any] | None = None,
+) -> list[dict[str, Any]]:
+    """One row per vector, model and seed: Weka and cloudsig each train ``model`` on the train
+    rows and test it on the test rows; accuracy (%), weighted ROC area and time of both.
+
+    ``matrices`` maps a vector to its Parquet matrix (with a ``split`` column) and its train and
+    test ARFF halves, which hold the Parquet's train and test rows. The test rows are the same
+    for both sides, so a seed changes only the learners' own randomness (bootstrap samples,
+    random features, initial weights); J48 has none.
+    """
+    import pandas as pd
+
+    rows = []
+    for vector, (parquet, train_arff, test_arff) in matrices.items():
+        frame = pd.read_parquet(parquet)
+        for model in models:
+            for seed in seeds:
+                weka = run_weka_split(jar, train_arff, test_arff, model, hyperparameters, seed)
+                ours = _cloudsig_run(frame, model, hyperparameters, {"protocol": "holdout", "seed": seed})
                 rows.append({"vector": vector, "model": model, "seed": seed,
                              **{f"weka_{k}": v for k, v in weka.items()},
                              **{f"cloudsig_{k}": v for k, v in ours.items()}})
@@ -285,4 +319,32 @@ def parity_report(
                      markdown_table(means.reset_index()), "", markdown_table(folds)]
     path = output.with_suffix(".md")
     atomic_write_text(path, "\n".join(sections) + "\n")
+    return path
+
+
+def holdout_parity_report(
+    jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path, str | Path]], models: Sequence[str],
+    seeds: Sequence[int], output: Path,
+) -> Path:
+    """Run :func:`holdout_parity`; write ``<output>.csv`` (summary), ``<output>.runs.csv`` and
+    ``<output>.md``; return the last."""
+    import pandas as pd
+
+    from cloudsig.atomic import atomic_write_text
+    from cloudsig.figures.tables import to_markdown
+
+    output.parent.mkdir(parents=True, exist_ok=True)
+    rows = holdout_parity(jar, matrices, models, seeds)
+    summary = parity_summary(rows)
+    pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
+    summary.to_csv(output.with_suffix(".csv"), index=False)
+    n_test = {vector: int((pd.read_parquet(parquet, columns=["split"])["split"] == "test").sum())
+              for vector, (parquet, _, _) in matrices.items()}
+    heading = (f"## Train/test split (accuracy %, mean and sd over seeds {', '.join(map(str, seeds))}; "
+               "delta = cloudsig - Weka; noise = its standard error over seeds)")
+    rows_tested = ", ".join(f"{v}: {n}" for v, n in n_test.items())
+    text = "\n".join([heading, "", f"Both sides train on the train rows and test on the same test rows ({rows_tested}).",
+                      "", to_markdown(summary.round(2)).rstrip("\n"), ""])
+    path = output.with_suffix(".md")
+    atomic_write_text(path, text)
     return path
