@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import pickle
 import warnings
 import zipfile
@@ -18,6 +19,7 @@ from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import MinMaxScaler
 from sklearn.tree import DecisionTreeClassifier
 
+from cloudsig.caveats import CloudsigWarning
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
 from cloudsig.learning.evaluation import (
@@ -145,6 +147,34 @@ def test_gradient_boosting_is_deterministic_and_learns(small):
     pd.testing.assert_frame_equal(pred_a, pred_b)
     assert metrics_a["accuracy"] == metrics_b["accuracy"]
     assert metrics_a["accuracy"] > 3 / small["label"].nunique()  # well above chance on a learnable signal
+
+
+def test_gradient_boosting_warns_when_its_training_rows_cannot_fill_two_leaves():
+    """24 rows under 4-fold CV train on 18, fewer than two leaves of 20: no tree can split, the
+    model predicts the class prior (the first of three equal classes), and the run says so."""
+    tiny = synthetic_matrix(n_classes=3, per_class=8)
+    with pytest.warns(CloudsigWarning, match=r"18 training rows and min_samples_leaf 20 \(a split needs 40\)"):
+        metrics, _ = run_model(tiny, "gradient_boosting", None, {"folds": 4, "seed": 1})
+    assert metrics["accuracy"] == pytest.approx(1 / 3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CloudsigWarning)
+        smaller_leaves, _ = run_model(tiny, "gradient_boosting", {"gradient_boosting": {"min_samples_leaf": 3}},
+                                      {"folds": 4, "seed": 1})
+        run_model(tiny, "tree", None, {"folds": 4, "seed": 1})
+    assert smaller_leaves["accuracy"] > 0.5
+
+
+def test_the_rule_glue_prints_a_cloudsig_warning_to_the_log_and_the_terminal(repo_root, monkeypatch):
+    monkeypatch.syspath_prepend(str(repo_root / "workflow/scripts"))
+    import _glue
+
+    monkeypatch.setattr(warnings, "showwarning", warnings.showwarning)
+    log, terminal = io.StringIO(), io.StringIO()
+    _glue.echo_cloudsig_warnings("model_run", log, terminal)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.warn("it predicts the class prior", CloudsigWarning, stacklevel=1)
+    assert log.getvalue() == terminal.getvalue() == "cloudsig warning in rule model_run: it predicts the class prior\n"
 
 
 # ------------------------------------------------------------------------------ J48

@@ -4,10 +4,13 @@ and one-line error messages.
 A :class:`cloudsig.errors.CloudsigError` (bad input, bad config) is printed as one line to the
 job's log and to the terminal, and the job exits with status 1; Snakemake then removes the
 job's outputs, so no partial file is left. Any other exception keeps its traceback in the log.
+A :class:`cloudsig.caveats.CloudsigWarning` (a run that completes but probably not as meant) is
+printed as one line to both as well; other warnings go to the log only.
 """
 
 import sys
 import traceback
+import warnings
 from pathlib import Path
 
 #: The repository's package: jobs import cloudsig from here, so that a job in Snakemake's conda
@@ -17,11 +20,28 @@ if REPOSITORY_SRC.is_dir() and str(REPOSITORY_SRC) not in sys.path:
     sys.path.insert(0, str(REPOSITORY_SRC))
 
 
+def echo_cloudsig_warnings(rule, log, terminal):
+    """Show each CloudsigWarning as one line on ``log`` and ``terminal``; other warnings as before."""
+    from cloudsig.caveats import CloudsigWarning
+
+    default = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if not issubclass(category, CloudsigWarning):
+            return default(message, category, filename, lineno, file, line)
+        for stream in (log, terminal):
+            print(f"cloudsig warning in rule {rule}: {message}", file=stream)
+        return None
+
+    warnings.showwarning = show
+
+
 def run(snakemake, main):
     """Redirect stderr to the rule's log, call ``main(snakemake)``, report errors in one line."""
     terminal = sys.__stderr__
     log = open(snakemake.log[0], "w", encoding="utf-8")
     sys.stderr = log
+    echo_cloudsig_warnings(snakemake.rule, log, terminal)
     try:
         main(snakemake)
     except Exception as error:  # noqa: BLE001 - re-reported below, never swallowed

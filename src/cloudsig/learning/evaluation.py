@@ -10,6 +10,7 @@ supports a hold-out protocol (the dataset's own train/test split, as ModelNet re
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -19,6 +20,8 @@ import pandas as pd
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
+from cloudsig.catalog.models import MODELS as CATALOG_MODELS
+from cloudsig.caveats import CloudsigWarning
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.boosting import AdaBoostM1
 from cloudsig.learning.columns import attribute_columns, encode_features
@@ -30,6 +33,7 @@ from cloudsig.learning.models import (
     mlp_hidden_units,
     resolve_hyperparameters,
     stacking_parts,
+    too_few_rows_to_learn,
 )
 from cloudsig.learning.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
 
@@ -305,7 +309,7 @@ def run_model(
         """Probabilities of rows ``te`` (columns ``classes``) from a fit on rows ``tr``."""
         if shared:
             layer = _layer_for(base_layers, key, tr, te)
-            _, meta, _ = stacking_parts(model_name.split("_", 1)[1], hp, n_attr, n_cls, s)
+            _, meta, _ = stacking_parts(CATALOG_MODELS[model_name].base, hp, n_attr, n_cls, s)
             proba, proba_classes, meta_time = meta_fit_predict(meta, layer)
             return _in_class_order(proba, proba_classes, classes), None, layer.fit_time_s + meta_time
         t0 = time.perf_counter()
@@ -317,6 +321,9 @@ def run_model(
     fold_models_n: list[int] = []
     records = []
     full_fit, *fold_fits = problem.fit_plan()
+    reason = too_few_rows_to_learn(model_name, hp, min(len(tr) for _, tr, _, _ in (full_fit, *fold_fits)))
+    if reason is not None:
+        warnings.warn(reason, CloudsigWarning, stacklevel=2)
     with threadpool_limits(limits=int(n_threads)):
         proba, full_model, build_time = fit_predict(*full_fit)
         t1 = time.perf_counter()

@@ -80,6 +80,7 @@ __all__ = [
     "mlp_hidden_units",
     "resolve_hyperparameters",
     "stacking_parts",
+    "too_few_rows_to_learn",
     "weka_cv_fold_ids",
 ]
 
@@ -305,9 +306,10 @@ def build_model(
         raise TypeError("seed must be an int")
     seed = int(seed)
     hp = resolve_hyperparameters(hyper)
-    if CATALOG_MODELS[name].family in ("primitive", "beyond"):
+    entry = CATALOG_MODELS[name]
+    kind, base_name = entry.family, entry.base
+    if kind in ("primitive", "beyond"):
         return _primitive(name, hp, n_attributes, n_classes, seed)
-    kind, base_name = name.split("_", 1)
     if kind == "bagging":
         b = hp["bagging"]
         return BaggingClassifier(
@@ -337,6 +339,23 @@ def build_model(
             passthrough=False,
         )
     raise ConfigError("learning.models", f"unknown model '{name}'")
+
+
+def too_few_rows_to_learn(name: str, hyper: Mapping[str, Any] | None, n_training_rows: int) -> str | None:
+    """Why ``name`` cannot learn anything from ``n_training_rows`` rows, or None if it can.
+
+    Gradient boosting grows no tree with fewer than two leaves of ``min_samples_leaf`` rows, and
+    then predicts the class prior whatever the features. The twelve models of Section 5.2 split
+    from four rows (leaves of two), so they are not checked.
+    """
+    if name != "gradient_boosting":
+        return None
+    leaf = int(resolve_hyperparameters(hyper)["gradient_boosting"]["min_samples_leaf"])
+    if n_training_rows >= 2 * leaf:
+        return None
+    return (f"gradient_boosting cannot split with {n_training_rows} training rows and min_samples_leaf {leaf} "
+            f"(a split needs {2 * leaf}): it predicts the class prior; lower "
+            "learning.hyperparameters.gradient_boosting.min_samples_leaf or use a model of the study")
 
 
 def stacking_parts(
