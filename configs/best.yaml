@@ -28,6 +28,8 @@ descriptors:
 #   forest gets 0.723 (FP) / 0.737 (GSP) and boosting 0.643 / 0.653. For such data add
 #   learning: {models: [forest], hyperparameters: {forest: {n_estimators: 500}}} in a later
 #   --configfile, or re-select on the training rows with benchmarks/select_recognizer.py.
+#   Below 40 training rows (two leaves of min_samples_leaf 20) it cannot split at all and
+#   predicts the class prior; the run then warns ("cloudsig warning in rule model_run").
 learning:
   models: [gradient_boosting]
   hyperparameters:

@@ -173,7 +173,8 @@ def test_the_rule_glue_prints_a_cloudsig_warning_to_the_log_and_the_terminal(rep
     _glue.echo_cloudsig_warnings("model_run", log, terminal)
     with warnings.catch_warnings():
         warnings.simplefilter("always")
-        warnings.warn("it predicts the class prior", CloudsigWarning, stacklevel=1)
+        for _ in range(3):  # an impact analysis fits the same model many times
+            warnings.warn("it predicts the class prior", CloudsigWarning, stacklevel=1)
     assert log.getvalue() == terminal.getvalue() == "cloudsig warning in rule model_run: it predicts the class prior\n"
 
 

@@ -21,16 +21,20 @@ if REPOSITORY_SRC.is_dir() and str(REPOSITORY_SRC) not in sys.path:
 
 
 def echo_cloudsig_warnings(rule, log, terminal):
-    """Show each CloudsigWarning as one line on ``log`` and ``terminal``; other warnings as before."""
+    """Show each CloudsigWarning once per job, as one line on ``log`` and ``terminal``; other
+    warnings as before."""
     from cloudsig.caveats import CloudsigWarning
 
     default = warnings.showwarning
+    shown = set()
 
     def show(message, category, filename, lineno, file=None, line=None):
         if not issubclass(category, CloudsigWarning):
             return default(message, category, filename, lineno, file, line)
-        for stream in (log, terminal):
-            print(f"cloudsig warning in rule {rule}: {message}", file=stream)
+        if str(message) not in shown:
+            shown.add(str(message))
+            for stream in (log, terminal):
+                print(f"cloudsig warning in rule {rule}: {message}", file=stream)
         return None
 
     warnings.showwarning = show
