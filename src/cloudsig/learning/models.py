@@ -345,8 +345,8 @@ def too_few_rows_to_learn(name: str, hyper: Mapping[str, Any] | None, n_training
     """Why ``name`` cannot learn anything from ``n_training_rows`` rows, or None if it can.
 
     Gradient boosting grows no tree with fewer than two leaves of ``min_samples_leaf`` rows, and
-    then predicts the class prior whatever the features. The twelve models of Section 5.2 split
-    from four rows (leaves of two), so they are not checked.
+    then predicts the class prior whatever the features. The twelve models of Section 5.2 are not
+    checked: their trees split from four rows (leaves of two), and the network trains on any.
     """
     if name != "gradient_boosting":
         return None
