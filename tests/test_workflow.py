@@ -1,8 +1,8 @@
 """The workflow end to end on the small configuration, in a temporary copy of the repository.
 
-One run (6 classes x 4 objects, 1 500 points; a copy of the session's ``small_workflow_run``) feeds the checks: the DAG, every
-stage's outputs, "nothing to be done" on a second run, and a partial re-run after one
-descriptor's parameters change.
+One run (6 classes x 4 objects, 1 500 points; a copy of the session's ``small_workflow_run``)
+feeds the checks: the DAG, every stage's outputs, "nothing to be done" on a second run, and a
+partial re-run after one descriptor's parameters change.
 """
 
 from __future__ import annotations

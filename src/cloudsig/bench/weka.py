@@ -173,6 +173,12 @@ def _cloudsig_run(frame: Any, model: str, hyperparameters: Mapping[str, Any] | N
             "weighted_roc_auc": float(metrics["weighted_roc_auc"]), "time_s": time.perf_counter() - start}
 
 
+def _paired_row(vector: str, model: str, seed: int, weka: Mapping[str, float], ours: Mapping[str, float]) -> dict:
+    """One row of a parity table: both sides' figures, prefixed ``weka_`` and ``cloudsig_``."""
+    return {"vector": vector, "model": model, "seed": seed,
+            **{f"weka_{k}": v for k, v in weka.items()}, **{f"cloudsig_{k}": v for k, v in ours.items()}}
+
+
 def parity(
     jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path]], models: Sequence[str],
     seeds: Sequence[int] = (1, 2, 3, 4, 5), hyperparameters: Mapping[str, Any] | None = None, folds: int = 10,
@@ -189,9 +195,7 @@ def parity(
             for seed in seeds:
                 weka = run_weka_cv(jar, arff, model, hyperparameters, folds, seed)
                 ours = _cloudsig_cv(frame, model, hyperparameters, folds, seed)
-                rows.append({"vector": vector, "model": model, "seed": seed,
-                             **{f"weka_{k}": v for k, v in weka.items()},
-                             **{f"cloudsig_{k}": v for k, v in ours.items()}})
+                rows.append(_paired_row(vector, model, seed, weka, ours))
     return rows
 
 
@@ -216,9 +220,7 @@ def holdout_parity(
             for seed in seeds:
                 weka = run_weka_split(jar, train_arff, test_arff, model, hyperparameters, seed)
                 ours = _cloudsig_run(frame, model, hyperparameters, {"protocol": "holdout", "seed": seed})
-                rows.append({"vector": vector, "model": model, "seed": seed,
-                             **{f"weka_{k}": v for k, v in weka.items()},
-                             **{f"cloudsig_{k}": v for k, v in ours.items()}})
+                rows.append(_paired_row(vector, model, seed, weka, ours))
     return rows
 
 
