@@ -3,6 +3,9 @@ VENV ?= .venv
 STAMP := $(VENV)/.cloudsig-installed
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 JOBS ?= 2
+# pytest-xdist workers of `make test`: whole test modules go to the workers (--dist loadscope),
+# so a module's fixtures run once. TEST_JOBS=0 runs the suite in one process.
+TEST_JOBS ?= $(JOBS)
 
 .PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz weka-parity lint clean dry-run
 
@@ -16,7 +19,7 @@ reproduce: $(STAMP)  ## set up and run the whole study on the embedded dataset
 	snakemake -j$(JOBS)
 
 test: $(STAMP)  ## set up and run the test suite (includes the small end-to-end workflow)
-	python -m pytest -m "not cluster" -q
+	python -m pytest -m "not cluster" -q -n $(TEST_JOBS) --dist loadscope
 
 test-fast: $(STAMP)
 	python -m pytest -m "not slow and not cluster" -q

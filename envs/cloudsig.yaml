@@ -1,8 +1,8 @@
 # Conda environment of the workflow's jobs (`snakemake --use-conda`; every rule names it).
 # It carries what the jobs import, pinned to the versions of requirements.txt: the scientific
 # stack, skops, pyyaml, jsonschema, tqdm, and snakemake itself (a job unpickles the `snakemake`
-# object its script receives). Not here: the SLURM executor plugins and pytest, which only the
-# process that runs `snakemake` or the tests needs. cloudsig is not installed into it either:
+# object its script receives). Not here: the SLURM executor plugins, pytest and pytest-xdist,
+# which only the process that runs `snakemake` or the tests needs. cloudsig is not installed into it either:
 # the jobs' glue (workflow/scripts/_glue.py) imports it from this repository's src/, the code
 # whose digest decided what to re-run, wherever Snakemake keeps its copy of this file.
 name: cloudsig

@@ -12,7 +12,8 @@ import pytest
 import yaml
 
 #: What only the `snakemake` process or the tests need, never a job.
-NOT_FOR_JOBS = {"snakemake-executor-plugin-slurm", "snakemake-executor-plugin-slurm-jobstep", "pytest"}
+NOT_FOR_JOBS = {"snakemake-executor-plugin-slurm", "snakemake-executor-plugin-slurm-jobstep", "pytest",
+                "pytest-xdist", "execnet"}
 
 
 def _name(requirement: str) -> str:
