@@ -125,6 +125,38 @@ def test_the_run_shows_the_per_object_progress_and_ends_with_a_summary_line(work
     assert "cloudsig: 24/24 objects have features" in log
 
 
+#: The rules of the reports on the method (workflow/rules/reports.smk and the invariance report).
+REPORT_RULES = {"stability_part", "stability", "fig_stability", "invariance_object", "invariance",
+                "ablation_setting", "ablation", "fig_ablation"}
+
+
+def job_priorities(log: str) -> list[tuple[str, str, float]]:
+    """``(rule, wildcards, priority)`` of every job in a Snakemake log (0 where none is printed)."""
+    jobs = []
+    for block in re.split(r"^(?=(?:local)?rule \w+:$)", log, flags=re.MULTILINE):
+        header = re.match(r"(?:local)?rule (\w+):$", block, flags=re.MULTILINE)
+        if header is None:
+            continue
+        body = block.split("\n\n")[0]
+        wildcards = re.search(r"^\s+wildcards: (.*)$", body, flags=re.MULTILINE)
+        priority = re.search(r"^\s+priority: (\S+)$", body, flags=re.MULTILINE)
+        jobs.append((header.group(1), wildcards.group(1) if wildcards else "",
+                     float(priority.group(1)) if priority else 0.0))
+    return jobs
+
+
+def test_the_study_goes_before_the_reports_and_the_costliest_ablation_setting_first(workdir):
+    jobs = job_priorities((workdir / "first_run.log").read_text(encoding="utf-8"))
+    study = {rule: p for rule, _, p in jobs if rule not in REPORT_RULES | {"all"}}
+    assert {"features_b_car_001", "matrix", "model_run", "impact_analysis", "fig_models"} <= set(study)
+    assert set(study.values()) == {10.0}
+    assert {p for rule, _, p in jobs if rule in REPORT_RULES - {"ablation_setting"}} == {0.0}
+    ablation = [(w, p) for rule, w, p in jobs if rule == "ablation_setting"]
+    assert len(ablation) == 2 and all(1 <= p < 2 for _, p in ablation)
+    by_cost = sorted(ablation, key=lambda job: float(re.search(r"rate([0-9.]+)_", job[0]).group(1)))
+    assert [p for _, p in by_cost] == sorted(p for _, p in ablation)
+
+
 @pytest.mark.parametrize("vector", ["fourier_polynomial", "gaussian_sinusoid_polynomial"])
 def test_the_model_card_shows_the_summary_row_of_the_model_that_was_chosen(workdir, vector):
     model = workdir / f"results/models/{vector}.skops"

@@ -37,6 +37,7 @@ for batch in BATCHES:
         resources:
             mem_mb=500 + config["cloud"]["n_points"] // 1000,
             runtime=batch_runtime(batch),
+        priority: STUDY_PRIORITY
         conda:
             "../../envs/cloudsig.yaml"
         script:

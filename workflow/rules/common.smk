@@ -266,6 +266,22 @@ def stability_part_clouds(wildcards):
     return [LAYOUT.cloud.format(object=o) for o, _, _ in stability_part_objects(wildcards)]
 
 
+#: Job priorities. The study's own chain (dataset, clouds, features, matrices, models, impact
+#: analyses, figures) goes first, so its results come early, and the reports on the method
+#: (stability, invariance, ablation) fill the cores it leaves idle. Snakemake prefers the
+#: higher priority among ready jobs; none is negative, which its ILP scheduler would leave idle.
+STUDY_PRIORITY = 10
+
+
+def ablation_priority(wildcards):
+    """Between 1 and 2, the costliest setting (largest population, then most bins) highest:
+    the longest report jobs start first, so the run does not end on one long job."""
+    from cloudsig.learning.ablation import parse_setting
+
+    ordered = sorted(parse_setting(name) for name in ablation_setting_names())
+    return 1 + ordered.index(parse_setting(wildcards.setting)) / len(ordered)
+
+
 def ablation_setting_names():
     from cloudsig.learning.ablation import settings
 

@@ -23,6 +23,7 @@ if SYNTHETIC:
         resources:
             mem_mb=1000,
             runtime=30,
+        priority: STUDY_PRIORITY
         conda:
             "../../envs/cloudsig.yaml"
         script:
@@ -47,6 +48,7 @@ else:
         resources:
             mem_mb=1000,
             runtime=30,
+        priority: STUDY_PRIORITY
         conda:
             "../../envs/cloudsig.yaml"
         script:
@@ -71,6 +73,7 @@ rule contact_sheet:
     resources:
         mem_mb=1000,
         runtime=10,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:

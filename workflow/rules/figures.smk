@@ -34,6 +34,7 @@ rule fig_dataset:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -57,6 +58,7 @@ rule fig_views:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -79,6 +81,7 @@ rule fig_distributions:
     resources:
         mem_mb=1000,
         runtime=10,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -99,6 +102,7 @@ rule fig_poly:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -125,6 +129,7 @@ rule fig_symmetry:
     resources:
         mem_mb=1500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -155,6 +160,7 @@ rule fig_models:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -182,6 +188,7 @@ rule fig_impact:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -210,6 +217,7 @@ rule fig_confusion:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -229,6 +237,7 @@ rule fig_invariance:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -251,6 +260,7 @@ rule table_classes:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -270,6 +280,7 @@ rule table_bounding_boxes:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -291,6 +302,7 @@ rule table_size_classes:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -310,6 +322,7 @@ rule table_feature_vectors:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -329,6 +342,7 @@ rule table_decision_trees:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:

@@ -22,6 +22,7 @@ rule best_models:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -47,6 +48,7 @@ rule attribute_selection:
     resources:
         mem_mb=2000,
         runtime=10,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -76,6 +78,7 @@ rule impact_analysis:
     resources:
         mem_mb=3000,
         runtime=60,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -107,6 +110,7 @@ rule final_model:
     resources:
         mem_mb=3000,
         runtime=30,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:

@@ -23,6 +23,7 @@ rule stacking_base_layer:
     resources:
         mem_mb=1500,
         runtime=60,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -48,6 +49,7 @@ rule model_run:
     resources:
         mem_mb=1500,
         runtime=60,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -69,6 +71,7 @@ rule learning_summary:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:

@@ -21,6 +21,7 @@ rule matrix:
     resources:
         mem_mb=1000,
         runtime=10,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:

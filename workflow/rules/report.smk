@@ -19,6 +19,7 @@ rule reproduction_summary:
     resources:
         mem_mb=1000,
         runtime=5,
+    priority: STUDY_PRIORITY
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -37,6 +38,7 @@ rule config_used:
     resources:
         mem_mb=200,
         runtime=1,
+    priority: STUDY_PRIORITY
     run:
         from cloudsig.figures.tables import write_config
 

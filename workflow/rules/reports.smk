@@ -95,6 +95,7 @@ rule ablation_setting:
         log_path("reports", "ablation_{setting}"),
     benchmark:
         LAYOUT.benchmark("ablation_setting", "{setting}")
+    priority: ablation_priority
     threads: 1
     resources:
         mem_mb=2000 + config["cloud"]["n_points"] // 100,
