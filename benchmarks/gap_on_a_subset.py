@@ -2,10 +2,12 @@
 a stand-in for a small real dataset (a few dozen objects a class) when none is at hand.
 
 The first ``--per-class`` training objects of each class (by object id; all objects where the
-dataset has no split) are taken from a run's ``results/features/``, both feature vectors are
+dataset has no split), chosen as the ablation chooses its objects (``training_documents``,
+``cap_per_class``), are taken from a run's ``results/features/``; both feature vectors are
 built as the workflow builds them, and each of the twelve models of Section 5.2 is evaluated
 with the configuration's hyperparameters and seed by 10-fold cross-validation. It prints one
-JSON line per run, with the machine's load, and the best accuracy of each vector.
+JSON line per run, with the machine's load, and each vector's best model by the workflow's
+rule (``select_best``).
 
     .venv/bin/python benchmarks/gap_on_a_subset.py RUN/results/features --per-class 38
     .venv/bin/python benchmarks/gap_on_a_subset.py RUN/results/features --per-class 20 \\
@@ -26,22 +28,6 @@ import yaml
 VECTORS = ("fourier_polynomial", "gaussian_sinusoid_polynomial")
 
 
-def balanced_subset(documents: list[dict[str, Any]], per_class: int) -> list[dict[str, Any]]:
-    """The first ``per_class`` usable objects of each class, by id, from the training split if
-    the dataset has one."""
-    usable = sorted((d for d in documents if "excluded" not in d), key=lambda d: str(d["object_id"]))
-    if any(d.get("split") == "train" for d in usable):
-        usable = [d for d in usable if d.get("split") == "train"]
-    kept: list[dict[str, Any]] = []
-    counts: dict[str, int] = {}
-    for document in usable:
-        label = str(document["label"])
-        if counts.get(label, 0) < per_class:
-            counts[label] = counts.get(label, 0) + 1
-            kept.append(document)
-    return kept
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("features", type=Path, help="a run's results/features folder")
@@ -52,33 +38,37 @@ def main() -> None:
     parser.add_argument("--folds", type=int, default=10)
     args = parser.parse_args()
 
+    import pandas as pd
+
     from cloudsig.catalog.models import STUDY_MODEL_NAMES
     from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.matrices import build_matrix
+    from cloudsig.learning.ablation import cap_per_class, training_documents
     from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.impact import select_best
     from cloudsig.learning.study import evaluation_settings
 
     config = yaml.safe_load(args.config.read_text(encoding="utf-8"))
-    documents = balanced_subset([read_feature_document(p) for p in sorted(args.features.glob("*.json"))],
-                                args.per_class)
+    documents = [read_feature_document(p) for p in sorted(args.features.glob("*.json"))]
+    documents, _ = training_documents([d for d in documents if "excluded" not in d], {})
+    documents = cap_per_class(documents, args.per_class)
     evaluation = evaluation_settings({"protocol": "cv", "cv": {"folds": args.folds, "repeats": 1}},
                                      int(config["seed"]))
-    best: dict[str, dict[str, Any]] = {}
+    rows: list[dict[str, Any]] = []
     for vector in args.vectors:
         frame, excluded = build_matrix(documents, vector, on_bad_object="skip")
         for model in STUDY_MODEL_NAMES:
             start = time.perf_counter()
             metrics, _ = run_model(frame, model, config["learning"]["hyperparameters"], evaluation)
-            row = {"vector": vector, "model": model, "accuracy": float(metrics["accuracy"]),
-                   "weighted_roc_area": float(metrics["weighted_roc_auc"]), "n_objects": len(frame),
-                   "n_excluded": len(excluded), "seconds": round(time.perf_counter() - start, 2),
-                   "load_average": os.getloadavg()[0]}
-            print(json.dumps(row), flush=True)
-            key = (row["accuracy"], row["weighted_roc_area"])
-            if vector not in best or key > (best[vector]["accuracy"], best[vector]["weighted_roc_area"]):
-                best[vector] = row
-    for vector, row in best.items():
-        print(f"best on {vector}: {row['model']} {row['accuracy']:.3f} ({row['n_objects']} objects)")
+            rows.append({"vector": vector, "model": model, "accuracy": float(metrics["accuracy"]),
+                         "weighted_roc_auc": float(metrics["weighted_roc_auc"]), "n_objects": len(frame),
+                         "n_excluded": len(excluded), "seconds": round(time.perf_counter() - start, 2),
+                         "load_average": os.getloadavg()[0]})
+            print(json.dumps(rows[-1]), flush=True)
+    summary = pd.DataFrame(rows)
+    for vector, model in select_best(summary).items():
+        row = summary[(summary["vector"] == vector) & (summary["model"] == model)].iloc[0]
+        print(f"best on {vector} (the workflow's rule): {model} {row['accuracy']:.3f} ({row['n_objects']} objects)")
 
 
 if __name__ == "__main__":
