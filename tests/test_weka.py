@@ -122,3 +122,27 @@ def test_holdout_parity_trains_both_sides_on_the_train_rows_and_tests_on_the_tes
     direct = 100 * np.mean(tree.predict(encode_features(test, columns)) == test["label"].to_numpy())
     assert row["cloudsig_accuracy"] == pytest.approx(direct)
     assert "(v: 30)" in report.read_text()
+    assert "bagging 10 and boosting 10 members" in report.read_text()
+
+
+def test_weka_parity_ensemble_size_reaches_both_sides_bagging_and_boosting(tmp_path, monkeypatch):
+    """``cloudsig weka-parity --ensemble-size N`` runs the bagging and boosting models of both
+    sides with N members: it hands the report N for both families, over the other defaults."""
+    from cloudsig.bench import weka
+    from cloudsig.cli import main
+
+    for name in ("v.parquet", "v.train.arff", "v.test.arff", "weka.jar"):
+        (tmp_path / name).write_text("")
+    received = {}
+
+    def fake_report(jar, matrices, models, seeds, output, hyperparameters=None):
+        received.update(models=models, hyperparameters=hyperparameters)
+        return output.with_suffix(".md")
+
+    monkeypatch.setattr(weka, "holdout_parity_report", fake_report)
+    assert main(["weka-parity", "--holdout", "--jar", str(tmp_path / "weka.jar"), "--matrices", str(tmp_path),
+                 "--vectors", "v", "--models", "boosting_tree", "--ensemble-size", "100"]) == 0
+    assert received["hyperparameters"] == {"bagging": {"n_estimators": 100}, "boosting": {"n_estimators": 100}}
+    assert weka_classifier("bagging_tree", received["hyperparameters"])[:7] == [
+        "weka.classifiers.meta.Bagging", "-P", "100", "-S", "1", "-I", "100"]
+    assert weka._ensemble_sizes(received["hyperparameters"]) == "bagging 100 and boosting 100 members"

@@ -280,12 +280,15 @@ def _weka_parity(args: argparse.Namespace) -> int:
         print(f"cloudsig weka-parity: missing {', '.join(missing or [args.jar])} "
               "(run `snakemake -j2 matrices`; Weka: `apt-get install weka`)", file=sys.stderr)
         return 2
+    hyperparameters = None
+    if args.ensemble_size is not None:
+        hyperparameters = {family: {"n_estimators": args.ensemble_size} for family in ("bagging", "boosting")}
     if args.holdout:
         report = holdout_parity_report(args.jar, matrices, args.models, args.seeds,
-                                       Path(args.output or "results/reports/weka_parity_holdout"))
+                                       Path(args.output or "results/reports/weka_parity_holdout"), hyperparameters)
     else:
         report = parity_report(args.jar, matrices, args.models, args.seeds, args.fold_models,
-                               Path(args.output or "results/reports/weka_parity"))
+                               Path(args.output or "results/reports/weka_parity"), hyperparameters)
     print(f"weka parity -> {report}")
     return 0
 
@@ -383,6 +386,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--holdout", action="store_true",
                    help="train on the split's train rows and test on its test rows (the <vector>.train.arff "
                         "and .test.arff of a dataset with a train/test split) instead of cross-validating")
+    p.add_argument("--ensemble-size", type=_positive, default=None, metavar="N",
+                   help="members of the bagging and boosting models on both sides (Weka's -I; "
+                        "default: the study's 10)")
     p.add_argument("--output", default=None,
                    help="report stem (default: results/reports/weka_parity, or weka_parity_holdout with --holdout)")
     p.set_defaults(func=_weka_parity)

@@ -282,12 +282,22 @@ def per_fold(
     return rows
 
 
+def _ensemble_sizes(hyperparameters: Mapping[str, Any] | None) -> str:
+    """The members of the bagging and boosting models, for a report's heading."""
+    from cloudsig.learning.models import resolve_hyperparameters
+
+    hp = resolve_hyperparameters(hyperparameters)
+    return f"bagging {hp['bagging']['n_estimators']} and boosting {hp['boosting']['n_estimators']} members"
+
+
 def parity_report(
     jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path]], models: Sequence[str],
     seeds: Sequence[int], fold_models: Sequence[str], output: Path,
+    hyperparameters: Mapping[str, Any] | None = None,
 ) -> Path:
-    """Run :func:`parity`, the fold check and :func:`per_fold`; write ``<output>.csv`` (summary),
-    ``<output>.runs.csv``, ``<output>_<vector>_folds.csv`` and ``<output>.md``; return the last."""
+    """Run :func:`parity` (with ``hyperparameters`` over the defaults), the fold check and
+    :func:`per_fold`; write ``<output>.csv`` (summary), ``<output>.runs.csv``,
+    ``<output>_<vector>_folds.csv`` and ``<output>.md``; return the last."""
     import pandas as pd
 
     from cloudsig.atomic import atomic_write_text
@@ -298,12 +308,13 @@ def parity_report(
         return to_markdown(frame.round(2)).rstrip("\n")
 
     output.parent.mkdir(parents=True, exist_ok=True)
-    rows = parity(jar, matrices, models, seeds)
+    rows = parity(jar, matrices, models, seeds, hyperparameters)
     summary = parity_summary(rows)
     pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
     summary.to_csv(output.with_suffix(".csv"), index=False)
     sections = [f"## Repeated 10-fold cross-validation (accuracy %, mean and sd over seeds "
-                f"{', '.join(map(str, seeds))}; delta = cloudsig - Weka; noise = its standard error)",
+                f"{', '.join(map(str, seeds))}; delta = cloudsig - Weka; noise = its standard error; "
+                f"{_ensemble_sizes(hyperparameters)})",
                 "", markdown_table(summary)]
     for vector, (parquet, _) in matrices.items():
         frame = pd.read_parquet(parquet)
@@ -326,24 +337,24 @@ def parity_report(
 
 def holdout_parity_report(
     jar: str | Path, matrices: Mapping[str, tuple[str | Path, str | Path, str | Path]], models: Sequence[str],
-    seeds: Sequence[int], output: Path,
+    seeds: Sequence[int], output: Path, hyperparameters: Mapping[str, Any] | None = None,
 ) -> Path:
-    """Run :func:`holdout_parity`; write ``<output>.csv`` (summary), ``<output>.runs.csv`` and
-    ``<output>.md``; return the last."""
+    """Run :func:`holdout_parity` (with ``hyperparameters`` over the defaults); write
+    ``<output>.csv`` (summary), ``<output>.runs.csv`` and ``<output>.md``; return the last."""
     import pandas as pd
 
     from cloudsig.atomic import atomic_write_text
     from cloudsig.figures.tables import to_markdown
 
     output.parent.mkdir(parents=True, exist_ok=True)
-    rows = holdout_parity(jar, matrices, models, seeds)
+    rows = holdout_parity(jar, matrices, models, seeds, hyperparameters)
     summary = parity_summary(rows)
     pd.DataFrame(rows).to_csv(output.with_suffix(".runs.csv"), index=False)
     summary.to_csv(output.with_suffix(".csv"), index=False)
     n_test = {vector: int((pd.read_parquet(parquet, columns=["split"])["split"] == "test").sum())
               for vector, (parquet, _, _) in matrices.items()}
     heading = (f"## Train/test split (accuracy %, mean and sd over seeds {', '.join(map(str, seeds))}; "
-               "delta = cloudsig - Weka; noise = its standard error over seeds)")
+               f"delta = cloudsig - Weka; noise = its standard error over seeds; {_ensemble_sizes(hyperparameters)})")
     rows_tested = ", ".join(f"{v}: {n}" for v, n in n_test.items())
     text = "\n".join([heading, "", f"Both sides train on the train rows and test on the same test rows ({rows_tested}).",
                       "", to_markdown(summary.round(2)).rstrip("\n"), ""])
