@@ -85,9 +85,9 @@ learning:
   hyperparameters:
     tree: {criterion: entropy, min_samples_leaf: 2, collapse: true}
     mlp: {hidden: a, learning_rate: 0.3, momentum: 0.2, epochs: 500, batch_size: 32, implementation: numpy}
-    forest: {n_estimators: 10, max_features: log2+1}
-    bagging: {n_estimators: 10, max_samples: 1.0}
-    boosting: {n_estimators: 10}
+    forest: {n_estimators: 10, max_features: log2+1}   # the text's 10 trees (5.2.1)
+    bagging: {n_estimators: 10, max_samples: 1.0}      # Weka's -I 10: the text gives no size
+    boosting: {n_estimators: 10}                       # Weka's -I 10: the text gives no size
     stacking: {cv_folds: 10}
     # beyond the dissertation (configs/best.yaml's model); scikit-learn's defaults
     gradient_boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20, l2_regularization: 0.0}
