@@ -54,6 +54,7 @@ descriptors:              # the ten shape distributions of 4.3.5; sampling_rate 
 fits:
   order: 8                # gauss8 / sin8 / fourier8 (Appendix A)
   poly_degree: 5          # Poly(5,5) surface
+  style: well_posed       # well_posed (centres on the slice grid, frequencies on the cycle grid) | matlab (the text's free gauss8 / sin8: configs/dissertation-fits.yaml)
 
 symmetry:
   sphere_fraction: 0.05   # small-sphere radius / enclosing-sphere radius

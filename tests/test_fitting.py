@@ -495,3 +495,119 @@ def test_a_linear_problem_has_no_jacobian():
     assert rank == 2 and cost < 1e-20
     with pytest.raises(TypeError, match="no basis derivative"):
         problem.jac(np.array([2.0]))
+
+
+# ---------------------------------------------------------------------------- the text's own fits (fits.style: matlab)
+def test_matlab_gauss_recovers_free_centres_off_the_slice_grid():
+    """MATLAB's gauss (Appendix A.1 as the text ran it) finds each Gaussian where it is, centres
+    and widths free, from MATLAB's peak-peeling start: three components off the slice grid."""
+    a, b, c = (0.10, 0.05, 0.08), (0.23, 0.43, 0.71), (0.05, 0.10, 0.07)
+    assert np.abs(np.subtract.outer(b, _grid(X01, 3))).min() > 0.05  # off the grid
+    res = fitting.fit_gauss_matlab(X01, _gauss_mixture(a, b, c), order=3)
+    assert res.status == "ok" and res.model == "gauss" and res.coefficient_names == coefficient_names("gauss", 3)
+    np.testing.assert_allclose(res.coefficients.reshape(3, 3), np.array([a, b, c]).T, rtol=1e-6, atol=1e-9)
+    pair = fitting.fit_gauss_matlab(X01, _gauss_mixture((0.04, 0.09), (0.31, 0.62), (0.06, 0.12)), order=2)
+    np.testing.assert_allclose(pair.coefficients.reshape(2, 3), [[0.04, 0.31, 0.06], [0.09, 0.62, 0.12]], rtol=1e-6)
+    res8 = fitting.fit_gauss_matlab(X01, _gauss_mixture(a, b, c))  # gauss8: 24 coefficients, sorted by centre
+    assert res8.coefficients.size == 24 and res8.r2 > 1 - 1e-9
+    assert np.all(np.diff(res8.coefficients[1::3]) >= 0) and np.all(res8.coefficients[2::3] > 0)
+
+
+def test_matlab_sin_recovers_two_sinusoids_at_non_grid_frequencies():
+    """MATLAB's sin8 (Appendix A.2 as the text ran it): free frequencies from the FFT-peak start
+    recover two sinusoids halfway between the cycle grid's frequencies, amplitudes and phases
+    too; the six spare components are left with no amplitude."""
+    y = 0.05 * np.sin(4.9 * X0PI + 0.3) + 0.02 * np.sin(8.8 * X0PI - 1.0)
+    assert np.abs(np.subtract.outer([4.9, 8.8], _frequencies(X0PI, 8))).min() > 0.9  # off the grid
+    res = fitting.fit_sin_matlab(X0PI, y)
+    assert res.status == "ok" and res.model == "sin" and res.r2 > 1 - 1e-9
+    got = res.coefficients.reshape(8, 3)
+    strong = np.argsort(-got[:, 0])[:2]
+    np.testing.assert_allclose(got[np.sort(strong)], [[0.05, 4.9, 0.3], [0.02, 8.8, -1.0]], rtol=1e-5, atol=1e-5)
+    assert np.abs(np.delete(got[:, 0], strong)).max() < 1e-6
+    b, c = got[:, 1], got[:, 2]
+    assert np.all(b >= 0) and np.all(np.diff(b) >= 0)  # MATLAB's bound b >= 0, sorted by frequency
+    assert np.all(got[:, 0] >= 0) and np.all((c > -math.pi) & (c <= math.pi))
+
+
+def test_matlab_fits_run_within_matlabs_budget(monkeypatch):
+    """MATLAB's MaxIter caps the trust region: a fit that runs out is kept, not converged, as
+    MATLAB returns it (with a warning)."""
+    monkeypatch.setattr(fitting.matlab, "MATLAB_MAX_ITER", 1)
+    _, y = _box_d1_histogram()
+    res = fitting.fit_gauss_matlab(np.linspace(0.0, 1.0, y.size), y)
+    assert res.status == "not_converged" and res.n_starts == 1
+    assert "MaxIter (1) reached" in res.message and np.isfinite(res.coefficients).all()
+
+
+def test_fit_styles_choose_the_fitters():
+    assert fitting.FIT_STYLES == ("well_posed", "matlab")
+    assert fitting.curve_fitters() == {"gauss": fit_gauss, "sin": fit_sin, "fourier": fit_fourier}
+    assert fitting.curve_fitters("matlab") == {
+        "gauss": fitting.fit_gauss_matlab, "sin": fitting.fit_sin_matlab, "fourier": fit_fourier,
+    }
+    with pytest.raises(ValueError, match="unknown fit style"):
+        fitting.curve_fitters("free")
+
+
+def test_default_fit_style_is_the_well_posed_one(chair_points, feature_params):
+    """``fits.style`` left out and ``well_posed`` give the same features, centres on the slice
+    grid and frequencies on the cycle grid; ``matlab`` frees them and changes only gauss and sin."""
+    import copy
+
+    from cloudsig.features.extraction import extract_features, fit_style
+
+    assert feature_params["fits"]["style"] == "well_posed"  # config.yaml's default
+    legacy = copy.deepcopy(feature_params)
+    del legacy["fits"]["style"]
+    assert fit_style(legacy) == "well_posed"
+    matlab = copy.deepcopy(feature_params)
+    matlab["fits"]["style"] = "matlab"
+
+    def fits(params):
+        doc = extract_features(chair_points, params, object_seed=11)
+        return {name: entry["fits"] for name, entry in doc["descriptors"].items()}, doc
+
+    default, doc = fits(feature_params)
+    assert fits(legacy)[0] == default
+    free = fits(matlab)[0]
+    for name, entry in doc["descriptors"].items():
+        edges = np.asarray(entry["histogram"]["edges"])
+        spacing, span = edges[1] - edges[0], edges[-1] - edges[0]
+        for model, fit in default[name].items():
+            c = np.asarray(fit["coefficients"], dtype=float)
+            if model == "gauss":
+                centres = fitting.gaussian.slice_centres(edges[0], edges[-1], 8)
+                np.testing.assert_allclose(c[1::3], centres, rtol=1e-12, atol=1e-12 * spacing, err_msg=name)
+            elif model == "sin":
+                cycles = np.maximum(0.5, np.arange(8))
+                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=1e-9, err_msg=name)
+            if model == "fourier":
+                assert free[name][model] == fit, name
+            else:
+                assert free[name][model]["coefficients"] != fit["coefficients"], (name, model)
+                assert len(free[name][model]["coefficients"]) == len(fit["coefficients"]) == 24
+
+
+def test_fits_style_is_validated_and_the_overlay_sets_matlab(repo_root, default_config):
+    """A bad ``fits.style`` fails when the configuration is parsed, naming the key and the
+    allowed values; ``configs/dissertation-fits.yaml`` sets ``matlab`` and is valid."""
+    import copy
+
+    import yaml
+    from snakemake.utils import update_config
+
+    from cloudsig.config import validate_schema
+    from cloudsig.errors import ConfigError
+
+    schema = repo_root / "workflow/schemas/config.schema.yaml"
+    bad = copy.deepcopy(default_config)
+    bad["fits"]["style"] = "free"
+    with pytest.raises(ConfigError) as error:
+        validate_schema(bad, schema)
+    assert error.value.key == "fits.style"
+    assert "allowed values: ['well_posed', 'matlab']" in str(error.value)
+    overlaid = copy.deepcopy(default_config)
+    update_config(overlaid, yaml.safe_load((repo_root / "configs/dissertation-fits.yaml").read_text(encoding="utf-8")))
+    validate_schema(overlaid, schema)
+    assert overlaid["fits"] == {**default_config["fits"], "style": "matlab"}

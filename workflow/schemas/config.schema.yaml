@@ -132,6 +132,13 @@ properties:
     properties:
       order: {type: integer, minimum: 1, maximum: 8, description: Order of gauss / sin / fourier (8 in Appendix A).}
       poly_degree: {type: integer, minimum: 1, maximum: 5, description: Degree of the Poly(n,n) surface.}
+      style:
+        enum: [well_posed, matlab]
+        default: well_posed
+        description: >-
+          How gauss and sin are fitted: well_posed (centres fixed on the slice grid, frequencies on
+          the cycle grid; docs/deviations.md) or matlab (MATLAB's free gauss8 / sin8 as the text ran
+          them, the configs/dissertation-fits.yaml overlay). fourier and poly are the same in both.
     required: [order, poly_degree]
   symmetry:
     type: object

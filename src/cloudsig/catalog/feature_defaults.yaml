@@ -16,7 +16,7 @@ descriptors:
   Ar2: {sampling_rate: 0.5, bins: 64}
   V1: {sampling_rate: 0.5, bins: 64}
   V2: {sampling_rate: 0.5, bins: 64}
-fits: {order: 8, poly_degree: 5}
+fits: {order: 8, poly_degree: 5, style: well_posed}
 symmetry: {sphere_fraction: 0.05, rotation_deg: 15.0, n_rotations: 4}
 cloud:
   n_points: 10000

@@ -49,6 +49,13 @@ def feature_params(config: Mapping[str, Any]) -> dict[str, Any]:
     return {key: copy.deepcopy(config[key]) for key in FEATURE_SECTIONS}
 
 
+def fit_style(params: Mapping[str, Any]) -> str:
+    """The fit style of feature parameters ``params`` (``fits.style``; ``well_posed`` when the
+    section predates the setting): the default well-posed gauss8 and sin8, or ``matlab``, the
+    text's own free fits (Section 4.3.5, Appendix A; :func:`cloudsig.features.fitting.curve_fitters`)."""
+    return str(params["fits"].get("style", "well_posed"))
+
+
 def descriptor_seed(object_seed: int, descriptor: str) -> np.random.Generator:
     """The random stream of one descriptor of one object (independent of the other nine)."""
     return np.random.default_rng([int(object_seed), DESCRIPTORS.index(descriptor)])
@@ -73,15 +80,17 @@ def compute_descriptor(
     cube_side: float,
     object_seed: int,
     source: str = "",
+    style: str = "well_posed",
 ) -> dict[str, Any]:
     """One shape distribution and its curve fits, as a JSON-ready dict.
 
     x of every fit is the bin centre in the descriptor's own units (cube sides for D, Ar, V;
-    radians for A, T); y is the probability per bin.
+    radians for A, T); y is the probability per bin. ``style`` is the fit style
+    (:func:`fit_style`).
     """
     from cloudsig.features import fitting
 
-    fitters = {"gauss": fitting.fit_gauss, "sin": fitting.fit_sin, "fourier": fitting.fit_fourier}
+    fitters = fitting.curve_fitters(style)
     start = time.perf_counter()
     population = population_size(len(normalized), float(descriptor_params["sampling_rate"]))
     hist = shape_distribution(
@@ -146,8 +155,8 @@ def extract_features(
     """All features of one object (Figure 4.1), as the per-object JSON document.
 
     ``params`` holds ``normalization`` (cube_side, align), ``size_classes`` (thresholds_cm3),
-    ``descriptors`` (per descriptor: sampling_rate, bins), ``fits`` (order, poly_degree) and
-    ``symmetry`` (sphere_fraction, rotation_deg, n_rotations). ``points`` are in metres.
+    ``descriptors`` (per descriptor: sampling_rate, bins), ``fits`` (order, poly_degree and
+    optionally style, :func:`fit_style`) and ``symmetry`` (sphere_fraction, rotation_deg, n_rotations). ``points`` are in metres.
     """
     from cloudsig.features.fitting import fit_poly_surface
     from cloudsig.features.symmetry import degree_of_symmetry
@@ -162,6 +171,7 @@ def extract_features(
     timings["normalization"] = time.perf_counter() - t0
 
     digest = points_digest(points)
+    style = fit_style(params)
     descriptors: dict[str, Any] = {}
     for descriptor in DESCRIPTORS:
         dparams = dict(params["descriptors"][descriptor])
@@ -172,6 +182,7 @@ def extract_features(
                 "descriptor": descriptor,
                 "params": dparams,
                 "fit_order": params["fits"]["order"],
+                "fit_style": style,
                 "seed": int(object_seed),
                 "code": code_digest("features"),
             }
@@ -182,7 +193,7 @@ def extract_features(
         if entry is None:
             entry = compute_descriptor(
                 normalized, descriptor, dparams, int(params["fits"]["order"]),
-                float(norm["cube_side"]), object_seed, source,
+                float(norm["cube_side"]), object_seed, source, style,
             )
             if cached_path is not None:
                 _write_cached(cached_path, key, entry)

@@ -29,12 +29,20 @@ per bin.  Both rescale the coefficients, so callers must keep them fixed across 
 Internally ``x`` is divided by its range and ``y`` by its largest magnitude (exact change of
 variables; results are reported in the caller's units).
 
+Two fit styles (``fits.style`` of the workflow configuration, :func:`curve_fitters`):
+``well_posed`` (the default) is what this docstring describes; ``matlab`` replaces gauss8 and
+sin8 by MATLAB's own free fits as the text ran them, free centres, widths and frequencies from
+MATLAB's start points within MATLAB's default bounds (:mod:`.matlab`; Section 4.3.5,
+Appendix A; docs/deviations.md, "The text's own fits as an overlay"). fourier8 and poly55 are
+the same in both.
+
 Modules, by model family:
 
 * :mod:`.results`: :class:`FitResult`, coefficient names, evaluation, goodness of fit;
 * :mod:`.solver`: scaling, variable projection, the multi-start driver, tolerances and budgets;
 * :mod:`.gaussian` (A.1), :mod:`.sinusoid` (A.2), :mod:`.fourier` (A.3), :mod:`.polynomial`
-  (A.4): each family's basis, start points and fit function.
+  (A.4): each family's basis, start points and fit function;
+* :mod:`.matlab`: gauss8 and sin8 of the ``matlab`` style.
 
 This package re-exports the public API.  The tuning constants (``INNER_RCOND``, ``MAX_NFEV``,
 ``FOURIER_MIN_PERIODS``, ``POLY_CHUNK_ROWS``, ...) are not re-exported: the code reads each one
@@ -60,18 +68,47 @@ from .results import (
     evaluate_poly,
     goodness_of_fit,
 )
+from .matlab import fit_gauss_matlab, fit_sin_matlab
 from .sinusoid import fit_sin
 
 __all__ = [
     "CURVE_MODELS",
+    "FIT_STYLES",
     "MODELS",
     "FitResult",
     "coefficient_names",
+    "curve_fitters",
     "evaluate",
     "evaluate_poly",
     "fit_fourier",
     "fit_gauss",
+    "fit_gauss_matlab",
     "fit_poly_surface",
     "fit_sin",
+    "fit_sin_matlab",
     "goodness_of_fit",
 ]
+
+#: The fit styles of ``fits.style``: the default well-posed fits, or MATLAB's own free gauss8
+#: and sin8 as the text ran them (the ``configs/dissertation-fits.yaml`` overlay).
+FIT_STYLES: tuple[str, ...] = ("well_posed", "matlab")
+
+
+def curve_fitters(style: str = "well_posed") -> dict:
+    """The fit function of each curve model (gauss, sin, fourier) in fit style ``style``.
+
+    ``well_posed``: :func:`fit_gauss` and :func:`fit_sin` (centres on the slice grid,
+    frequencies on the cycle grid); ``matlab``: :func:`fit_gauss_matlab` and
+    :func:`fit_sin_matlab` (MATLAB's free fits, Section 4.3.5 and Appendix A as the text
+    ran them). fourier8 is :func:`fit_fourier` in both.
+
+    Raises
+    ------
+    ValueError
+        ``style`` is not one of :data:`FIT_STYLES`.
+    """
+    if style == "well_posed":
+        return {"gauss": fit_gauss, "sin": fit_sin, "fourier": fit_fourier}
+    if style == "matlab":
+        return {"gauss": fit_gauss_matlab, "sin": fit_sin_matlab, "fourier": fit_fourier}
+    raise ValueError(f"unknown fit style {style!r}; expected one of {FIT_STYLES}")

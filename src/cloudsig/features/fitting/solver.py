@@ -123,6 +123,10 @@ BasisFn = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 DBasisFn = Callable[[NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.intp]]]
 
 
+#: ``_VarPro``'s default ``rcond``: read ``INNER_RCOND`` at every solve.
+_MODULE_RCOND = object()
+
+
 class _VarPro:
     """Projected residual ``f(theta) = Phi(theta) lin(theta) - v`` and its Jacobian.
 
@@ -138,6 +142,10 @@ class _VarPro:
     non-negative components, as a histogram is): the active columns are the passive set of the
     non-negative least-squares solution, and the projection and its Jacobian are those of the
     active columns (locally the same problem; a column at zero has a zero Jacobian).
+
+    ``rcond`` overrides ``INNER_RCOND`` for this problem (``None``: numpy's cut-off, no
+    regularization, as MATLAB's own fits in :mod:`.matlab`); left out, ``INNER_RCOND`` is read
+    at every solve.
     """
 
     def __init__(
@@ -146,11 +154,13 @@ class _VarPro:
         basis: BasisFn,
         dbasis: DBasisFn | None = None,
         nonnegative: bool = False,
+        rcond: float | None | object = _MODULE_RCOND,
     ) -> None:
         self.v = v
         self.basis = basis
         self.dbasis = dbasis
         self.nonnegative = nonnegative
+        self.rcond = rcond
         self.n_solves = 0
         self._key: bytes | None = None
 
@@ -172,7 +182,8 @@ class _VarPro:
         phi = self.basis(theta)
         active = self._active_columns(phi)
         u_, s, vt = np.linalg.svd(phi[:, active], full_matrices=False)
-        rcond = max(phi.shape) * _EPS if INNER_RCOND is None else INNER_RCOND
+        cut = INNER_RCOND if self.rcond is _MODULE_RCOND else self.rcond
+        rcond = max(phi.shape) * _EPS if cut is None else cut
         tol = (s[0] if s.size else 0.0) * rcond
         r = int(np.count_nonzero(s > tol)) if s.size and s[0] > 0.0 else 0
         ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
