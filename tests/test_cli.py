@@ -146,7 +146,7 @@ def test_plot_distributions_refuses_an_unknown_image_type(tmp_path):
 
 
 # ---------------------------------------------------------------------------- model card
-def _saved_model(path: Path, with_card: bool = True) -> dict:
+def _saved_model(path: Path, with_card: bool = True, best: dict | None = None) -> dict:
     from sklearn.tree import DecisionTreeClassifier
 
     from cloudsig.learning.card import card_metadata
@@ -163,7 +163,7 @@ def _saved_model(path: Path, with_card: bool = True) -> dict:
         "seed": 1, "n_training_objects": 8, "code": {"cloudsig": __version__, "git": "abc123"},
     }
     if with_card:
-        metadata.update(card_metadata(pd.Series(labels), {"accuracy": 0.625, "weighted_roc_auc": 0.75},
+        metadata.update(card_metadata(pd.Series(labels), best or {"accuracy": 0.625, "weighted_roc_auc": 0.75},
                                       {"protocol": "cv", "cv": {"folds": 10, "repeats": 1}},
                                       {"kind": "synthetic", "root": None, "units": "m"}, "d1g35t"))
     save_model(path, estimator, metadata)
@@ -184,6 +184,19 @@ def test_info_prints_the_model_card(tmp_path):
     card = json.loads(run_cli("info", str(model), "--json").stdout)
     assert card["selection"]["accuracy"] == 0.625 and card["classes"] == {"cup": 3, "mug": 5}
     assert card["trained_at"].endswith("+00:00")
+
+
+def test_info_shows_the_accuracy_s_standard_error_and_interval(tmp_path):
+    model = tmp_path / "model.skops"
+    # 10 folds: 0.625 -/+ t_{0.975, 9} 0.04 = 0.5345 to 0.7155
+    _saved_model(model, best={"accuracy": 0.625, "weighted_roc_auc": 0.75, "accuracy_se": 0.04,
+                              "fold_accuracies": [[0.5, 0.75] * 5], "fold_sizes": [[1] * 10]})
+    text = run_cli("info", str(model)).stdout
+    assert "accuracy 0.6250 ± 0.0400 (standard error), weighted ROC area 0.7500" in text
+    assert "95 % interval 0.5345 to 0.7155; standard error corrected resampled (Nadeau-Bengio) over 10 folds" in text
+    card = json.loads(run_cli("info", str(model), "--json").stdout)
+    assert card["selection"]["accuracy_se"] == 0.04
+    assert card["selection"]["accuracy_ci_low"] == pytest.approx(0.625 - 2.2621571628 * 0.04)
 
 
 def test_info_on_a_model_without_card_facts_and_on_a_bad_file(tmp_path):

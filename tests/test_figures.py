@@ -173,6 +173,154 @@ def test_learning_figures(tmp_path):
         _written(_outs(tmp_path, name))
 
 
+@pytest.fixture()
+def drawn(monkeypatch):
+    """The figures the learning module draws, kept open instead of saved."""
+    from cloudsig.figures import learning
+
+    figures = []
+    monkeypatch.setattr(learning, "save_figure", lambda fig, outputs, style=None: figures.append(fig))
+    yield figures
+    import matplotlib.pyplot as plt
+
+    for fig in figures:
+        plt.close(fig)
+
+
+def _error_segments(bars) -> list[tuple[float, float]]:
+    """(bottom, top) of each error bar of a bar container, None-free; [] without error bars."""
+    if bars.errorbar is None:
+        return []
+    (segments,) = bars.errorbar.lines[2]
+    return [(float(seg[0][1]), float(seg[1][1])) for seg in segments.get_segments()]
+
+
+def _bars(ax) -> list:
+    from matplotlib.container import BarContainer
+
+    return [c for c in ax.containers if isinstance(c, BarContainer)]
+
+
+def _supxlabel(fig) -> str:
+    return fig._supxlabel.get_text() if fig._supxlabel is not None else ""
+
+
+def test_interval_note_names_the_protocol():
+    from cloudsig.figures.learning import interval_note
+
+    assert interval_note({"protocol": "cv", "cv": {"folds": 10, "repeats": 1}}, "accuracy") == \
+        "error bars: 95 % interval, corrected resampled t over 10 folds"
+    assert interval_note({"protocol": "cv", "cv": {"folds": 5, "repeats": 3}}, "weighted_roc_auc") == \
+        "error bars: 95 % interval, corrected resampled t over 5 folds × 3 repeats"
+    assert interval_note({"protocol": "holdout"}, "accuracy") == "error bars: 95 % interval, binomial over the test objects"
+    assert interval_note({"protocol": "holdout"}, "weighted_roc_auc") == ""
+
+
+def test_model_bars_draw_each_accuracy_s_interval_clipped_at_100(tmp_path, drawn):
+    from cloudsig.figures.learning import plot_model_bars
+
+    summary = pd.DataFrame([
+        {"vector": FP, "model": "tree", "accuracy": 0.75, "accuracy_ci_low": 0.70, "accuracy_ci_high": 0.82,
+         "weighted_roc_auc": 0.9},
+        {"vector": FP, "model": "mlp", "accuracy": 0.98, "accuracy_ci_low": 0.95, "accuracy_ci_high": 1.03,
+         "weighted_roc_auc": 0.95},
+        {"vector": GSP, "model": "tree", "accuracy": 0.60, "accuracy_ci_low": -0.01, "accuracy_ci_high": 0.66,
+         "weighted_roc_auc": 0.8},
+        {"vector": GSP, "model": "mlp", "accuracy": 0.50, "accuracy_ci_low": float("nan"),
+         "accuracy_ci_high": float("nan"), "weighted_roc_auc": 0.7},
+    ])
+    note = "error bars: 95 % interval, corrected resampled t over 10 folds"
+    plot_model_bars(summary, ["tree", "mlp"], "accuracy", "acc", _outs(tmp_path, "a"), STYLE, vectors=VECTORS,
+                    note=note)
+    (fig,) = drawn
+    fp_bars, gsp_bars = _bars(fig.axes[0])
+    assert _error_segments(fp_bars) == [pytest.approx((70.0, 82.0)), pytest.approx((95.0, 100.0))]
+    # clipped at 0; a model without an interval gets a zero-length bar
+    assert _error_segments(gsp_bars) == [pytest.approx((0.0, 66.0)), pytest.approx((50.0, 50.0))]
+    assert _supxlabel(fig) == note
+
+
+def test_model_bars_on_an_old_summary_have_no_bars_and_no_note(tmp_path, drawn):
+    from cloudsig.figures.learning import plot_model_bars
+
+    plot_model_bars(_summary_frame(repeats=3), ["tree", "mlp"], "accuracy", "old", _outs(tmp_path, "o"), STYLE)
+    plot_model_bars(_summary_frame(), ["tree", "mlp"], "weighted_roc_auc", "old", _outs(tmp_path, "r"), STYLE)
+    for fig in drawn:
+        assert all(_error_segments(bars) == [] for bars in _bars(fig.axes[0]))
+        assert _supxlabel(fig) == ""
+
+
+def test_roc_bars_are_the_corrected_interval_of_the_fold_values(tmp_path, drawn):
+    from scipy import stats
+
+    from cloudsig.figures.learning import metric_intervals, plot_model_bars
+
+    folds = [[0.80, 0.90, 0.85, 0.95]]
+    # by hand: mean 0.875, s^2 = 0.0125 / 3, corrected SE sqrt((1/4 + 1/9) s^2), t with 3 df
+    se = np.sqrt((1 / 4 + 1 / 9) * 0.0125 / 3)
+    half = stats.t.ppf(0.975, 3) * se
+    frame = pd.DataFrame([
+        {"vector": FP, "model": "tree", "accuracy": 0.7, "weighted_roc_auc": 0.86,
+         "fold_weighted_roc_auc": json.dumps(folds), "test_train_ratio": 1 / 9},
+        {"vector": FP, "model": "mlp", "accuracy": 0.7, "weighted_roc_auc": 0.9,
+         "fold_weighted_roc_auc": "[[0.9]]", "test_train_ratio": 1 / 9},  # one fold: no spread
+    ])
+    low, high = metric_intervals(frame, "weighted_roc_auc")
+    assert low[0] == pytest.approx(0.86 - half) and high[0] == pytest.approx(0.86 + half)
+    assert np.isnan(low[1]) and np.isnan(high[1])
+    assert metric_intervals(frame.drop(columns="test_train_ratio"), "weighted_roc_auc") is None
+    plot_model_bars(frame, ["tree", "mlp"], "weighted_roc_auc", "roc", _outs(tmp_path, "r"), STYLE, vectors=[FP])
+    (fig,) = drawn
+    bottom, top = _error_segments(_bars(fig.axes[0])[0])[0]
+    assert bottom == pytest.approx(0.86 - half) and top == pytest.approx(min(1.0, 0.86 + half))
+    assert _supxlabel(fig) == "error bars: 95 % interval of each value"
+
+
+def _impact_with_tests(analysis: str = "subtraction") -> pd.DataFrame:
+    table = _impact_frame(FP, analysis)
+    table["accuracy_se"] = 0.02
+    table["accuracy_ci_low"] = table["accuracy"] - 0.05
+    table["accuracy_ci_high"] = table["accuracy"] + 0.04
+    table["change_se"] = 0.03
+    table["change_ci_low"] = table["accuracy_change"] - 0.07
+    table["change_ci_high"] = table["accuracy_change"] + 0.07
+    table["change_p_value"] = [0.001, 0.2, 0.049, 0.05, float("nan"), 0.5, 0.01, 0.9]
+    return table
+
+
+def test_impact_bars_and_stars_mark_the_significant_changes(tmp_path, drawn):
+    from cloudsig.figures.learning import plot_impact, significant_changes
+
+    table = _impact_with_tests()
+    assert significant_changes(table, "accuracy").tolist() == [True, False, True, False, False, False, True, False]
+    assert not significant_changes(table, "weighted_roc_auc").any()  # the ROC change is not tested
+    plot_impact(table, "accuracy", "sub", _outs(tmp_path, "s"), STYLE, note="error bars: 95 % interval, x")
+    (fig,) = drawn
+    ax = fig.axes[0]
+    segments = _error_segments(_bars(ax)[0])
+    expected = [(100 * (v - 0.05), 100 * (v + 0.04)) for v in table["accuracy"]]
+    assert segments == [pytest.approx(e) for e in expected]
+    labels = [t.get_text() for t in ax.get_xticklabels()]
+    starred = [label.endswith(" *") for label in labels]
+    assert starred == [True, False, True, False, False, False, True, False]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "change vs. full vector significant (p < 0.05, corrected resampled t-test)" in legend
+    assert _supxlabel(fig) == "error bars: 95 % interval, x"
+
+
+def test_impact_figures_of_old_tables_and_of_the_roc_area_have_no_bars_or_stars(tmp_path, drawn):
+    from cloudsig.figures.learning import plot_impact
+
+    plot_impact(_impact_frame(FP, "singleton"), "accuracy", "old", _outs(tmp_path, "o"), STYLE)
+    plot_impact(_impact_with_tests("singleton"), "weighted_roc_auc", "roc", _outs(tmp_path, "r"), STYLE)
+    for fig in drawn:
+        ax = fig.axes[0]
+        assert _error_segments(_bars(ax)[0]) == []
+        assert not any(t.get_text().endswith("*") for t in ax.get_xticklabels())
+        assert not any("significant" in t.get_text() for t in ax.get_legend().get_texts())
+        assert _supxlabel(fig) == ""
+
+
 def test_style_reaches_the_png(tmp_path):
     from PIL import Image
 
@@ -219,6 +367,37 @@ def test_tables(tmp_path, tiny_features):
     assert pd.read_csv(tmp_path / "t.csv").shape == (7, 2)
     assert "| Accuracy | 75.00% |" in (tmp_path / "t.md").read_text()
     assert "<table>" in (tmp_path / "t.html").read_text()
+
+
+def test_decision_tree_table_shows_the_uncertainty_of_each_cell():
+    from cloudsig.figures.tables import TREE_ROWS, decision_tree_note, decision_tree_table
+
+    cv = {"accuracy": 0.7533, "accuracy_se": 0.029, "accuracy_ci_low": 0.6877, "accuracy_ci_high": 0.8189,
+          "accuracy_se_method": "corrected resampled (Nadeau-Bengio) over 4 folds",
+          "build_time_s": 0.34, "n_leaves": 54, "n_nodes": 107, "weighted_roc_auc": 0.886,
+          "fold_weighted_roc_auc": [[0.80, 0.90, 0.85, 0.95]], "test_train_ratio": 1 / 9,
+          "n_leaves_per_fold": [50, 54, 58, 54], "n_nodes_per_fold": [99, 107, 115, 107],
+          "n_correct": 226, "n_incorrect": 74}
+    holdout = {"accuracy": 0.9, "accuracy_se": 0.03, "accuracy_ci_low": 0.8412, "accuracy_ci_high": 0.9588,
+               "accuracy_se_method": "binomial over the 100 test objects", "build_time_s": 0.1, "n_leaves": 9,
+               "n_nodes": 17, "weighted_roc_auc": 0.95, "fold_weighted_roc_auc": [[0.95]], "test_train_ratio": 0.25,
+               "n_leaves_per_fold": [9], "n_nodes_per_fold": [17], "n_correct": 90, "n_incorrect": 10}
+    tree = decision_tree_table({FP: cv, GSP: holdout})
+    assert tree["Descriptor"].tolist() == [label for label, _, _ in TREE_ROWS]  # the dissertation's rows
+    # by hand: SE 2.9 points; ROC SE sqrt((1/4 + 1/9) * 0.0125 / 3) = 0.0388; leaves' sd sqrt(32 / 3) = 3.27,
+    # nodes' sd sqrt(128 / 3) = 6.53
+    assert tree["Fourier–Polynomial"].tolist() == ["75.33% ± 2.9", "0.34", "54 (sd 3.3)", "107 (sd 6.5)",
+                                                   "0.886 ± 0.039", "226", "74"]
+    # hold-out: the binomial SE; one split gives no fold spread of the ROC area or the tree
+    assert tree["Gaussian–Sinusoid–Polynomial"].tolist() == ["90.00% ± 3.0", "0.10", "9", "17", "0.950", "90", "10"]
+    note = decision_tree_note({FP: cv, GSP: holdout})
+    assert ("Accuracy ± its standard error in percentage points (corrected resampled (Nadeau-Bengio) over 4 folds; "
+            "binomial over the 100 test objects).") in note
+    assert "Fourier–Polynomial 68.77–81.89 %; Gaussian–Sinusoid–Polynomial 84.12–95.88 %" in note
+    assert "ROC Area ± its corrected resampled standard error" in note
+    assert "over the 4 cross-validation folds' trees" in note
+    old = decision_tree_note({FP: {"accuracy": 0.75, "n_leaves": 54}})
+    assert "±" not in old and "sd" not in old and old.startswith("From results/learning/runs/")
 
 
 # ----------------------------------------------------------------------------- the summary

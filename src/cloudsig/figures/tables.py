@@ -19,8 +19,10 @@ from cloudsig.catalog.figures import VECTOR_LABELS, describe
 __all__ = [
     "bounding_box_table",
     "class_table",
+    "decision_tree_note",
     "decision_tree_table",
     "feature_vector_table",
+    "roc_standard_error",
     "size_class_table",
     "to_html",
     "to_markdown",
@@ -208,17 +210,101 @@ def _format(value: Any, kind: str) -> str:
     return f"{int(value)}"
 
 
+def _sd(values: Any) -> float | None:
+    """The sample standard deviation (``ddof = 1``) of the finite values, None below two."""
+    if not isinstance(values, Sequence) or isinstance(values, str):
+        return None
+    finite = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    if len(finite) < 2:
+        return None
+    mean = sum(finite) / len(finite)
+    return math.sqrt(sum((v - mean) ** 2 for v in finite) / (len(finite) - 1))
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(float(value))
+
+
+def roc_standard_error(metrics: Mapping[str, Any]) -> float | None:
+    """The corrected resampled standard error of a run's weighted ROC area, from its per-fold
+    ROC areas (``fold_weighted_roc_auc``) and ``test_train_ratio`` as the accuracy's is from
+    its fold accuracies; None without them or with a single fold (hold-out)."""
+    folds, ratio = metrics.get("fold_weighted_roc_auc"), metrics.get("test_train_ratio")
+    if not isinstance(folds, Sequence) or not _finite(ratio):
+        return None
+    values = [float(v) for rep in folds for v in (rep if isinstance(rep, Sequence) else [rep])
+              if v is not None and math.isfinite(float(v))]
+    if len(values) < 2:
+        return None
+    from cloudsig.learning.significance import mean_estimate
+
+    return float(mean_estimate(values, float(ratio)).standard_error)
+
+
+def _tree_cell(metrics: Mapping[str, Any], key: str, kind: str) -> str:
+    """One cell of Table 5.1: the value, and its uncertainty where the run has one: the
+    accuracy ± its standard error in percentage points, the ROC area ± its corrected standard
+    error, the leaves and nodes with the fold trees' standard deviation."""
+    text = _format(metrics.get(key), kind)
+    if not text:
+        return text
+    if key == "accuracy" and _finite(metrics.get("accuracy_se")):
+        return f"{text} ± {100 * float(metrics['accuracy_se']):.1f}"
+    if key == "weighted_roc_auc":
+        se = roc_standard_error(metrics)
+        return f"{text} ± {se:.3f}" if se is not None else text
+    if key in ("n_leaves", "n_nodes"):
+        sd = _sd(metrics.get(f"{key}_per_fold"))
+        return f"{text} (sd {sd:.1f})" if sd is not None else text
+    return text
+
+
 def decision_tree_table(tree_runs: Mapping[str, Mapping[str, Any]]) -> Any:
-    """Table 5.1: the decision tree's specifications per vector, from ``runs/{vector}/tree.json``."""
+    """Table 5.1: the decision tree's specifications per vector, from ``runs/{vector}/tree.json``.
+
+    The dissertation's rows in its order (:data:`TREE_ROWS`). Where the run holds them, the
+    accuracy shows ± its standard error in percentage points ("75.33% ± 2.9"), the ROC area ±
+    its corrected standard error, and #Leaves / #Nodes (of the tree fitted on all objects) the
+    standard deviation over the cross-validation folds' trees ("54 (sd 4.2)"); a run made before
+    those existed gives the bare values. :func:`decision_tree_note` says what each one is.
+    """
     import pandas as pd
 
     rows = []
     for label, key, kind in TREE_ROWS:
         row = {"Descriptor": label}
         for vector, metrics in tree_runs.items():
-            row[describe(VECTOR_LABELS, vector)] = _format(metrics.get(key), kind)
+            row[describe(VECTOR_LABELS, vector)] = _tree_cell(metrics, key, kind)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def decision_tree_note(tree_runs: Mapping[str, Mapping[str, Any]]) -> str:
+    """The note under Table 5.1: where the numbers come from and what each ± and sd is, naming
+    only the uncertainties that :func:`decision_tree_table` shows for these runs."""
+    parts = [("From results/learning/runs/{vector}/tree.json: cross-validated accuracy and ROC area; "
+              "building time, leaves and nodes of the tree fitted on all objects.")]
+    runs = list(tree_runs.values())
+    methods = list(dict.fromkeys(str(m.get("accuracy_se_method") or "") for m in runs
+                                 if _finite(m.get("accuracy_se"))))
+    if methods:
+        how = "; ".join(m for m in methods if m)
+        parts.append("Accuracy ± its standard error in percentage points" + (f" ({how})." if how else "."))
+        intervals = [f"{describe(VECTOR_LABELS, v)} {100 * float(m['accuracy_ci_low']):.2f}–"
+                     f"{100 * float(m['accuracy_ci_high']):.2f} %"
+                     for v, m in tree_runs.items()
+                     if _finite(m.get("accuracy_ci_low")) and _finite(m.get("accuracy_ci_high"))]
+        if intervals:
+            parts.append("95 % intervals of the accuracy: " + "; ".join(intervals) + ".")
+    if any(roc_standard_error(m) is not None for m in runs):
+        parts.append("Average ROC Area ± its corrected resampled standard error over the folds.")
+    counts = sorted({len(m.get(f"{k}_per_fold") or []) for m in runs for k in ("n_leaves", "n_nodes")
+                     if _sd(m.get(f"{k}_per_fold")) is not None})
+    if counts:
+        over = " / ".join(str(n) for n in counts)
+        parts.append(f"(sd …) after #Leaves and #Nodes: their standard deviation over the {over} "
+                     "cross-validation folds' trees.")
+    return " ".join(parts)
 
 
 def write_config(config: Mapping[str, Any], path: str | os.PathLike[str]) -> None:

@@ -1,4 +1,5 @@
-"""The model card of a saved recognizer: what it knows, what it was trained on, how well it did.
+"""The model card of a saved recognizer: what it knows, what it was trained on, how well it did
+and how sure that score is (the accuracy's standard error and 95 % interval over the folds).
 
 ``final_model`` stores the card's facts in the model file's metadata (:func:`card_metadata`);
 ``cloudsig info MODEL`` reads them without loading the estimator (:func:`model_card`) and
@@ -8,10 +9,49 @@ prints them (:func:`format_card`) or writes them as JSON.
 from __future__ import annotations
 
 import datetime
+import math
 from collections.abc import Mapping
 from typing import Any
 
 NOT_STORED = "not stored (the model file predates model cards)"
+
+
+#: The coverage of the card's accuracy interval (the runs' ``accuracy_ci_*`` are 95 % intervals).
+INTERVAL_LEVEL = 0.95
+
+
+def accuracy_uncertainty(best: Mapping[str, Any], protocol: str) -> dict[str, Any]:
+    """The standard error, 95 % interval and method of the chosen run's accuracy, from its entry
+    of ``best_models.json``; empty for an entry that predates them (no ``accuracy_se``).
+
+    The entry's own ``accuracy_ci_low`` / ``accuracy_ci_high`` / ``accuracy_se_method`` where it
+    carries them (the run's metrics wrote them); else they are rebuilt from ``accuracy_se`` as the
+    run made them: cross-validation, the t interval with ``k r - 1`` degrees of freedom over the
+    ``fold_accuracies`` (Nadeau-Bengio corrected); hold-out, the normal interval of the binomial
+    error over the test objects (``fold_sizes``); both centred on the accuracy, clipped to [0, 1].
+    """
+    se = best.get("accuracy_se")
+    if se is None or not math.isfinite(float(se)):
+        return {}
+    from scipy import stats
+
+    accuracy, se = float(best["accuracy"]), float(se)
+    out: dict[str, Any] = {"accuracy_se": se}
+    folds = [a for rep in best.get("fold_accuracies") or [] for a in rep]
+    if protocol == "cv":
+        half = float(stats.t.ppf(0.5 + INTERVAL_LEVEL / 2, len(folds) - 1)) * se if len(folds) > 1 else math.nan
+        method = f"corrected resampled (Nadeau-Bengio) over {len(folds) or 'the'} folds"
+    else:
+        half = float(stats.norm.ppf(0.5 + INTERVAL_LEVEL / 2)) * se
+        n_test = sum(int(n) for rep in best.get("fold_sizes") or [] for n in rep)
+        method = f"binomial over the {n_test} test objects" if n_test else "binomial over the test objects"
+    low, high = best.get("accuracy_ci_low"), best.get("accuracy_ci_high")
+    out["accuracy_ci_low"] = float(low) if low is not None else (
+        max(0.0, accuracy - half) if math.isfinite(half) else math.nan)
+    out["accuracy_ci_high"] = float(high) if high is not None else (
+        min(1.0, accuracy + half) if math.isfinite(half) else math.nan)
+    out["accuracy_se_method"] = str(best.get("accuracy_se_method") or method)
+    return out
 
 
 def card_metadata(
@@ -24,8 +64,9 @@ def card_metadata(
     """The card's facts that the estimator itself does not hold, for the model's metadata.
 
     ``labels`` are the training objects' classes, ``best`` the vector's entry of
-    ``best_models.json`` (the accuracy and weighted ROC area of the run that chose the model),
-    ``evaluation`` and ``dataset`` the configuration's sections.
+    ``best_models.json`` (the accuracy and weighted ROC area of the run that chose the model,
+    and where it has them the accuracy's standard error and folds: see
+    :func:`accuracy_uncertainty`), ``evaluation`` and ``dataset`` the configuration's sections.
     """
     import pandas as pd
 
@@ -40,6 +81,7 @@ def card_metadata(
         "class_counts": {str(k): int(v) for k, v in counts.items()},
         "selection": {
             "accuracy": float(best["accuracy"]),
+            **accuracy_uncertainty(best, protocol),
             "weighted_roc_auc": float(best["weighted_roc_auc"]),
             "protocol": protocol,
             "protocol_text": protocol_text,
@@ -78,9 +120,15 @@ def model_card(metadata: Mapping[str, Any]) -> dict[str, Any]:
 def format_card(card: Mapping[str, Any], path: str = "") -> str:
     """The card as aligned text lines for a terminal."""
     selection = card["selection"]
+    uncertainty = None
     if isinstance(selection, Mapping):
-        score = (f"accuracy {selection['accuracy']:.4f}, weighted ROC area {selection['weighted_roc_auc']:.4f} "
+        se = selection.get("accuracy_se")
+        plus = f" ± {se:.4f} (standard error)" if se is not None else ""
+        score = (f"accuracy {selection['accuracy']:.4f}{plus}, weighted ROC area {selection['weighted_roc_auc']:.4f} "
                  f"({selection['protocol_text']}; the run that chose this model)")
+        if se is not None:
+            uncertainty = (f"95 % interval {selection['accuracy_ci_low']:.4f} to {selection['accuracy_ci_high']:.4f}; "
+                           f"standard error {selection['accuracy_se_method']}")
     else:
         score = str(selection)
     dataset = card["dataset"]
@@ -99,6 +147,7 @@ def format_card(card: Mapping[str, Any], path: str = "") -> str:
         ("hyperparameters", hyper),
         ("feature vector", f"{card['vector']} ({card['n_attributes']} attributes)"),
         ("score", score),
+        *([("accuracy interval", uncertainty)] if uncertainty else []),
         ("trained on", f"{card['n_training_objects']} objects of {len(classes)} classes"),
         ("dataset", dataset_text),
         ("code", f"cloudsig {code.get('cloudsig', '?')}, git {code.get('git') or 'unknown'}"),
