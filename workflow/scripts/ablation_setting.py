@@ -1,5 +1,6 @@
 """Rule ablation_setting: every object's distributions and curve fits re-computed with one
-(population, bins) setting, and the fixed model evaluated on both vectors."""
+(population, bins) setting, and the fixed model evaluated on both vectors (each row with its
+accuracy's SE, interval and per-fold accuracies, so that rule ablation can pair the settings)."""
 
 from _glue import run
 
@@ -19,6 +20,7 @@ def main(snakemake):
         parse_setting,
         recompute_distributions,
         training_documents,
+        uniform_setting,
         with_setting,
     )
     from cloudsig.provenance import code_version
@@ -46,6 +48,7 @@ def main(snakemake):
         "sampling_rate": sampling_rate,
         "bins": bins,
         "n_objects": len(recomputed),
+        "run_setting": uniform_setting(snakemake.params.features),
         "evaluation": evaluation,
         "feature_seconds": feature_seconds,
         "feature_seconds_per_object": feature_seconds / max(len(recomputed), 1),

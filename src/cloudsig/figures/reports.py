@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from cloudsig.features.stability import family_rank
+from cloudsig.learning.ablation import setting_name
 from cloudsig.figures.style import pyplot, save_figure
 
 
@@ -33,20 +34,45 @@ def plot_stability(groups: Any, output: str, style: Mapping[str, Any] | None = N
 
 
 def plot_ablation(frame: Any, output: str, style: Mapping[str, Any] | None = None) -> None:
-    """Accuracy against the population, one line per bin count, one panel per vector; and the
-    feature-stage cost per object."""
+    """Accuracy against the population, one line per bin count, one panel per vector, each
+    point with its 95 % interval from the cross-validation folds (where the table has one), the
+    reference setting ringed and the one-standard-error choice starred; and the feature-stage
+    cost per object.
+
+    The lines of a panel are nudged apart along the (log) population axis so that their
+    intervals do not hide each other."""
     plt = pyplot(style)
     vectors = list(dict.fromkeys(frame["vector"]))
-    fig, axes = plt.subplots(1, len(vectors) + 1, figsize=(3.6 * (len(vectors) + 1), 3.4),
+    has_ci = {"accuracy_ci_low", "accuracy_ci_high"} <= set(frame.columns)
+    fig, axes = plt.subplots(1, len(vectors) + 1, figsize=(3.6 * (len(vectors) + 1), 3.6),
                              constrained_layout=True, squeeze=False)
+    all_bins = sorted(set(int(b) for b in frame["bins"]))
+    nudge = {b: 1.06 ** (k - (len(all_bins) - 1) / 2) for k, b in enumerate(all_bins)}
     for ax, vector in zip(axes[0], vectors):
         sub = frame[frame["vector"] == vector]
         for bins, line in sub.groupby("bins"):
             line = line.sort_values("sampling_rate")
-            ax.plot(line["sampling_rate"], line["accuracy"], marker="o", label=f"{bins} bins")
+            x = line["sampling_rate"].to_numpy(dtype=float) * nudge[int(bins)]
+            y = line["accuracy"].to_numpy(dtype=float)
+            if has_ci:
+                err = np.vstack([y - line["accuracy_ci_low"].to_numpy(dtype=float),
+                                 line["accuracy_ci_high"].to_numpy(dtype=float) - y])
+                ax.errorbar(x, y, yerr=np.where(np.isfinite(err), err, 0.0), marker="o", capsize=3,
+                            label=f"{bins} bins")
+            else:
+                ax.plot(x, y, marker="o", label=f"{bins} bins")
+            if "reference" in line.columns:
+                ref = np.array([setting_name(r, bins) == named for r, named in
+                                zip(line["sampling_rate"], line["reference"])], dtype=bool)
+                ax.scatter(x[ref], y[ref], s=140, facecolors="none",
+                           edgecolors="black", zorder=3)
+            if "recommended" in line.columns:
+                chosen = line["recommended"].astype(bool).to_numpy()
+                ax.scatter(x[chosen], y[chosen], s=110, marker="*", color="black", zorder=4)
         ax.set_xscale("log")
         ax.set_xlabel("population (tuples per point)")
-        ax.set_ylabel(f"accuracy ({sub['model'].iloc[0]})")
+        bars = ", bars: 95 % CI over the folds" if has_ci else ""
+        ax.set_ylabel(f"accuracy ({sub['model'].iloc[0]}{bars})", fontsize="small")
         ax.set_title(vector.replace("_", " "), fontsize="medium")
         ax.legend(fontsize="small")
     cost_ax = axes[0][-1]
@@ -59,5 +85,8 @@ def plot_ablation(frame: Any, output: str, style: Mapping[str, Any] | None = Non
     cost_ax.set_ylabel("feature stage, s per object (1 core)")
     cost_ax.set_title("cost", fontsize="medium")
     cost_ax.legend(fontsize="small")
-    fig.suptitle("Population and bins of the shape distributions")
+    caption = ("Population and bins of the shape distributions"
+               + ("\nbars: 95 % interval (corrected resampled SE over the CV folds); ring: the reference "
+                  "setting; star: the one-SE choice" if has_ci else ""))
+    fig.suptitle(caption, fontsize="medium")
     save_figure(fig, [output], style)
