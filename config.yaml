@@ -95,9 +95,16 @@ learning:
 
 evaluation:
   protocol: cv            # cv (10-fold, the dissertation) | holdout (the dataset's train/test split)
+  seed: null              # seed of the CV folds and the learners (Weka's -s); null = the global seed
   cv:
     folds: 10
     repeats: 1
+
+verdicts:                 # how results/report/summary.md judges each claim (docs/deviations.md, "Verdicts by evidence")
+  alpha: 0.05             # significance level of every test
+  margin_pp: 5.0          # accuracies within this many points count as the same (numeric and "similar" claims)
+  margin_roc: 0.02        # the same for weighted ROC areas
+  margin_relative: 0.10   # the same for counts (the tree's leaves and nodes), as a share of the published count
 
 impact:
   selection_rule: accuracy_then_roc   # best model: highest accuracy, ties by weighted ROC area

@@ -470,7 +470,10 @@ def test_dissertation_numbers_and_rules_match():
 
 
 def test_summary_from_crafted_results(crafted_results, tmp_path):
+    """Crafted results without per-fold values: the exact and descriptive claims are judged, the
+    comparative ones are not tested (tests/test_summary_evidence.py covers those)."""
     from cloudsig.figures.summary import (
+        VERDICTS,
         build_summary,
         default_paths,
         load_dissertation_numbers,
@@ -481,31 +484,22 @@ def test_summary_from_crafted_results(crafted_results, tmp_path):
     frame = build_summary(paths)
     claims = load_dissertation_numbers()
     assert list(frame["id"]) == [c["id"] for c in claims]  # one row per claim, in order
-    assert set(frame["holds"]) <= {"yes", "no", "partly", "not tested"}
+    assert set(frame["verdict"]) <= set(VERDICTS)
     row = frame.set_index("id")
-    assert row.at["dataset.n_objects", "this_run"] == "32" and row.at["dataset.n_objects", "holds"] == "no"
-    assert row.at["dataset.largest_class", "holds"] == "yes"
+    assert row.at["dataset.n_objects", "this_run"] == "32" and row.at["dataset.n_objects", "verdict"] == "contradicted"
+    assert row.at["dataset.largest_class", "verdict"] == "holds"
     assert row.at[f"bagging_forest.accuracy.{FP}", "this_run"] == "85.00 %"
-    assert row.at[f"bagging_forest.accuracy.{FP}", "holds"] == "yes"
-    assert row.at[f"tree.accuracy.{FP}", "this_run"] == "50.00 %" and row.at[f"tree.accuracy.{FP}", "holds"] == "no"
-    assert row.at[f"tree.n_leaves.{FP}", "holds"] == "yes"
-    assert row.at[f"tree.n_correct.{FP}", "holds"] == "no"
-    assert row.at[f"best.{FP}", "holds"] == "yes"  # bagging_forest is FP's best at 0.85
-    assert row.at[f"best_roc.{FP}", "holds"] == "yes"
+    assert row.at[f"bagging_forest.accuracy.{FP}", "verdict"] == "inconclusive"  # no standard error in the summary
+    assert row.at[f"best.{FP}", "verdict"] == "not tested" and "missing" in row.at[f"best.{FP}", "rule"]
     assert row.at[f"vector.length.{FP}", "this_run"] == "203" and row.at[f"vector.length.{GSP}", "this_run"] == "263"
-    assert row.at["vector.nominal", "holds"] == "yes"
-    assert row.at[f"mlp.hidden.{FP}", "holds"] == "yes" and row.at[f"mlp.hidden.{GSP}", "holds"] == "no"
-    assert row.at["tree.root", "holds"] == "yes" and row.at["tree.first_level_symmetry", "holds"] == "yes"
-    assert row.at[f"tree.first_level.{FP}", "holds"] == "partly"
-    assert row.at["infogain.size_class_first", "holds"] == "yes" and row.at["infogain.lowest", "holds"] == "yes"
-    assert row.at[f"subtraction.accuracy.{FP}", "holds"] == "yes"
-    assert row.at[f"subtraction.accuracy.{GSP}", "holds"] == "no"
-    assert row.at[f"singleton.distance.{FP}", "this_run"] == "75.67 %"
-    assert row.at[f"singleton.strongest.{FP}", "holds"] == "yes"
-    assert row.at["singleton.weakest", "holds"] == "yes"
-    assert row.at["invariance", "holds"] == "partly"
-    assert row.at["bbox.boot", "holds"] == "yes" and row.at["bbox.truck", "holds"] == "no"
-    assert row.at["size_class.boot", "holds"] == "yes" and row.at["size_class.clip", "holds"] == "no"
+    assert row.at["vector.nominal", "verdict"] == "holds"
+    assert row.at[f"mlp.hidden.{FP}", "verdict"] == "holds" and row.at[f"mlp.hidden.{GSP}", "verdict"] == "contradicted"
+    assert row.at["tree.root", "verdict"] == "holds" and row.at["tree.first_level_symmetry", "verdict"] == "holds"
+    assert row.at[f"tree.first_level.{FP}", "verdict"] == "inconclusive"  # some descriptors shared
+    assert row.at["infogain.size_class_first", "verdict"] == "holds" and row.at["infogain.lowest", "verdict"] == "holds"
+    assert row.at["invariance", "verdict"] == "inconclusive"
+    assert row.at["bbox.boot", "verdict"] == "holds" and row.at["bbox.truck", "verdict"] == "contradicted"
+    assert row.at["size_class.boot", "verdict"] == "holds" and row.at["size_class.clip", "verdict"] == "contradicted"
     write_summary(frame, tmp_path / "s.md", tmp_path / "s.csv", tmp_path / "s.html", synthetic=True)
     assert "synthetic stand-in" in (tmp_path / "s.md").read_text()
     assert len(pd.read_csv(tmp_path / "s.csv")) == len(claims)
@@ -516,13 +510,14 @@ def test_summary_values_come_from_the_results(crafted_results):
 
     summary = pd.read_csv(crafted_results / "learning/summary.csv")
     summary.loc[(summary.vector == FP) & (summary.model == "bagging_forest"), "accuracy"] = 0.6
+    summary["accuracy_se"] = 0.03
     summary.to_csv(crafted_results / "learning/summary.csv", index=False)
     (crafted_results / f"learning/runs/{GSP}/mlp.json").unlink()
     frame = build_summary(default_paths(crafted_results, VECTORS, {})).set_index("id")
-    assert frame.at[f"bagging_forest.accuracy.{FP}", "this_run"] == "60.00 %"
-    assert frame.at[f"bagging_forest.accuracy.{FP}", "holds"] == "no"
-    assert frame.at[f"mlp.hidden.{GSP}", "holds"] == "not tested"
-    assert frame.at["bbox.boot", "holds"] == "not tested"
+    assert frame.at[f"bagging_forest.accuracy.{FP}", "this_run"] == "60.00 % ± 3.0"
+    assert frame.at[f"bagging_forest.accuracy.{FP}", "verdict"] == "contradicted"  # 25 points below, p < 0.001
+    assert frame.at[f"mlp.hidden.{GSP}", "verdict"] == "not tested"
+    assert frame.at["bbox.boot", "verdict"] == "not tested"
 
 
 # ----------------------------------------------------------------------------- the workflow targets

@@ -13,6 +13,7 @@ from cloudsig.catalog.models import MODEL_FAMILIES, MODELS as MODEL_CATALOG, hyp
 from cloudsig.config import check_config, validate_schema
 from cloudsig.data.dataset import max_file_bytes
 from cloudsig.features.extraction import cache_key, feature_params as features_of_config
+from cloudsig.learning.study import learning_seed
 from cloudsig.provenance import code_digest
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -24,6 +25,8 @@ validate(config, schema="../schemas/config.schema.yaml")
 check_config(config)
 
 VECTORS = config["learning"]["vectors"]
+#: The seed of the CV folds and the learners (Weka's -s): evaluation.seed, else the global seed.
+LEARNING_SEED = learning_seed(config["evaluation"], config["seed"])
 MODELS = config["learning"]["models"]
 GROUPS = list(GROUP_NAMES)
 SYNTHETIC = config["dataset"]["kind"] == "synthetic"
@@ -433,7 +436,8 @@ def summary_inputs(wildcards):
     inputs = {key: paths[key] for key in ("manifest", "summary", "best_models", "invariance")}
     for vector, files in paths["vectors"].items():
         for what, path in files.items():
-            if what not in MODEL_CATALOG or what in MODELS:
+            model = what.split(".")[0]
+            if model not in MODEL_CATALOG or model in MODELS:
                 inputs[f"{vector}.{what}"] = path
     for class_name, path in paths["examples"].items():
         inputs[f"example.{class_name}"] = path

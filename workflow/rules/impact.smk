@@ -9,6 +9,7 @@
 rule best_models:
     input:
         summary=LAYOUT.learning_summary,
+        runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=MODELS),
     output:
         best=LAYOUT.best_models,
     params:
@@ -39,7 +40,7 @@ rule attribute_selection:
     params:
         code=code_digest("learning"),
         hyperparameters=hyperparameters_of(["tree"]),
-        seed=config["seed"],
+        seed=LEARNING_SEED,
     log:
         log_path("impact", "{vector}.attribute_selection"),
     benchmark:
@@ -69,7 +70,7 @@ rule impact_analysis:
         groups=GROUPS,
         hyperparameters=config["learning"]["hyperparameters"],
         evaluation=config["evaluation"],
-        seed=config["seed"],
+        seed=LEARNING_SEED,
     log:
         log_path("impact", "{vector}.{analysis}"),
     benchmark:
@@ -94,7 +95,7 @@ rule final_model:
     params:
         code=code_digest("learning"),
         hyperparameters=config["learning"]["hyperparameters"],
-        seed=config["seed"],
+        seed=LEARNING_SEED,
         features=feature_params(),
         cloud=config["cloud"],
         units=config["dataset"]["units"],

@@ -14,7 +14,7 @@ rule stacking_base_layer:
         code=code_digest("learning"),
         hyperparameters=hyperparameters_of(MODEL_FAMILIES["stacking"]),
         evaluation=config["evaluation"],
-        seed=config["seed"],
+        seed=LEARNING_SEED,
     log:
         log_path("learning", "{vector}.stacking_base_layer"),
     benchmark:
@@ -40,7 +40,7 @@ rule model_run:
         code=code_digest("learning"),
         hyperparameters=model_hyperparameters,
         evaluation=config["evaluation"],
-        seed=config["seed"],
+        seed=LEARNING_SEED,
     log:
         log_path("learning", "{vector}.{model}"),
     benchmark:

@@ -14,6 +14,7 @@ rule reproduction_summary:
     params:
         code=code_digest("figures"),
         synthetic=SYNTHETIC,
+        verdicts=config["verdicts"],
     log:
         log_path("figures", "reproduction_summary"),
     resources:

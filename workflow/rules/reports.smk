@@ -85,7 +85,7 @@ rule ablation_setting:
         model_hyperparameters=hyperparameters_of([config["ablation"]["model"]]),
         evaluation=config["evaluation"],
         vectors=config["learning"]["vectors"],
-        seed=config["seed"],
+        seed=LEARNING_SEED,
         object_seeds={o: int(row["seed"]) for o, row in OBJECTS.items()},
         cloud_pattern=lambda wildcards: LAYOUT.cloud,
         code=code_digest("ablation"),

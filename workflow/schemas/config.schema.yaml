@@ -275,12 +275,25 @@ properties:
     additionalProperties: false
     properties:
       protocol: {enum: [cv, holdout], description: cv = stratified k-fold; holdout = the dataset's train/test split.}
+      seed:
+        type: [integer, "null"]
+        default: null
+        description: Seed of the CV folds and the learners (Weka's -s); null = the global seed. Changing it changes the folds, not the data.
       cv:
         type: object
         additionalProperties: false
         properties:
           folds: {type: integer, minimum: 2}
           repeats: {type: integer, minimum: 1}
+  verdicts:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: Significance level of every test in the reproduction summary.}
+      margin_pp: {type: number, minimum: 0, default: 5.0, description: Accuracies within this many percentage points count as the same.}
+      margin_roc: {type: number, minimum: 0, default: 0.02, description: Weighted ROC areas within this much count as the same.}
+      margin_relative: {type: number, minimum: 0, default: 0.10, description: Counts within this share of the published count are the same.}
   impact:
     type: object
     additionalProperties: false

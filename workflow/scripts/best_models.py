@@ -6,7 +6,8 @@ from _glue import run
 def main(snakemake):
     from cloudsig.learning.study import write_best_models
 
-    write_best_models(snakemake.input.summary, snakemake.output.best, snakemake.params.rule)
+    write_best_models(snakemake.input.summary, snakemake.output.best, snakemake.params.rule,
+                      run_paths=snakemake.input.runs)
 
 
 run(snakemake, main)  # noqa: F821

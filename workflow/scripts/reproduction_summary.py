@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.figures.summary import build_summary, run_facts, write_summary
+    from cloudsig.figures.summary import VerdictSettings, build_summary, run_facts, write_summary
 
     inputs = dict(snakemake.input.items())
     paths = {key: inputs.get(key) for key in ("manifest", "summary", "best_models", "invariance")}
@@ -15,7 +15,7 @@ def main(snakemake):
         elif "." in key:
             vector, what = key.split(".", 1)
             paths["vectors"].setdefault(vector, {})[what] = value
-    frame = build_summary(paths)
+    frame = build_summary(paths, settings=VerdictSettings.from_mapping(snakemake.params.verdicts))
     out = snakemake.output
     write_summary(frame, out.md, out.csv, out.html, synthetic=snakemake.params.synthetic, facts=run_facts(paths))
 

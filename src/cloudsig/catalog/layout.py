@@ -170,12 +170,16 @@ class Layout:
         return self._p("benchmarks")
 
     def summary_inputs(
-        self, vectors: Iterable[str], examples: Mapping[str, str] | None = None
+        self, vectors: Iterable[str], examples: Mapping[str, str] | None = None,
+        models: Iterable[str] | None = None,
     ) -> dict[str, Any]:
         """The result files the reproduction summary reads (:mod:`cloudsig.figures.summary`):
-        the run-wide files, per vector its matrix, decision-tree and network runs and impact
-        tables, and per Chapter 4 example class (``examples``: class -> object id) its feature
-        document."""
+        the run-wide files, per vector its matrix, every model run's metrics and predictions
+        (``models``: default the study's twelve), impact tables and their per-group details, and
+        per Chapter 4 example class (``examples``: class -> object id) its feature document."""
+        from cloudsig.catalog.models import MODELS as CATALOG
+
+        models = [m for m in CATALOG if CATALOG[m].family != "beyond"] if models is None else list(models)
         return {
             "manifest": self.manifest,
             "summary": self.learning_summary,
@@ -185,12 +189,13 @@ class Layout:
             "vectors": {
                 v: {
                     "matrix": self.matrix().format(vector=v),
-                    "tree": self.run_metrics.format(vector=v, model="tree"),
-                    "mlp": self.run_metrics.format(vector=v, model="mlp"),
+                    **{m: self.run_metrics.format(vector=v, model=m) for m in models},
+                    **{f"{m}.predictions": self.run_predictions.format(vector=v, model=m) for m in models},
                     "attribute_selection": self.attribute_selection.format(vector=v),
                     "info_gain": self.info_gain.format(vector=v),
-                    "subtraction": self.impact_table.format(vector=v, analysis="subtraction"),
-                    "singleton": self.impact_table.format(vector=v, analysis="singleton"),
+                    **{a: self.impact_table.format(vector=v, analysis=a) for a in ("subtraction", "singleton")},
+                    **{f"{a}_details": self.impact_details.format(vector=v, analysis=a)
+                       for a in ("subtraction", "singleton")},
                 }
                 for v in vectors
             },

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
+from scipy import stats
 from threadpoolctl import threadpool_limits
 
 from cloudsig.catalog.models import MODELS as CATALOG_MODELS
@@ -236,6 +237,79 @@ def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> 
     return info
 
 
+def _fold_metrics(
+    predictions: pd.DataFrame, n_repeats: int, classes: NDArray
+) -> tuple[list[list[float]], list[list[int]], list[list[float]]]:
+    """Per repeat, each fold's accuracy, test size and weighted ROC area: the units a paired
+    test pairs (Weka Experimenter records the same per-fold values)."""
+    accs: list[list[float]] = []
+    sizes: list[list[int]] = []
+    rocs: list[list[float]] = []
+    hit = predictions["true"].to_numpy() == predictions["predicted"].to_numpy()
+    proba = predictions[[f"proba.{c}" for c in classes]].to_numpy()
+    true = predictions["true"].to_numpy()
+    for r in range(n_repeats):
+        in_repeat = predictions["repeat"].to_numpy() == r
+        folds = predictions["fold"].to_numpy()
+        masks = [in_repeat & (folds == f) for f in np.unique(folds[in_repeat])]
+        accs.append([float(np.mean(hit[m])) for m in masks])
+        sizes.append([int(m.sum()) for m in masks])
+        rocs.append([weighted_roc_auc(true[m], proba[m], classes) for m in masks])
+    return accs, sizes, rocs
+
+
+def accuracy_uncertainty(
+    fold_accuracies: Sequence[Sequence[float]],
+    fold_sizes: Sequence[Sequence[int]],
+    problem: _Problem,
+    accuracy: float,
+    alpha: float = 0.05,
+) -> dict[str, Any]:
+    """The standard error and ``1 - alpha`` interval of a run's accuracy.
+
+    Cross-validation: the ``k x r`` fold accuracies' corrected variance of their mean,
+    ``(1/(k r) + n_test/n_train) s^2`` (Nadeau and Bengio; Weka Experimenter's corrected
+    tester), since the folds' training sets overlap and the plain ``s^2/(k r)`` understates the
+    spread; the t interval (``k r - 1`` degrees of freedom) is centred on the run's accuracy. Hold-out: the binomial standard error over the test objects (one split gives no
+    spread of folds) and the normal interval, clipped to [0, 1].
+    """
+    from cloudsig.learning.significance import binomial_standard_error, mean_estimate
+
+    if problem.holdout:
+        n_test = int(sum(sum(s) for s in fold_sizes))
+        se = binomial_standard_error(accuracy, n_test)
+        z = float(stats.norm.ppf(1 - alpha / 2))
+        return {"accuracy_se": se, "accuracy_ci_low": max(0.0, accuracy - z * se),
+                "accuracy_ci_high": min(1.0, accuracy + z * se), "accuracy_alpha": alpha,
+                "accuracy_se_method": f"binomial over the {n_test} test objects",
+                "test_train_ratio": n_test / max(len(problem.fit_rows), 1)}
+    n_test = sum(len(te) for rep in problem.splits for _, te in rep)
+    n_train = sum(len(tr) for rep in problem.splits for tr, _ in rep)
+    ratio = n_test / n_train
+    values = [a for rep in fold_accuracies for a in rep]
+    se = mean_estimate(values, ratio, alpha).standard_error
+    half = float(stats.t.ppf(1 - alpha / 2, len(values) - 1)) * se if len(values) > 1 else float("nan")
+    return {"accuracy_se": se, "accuracy_ci_low": max(0.0, accuracy - half),
+            "accuracy_ci_high": min(1.0, accuracy + half), "accuracy_alpha": alpha,
+            "accuracy_se_method": f"corrected resampled (Nadeau-Bengio) over {len(values)} folds",
+            "test_train_ratio": ratio}
+
+
+def roc_interval(fold_rocs: Sequence[Sequence[float]], ratio: float, roc: float, holdout: bool,
+                 alpha: float = 0.05) -> dict[str, float]:
+    """The ``1 - alpha`` interval of a run's weighted ROC area from its per-fold areas (the
+    corrected variance of :func:`accuracy_uncertainty`); NaN for a hold-out run (one split) or
+    when a fold has no area (too few classes in it)."""
+    from cloudsig.learning.significance import mean_estimate
+
+    values = [v for rep in fold_rocs for v in rep]
+    if holdout or len(values) < 2 or not np.all(np.isfinite(values)):
+        return {"weighted_roc_auc_ci_low": float("nan"), "weighted_roc_auc_ci_high": float("nan")}
+    se = mean_estimate(values, ratio, alpha).standard_error
+    half = float(stats.t.ppf(1 - alpha / 2, len(values) - 1)) * se
+    return {"weighted_roc_auc_ci_low": max(0.0, roc - half), "weighted_roc_auc_ci_high": min(1.0, roc + half)}
+
+
 def run_model(
     df: pd.DataFrame,
     model_name: str,
@@ -281,7 +355,11 @@ def run_model(
     -------
     metrics : dict
         JSON-ready: ``accuracy`` (mean over repeats), ``accuracy_std``,
-        ``accuracy_per_repeat``, ``n_correct``/``n_incorrect`` (summed over repeats, as the
+        ``accuracy_per_repeat``, ``accuracy_se`` with its ``accuracy_ci_low`` /
+        ``accuracy_ci_high`` (:func:`accuracy_uncertainty`), ``fold_accuracies`` and
+        ``fold_sizes`` and ``fold_weighted_roc_auc`` (per repeat, per fold: what paired tests
+        pair), ``test_train_ratio``, ``n_leaves_per_fold`` / ``n_nodes_per_fold`` (tree),
+        ``n_correct``/``n_incorrect`` (summed over repeats, as the
         confusion matrix), ``weighted_roc_auc`` (+ ``_std``, ``_per_repeat``), ``per_class``
         (precision, recall, f1, support, roc_auc), ``confusion_matrix`` (``labels``,
         ``matrix``: rows true, columns predicted), ``build_time_s`` (fit on all data, Weka's
@@ -319,6 +397,7 @@ def run_model(
         return proba, model, fit_time
 
     fold_models_n: list[int] = []
+    fold_tree_sizes: list[tuple[int, int]] = []
     records = []
     full_fit, *fold_fits = problem.fit_plan()
     reason = too_few_rows_to_learn(model_name, hp, min(len(tr) for _, tr, _, _ in (full_fit, *fold_fits)))
@@ -334,6 +413,8 @@ def run_model(
             proba, m, _ = fit_predict((r, f), tr, te, s)
             if isinstance(m, AdaBoostM1):
                 fold_models_n.append(int(m.n_models_))
+            if model_name == "tree":
+                fold_tree_sizes.append(j48_tree_size(m))
             records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
         cv_time = time.perf_counter() - t1
         if shared:
@@ -380,6 +461,8 @@ def run_model(
     for c, vals in per_class.items():
         vals["roc_auc"] = float(np.mean(per_class_auc[c])) if c in per_class_auc else None
     n_correct = int(np.trace(cm))
+    fold_accs, fold_sizes, fold_rocs = _fold_metrics(predictions, n_rep, classes)
+    uncertainty = accuracy_uncertainty(fold_accs, fold_sizes, problem, float(np.mean(accs)))
     metrics: dict[str, Any] = {
         "model": model_name,
         "protocol": ev["protocol"],
@@ -393,11 +476,16 @@ def run_model(
         "accuracy": float(np.mean(accs)),
         "accuracy_std": float(np.std(accs, ddof=1)) if n_rep > 1 else 0.0,
         "accuracy_per_repeat": accs,
+        **uncertainty,
+        "fold_accuracies": fold_accs,
+        "fold_sizes": fold_sizes,
+        "fold_weighted_roc_auc": fold_rocs,
         "n_correct": n_correct,
         "n_incorrect": int(cm.sum()) - n_correct,
         "weighted_roc_auc": float(np.mean(aucs)),
         "weighted_roc_auc_std": float(np.std(aucs, ddof=1)) if n_rep > 1 else 0.0,
         "weighted_roc_auc_per_repeat": aucs,
+        **roc_interval(fold_rocs, uncertainty["test_train_ratio"], float(np.mean(aucs)), problem.holdout),
         "build_time_s": float(build_time),
         "cv_time_s": float(cv_time) if ev["protocol"] == "cv" else 0.0,
         "n_threads": int(n_threads),
@@ -407,6 +495,9 @@ def run_model(
     metrics.update(_model_details(model_name, full_model, n_attr, n_cls, hp))
     if fold_models_n:
         metrics["n_models_per_fold"] = fold_models_n
+    if fold_tree_sizes:
+        metrics["n_leaves_per_fold"] = [leaves for leaves, _ in fold_tree_sizes]
+        metrics["n_nodes_per_fold"] = [nodes for _, nodes in fold_tree_sizes]
     if return_model:
         return metrics, predictions, full_model
     return metrics, predictions

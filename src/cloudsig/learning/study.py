@@ -16,7 +16,8 @@ from cloudsig.provenance import code_version
 
 #: Columns of ``results/learning/summary.csv`` (timing columns last).
 SUMMARY_COLUMNS = (
-    "vector", "model", "accuracy", "accuracy_std", "weighted_roc_auc", "weighted_roc_auc_std",
+    "vector", "model", "accuracy", "accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "accuracy_std",
+    "weighted_roc_auc", "weighted_roc_auc_ci_low", "weighted_roc_auc_ci_high", "weighted_roc_auc_std",
     "n_correct", "n_incorrect", "n_objects", "n_attributes", "n_leaves", "n_nodes", "n_models",
     "build_time_s", "cv_time_s",
 )
@@ -57,14 +58,22 @@ def _jsonable(value: Any) -> Any:
     raise TypeError(f"not JSON serializable: {type(value).__name__}")
 
 
+def learning_seed(evaluation: Mapping[str, Any], seed: int) -> int:
+    """The seed of the CV folds and the learners (Weka's ``-s``): ``evaluation.seed`` when set,
+    else the global ``seed``. A separate setting lets the folds change while the data stay."""
+    own = evaluation.get("seed")
+    return int(seed if own is None else own)
+
+
 def evaluation_settings(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
-    """The evaluation section of a configuration and the seed, as :func:`run_model` takes them."""
+    """The evaluation section of a configuration and the seed, as :func:`run_model` takes them
+    (the seed by :func:`learning_seed`)."""
     cv = evaluation.get("cv", {})
     return {
         "protocol": evaluation.get("protocol", "cv"),
         "folds": int(cv.get("folds", 10)),
         "repeats": int(cv.get("repeats", 1)),
-        "seed": int(seed),
+        "seed": learning_seed(evaluation, seed),
     }
 
 
@@ -148,14 +157,29 @@ def write_summary(run_paths: Sequence[str | Path], summary_path: str | Path) -> 
     atomic_write_text(summary_path, frame.to_csv(index=False, float_format="%.6g"))
 
 
-def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str) -> None:
-    """The best model per vector, chosen by ``rule`` from the summary (never hard-coded)."""
+#: What the impact analyses pair with: the best run's folds and their uncertainty.
+_BEST_RUN_KEYS = ("accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "accuracy_se_method",
+                  "fold_accuracies", "fold_sizes", "test_train_ratio")
+
+
+def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str,
+                      run_paths: Sequence[str | Path] = ()) -> None:
+    """The best model per vector, chosen by ``rule`` from the summary (never hard-coded).
+
+    With ``run_paths`` (the runs' metrics files), each best entry also carries its run's fold
+    accuracies, so the impact analyses (5.3.2) can test their change against it on the same
+    folds.
+    """
     import pandas as pd
 
     from cloudsig.learning.impact import select_best
 
     summary = pd.read_csv(summary_path)
     best = select_best(summary)
+    runs = {}
+    for path in run_paths:
+        metrics = json.loads(Path(path).read_text(encoding="utf-8"))
+        runs[(metrics["provenance"]["vector"], metrics["model"])] = metrics
     payload: dict[str, Any] = {"rule": rule, "rule_text": "highest accuracy; ties by weighted ROC area; then model order", "best": {}}
     for vector, model in best.items():
         row = summary[(summary["vector"] == vector) & (summary["model"] == model)].iloc[0]
@@ -163,6 +187,7 @@ def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str
             "model": model,
             "accuracy": float(row["accuracy"]),
             "weighted_roc_auc": float(row["weighted_roc_auc"]),
+            **{key: runs[(vector, model)][key] for key in _BEST_RUN_KEYS if (vector, model) in runs},
         }
     payload["code"] = code_version()
     _write_json(best_path, payload)
@@ -200,6 +225,25 @@ def impact_columns(columns: Sequence[str], analysis: str, group: str) -> list[st
 
     sets = subtraction_sets(columns) if analysis == "subtraction" else singleton_sets(columns)
     return list(sets[group])
+
+
+def change_against_full(metrics: Mapping[str, Any], best: Mapping[str, Any], alpha: float = 0.05) -> dict[str, Any]:
+    """The paired corrected t-test of one impact run against the full vector's best run, on the
+    same CV folds (5.3.2): the change's standard error, ``1 - alpha`` interval and p-value.
+
+    NaN when the best run's folds are not known (an old ``best_models.json``) or the protocol
+    has a single split (hold-out: no folds to pair).
+    """
+    from cloudsig.learning.significance import corrected_resampled_ttest
+
+    nan = float("nan")
+    full = [a for rep in best.get("fold_accuracies", []) for a in rep]
+    mine = [a for rep in metrics["fold_accuracies"] for a in rep]
+    if len(full) < 2 or len(full) != len(mine) or best.get("fold_sizes") != metrics["fold_sizes"]:
+        return {"change_se": nan, "change_ci_low": nan, "change_ci_high": nan, "change_p_value": nan}
+    test = corrected_resampled_ttest(mine, full, float(metrics["test_train_ratio"]), alpha)
+    return {"change_se": test.standard_error, "change_ci_low": test.ci_low,
+            "change_ci_high": test.ci_high, "change_p_value": test.p_value}
 
 
 def impact_analysis(
@@ -240,6 +284,9 @@ def impact_analysis(
                 "group": group,
                 "n_attributes": len(kept),
                 "accuracy": metrics["accuracy"],
+                "accuracy_se": metrics["accuracy_se"],
+                "accuracy_ci_low": metrics["accuracy_ci_low"],
+                "accuracy_ci_high": metrics["accuracy_ci_high"],
                 "accuracy_std": metrics.get("accuracy_std"),
                 "weighted_roc_auc": metrics["weighted_roc_auc"],
                 "weighted_roc_auc_std": metrics.get("weighted_roc_auc_std"),
@@ -247,6 +294,7 @@ def impact_analysis(
                 "roc_change": metrics["weighted_roc_auc"] - best["weighted_roc_auc"],
                 "full_accuracy": best["accuracy"],
                 "full_weighted_roc_auc": best["weighted_roc_auc"],
+                **change_against_full(metrics, best),
             }
         )
     _write_json(details_path, {"vector": vector, "analysis": analysis, "model": best["model"],

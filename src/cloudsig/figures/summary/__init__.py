@@ -9,6 +9,8 @@ Modules:
 
 * :mod:`.inputs`: the published numbers (:func:`load_dissertation_numbers`) and the run's result
   files (:func:`default_paths`, :class:`RunResults`, :class:`Missing`);
+* :mod:`.evidence`: the verdicts (holds / contradicted / inconclusive / not tested) and how a
+  paired test or a published figure decides them (:class:`VerdictSettings`);
 * :mod:`.claims`: the registry (:data:`RULES`, :func:`rule`) and the comparison helpers;
 * the rules, by chapter: :mod:`.claims_data` (Chapters 3-4: dataset, example objects, feature
   vectors), :mod:`.claims_learning` (Section 5.2: models) and :mod:`.claims_impact`
@@ -28,6 +30,7 @@ from __future__ import annotations
 from . import claims_data, claims_learning, claims_impact  # noqa: F401
 # isort: on
 from .claims import RULES
+from .evidence import VERDICTS, VerdictSettings
 from .claims import Outcome as Outcome
 from .claims import rule as rule
 from .inputs import FP as FP
@@ -50,6 +53,8 @@ from .report import SYNTHETIC_NOTE as SYNTHETIC_NOTE
 __all__ = [
     "COLUMNS",
     "RULES",
+    "VERDICTS",
+    "VerdictSettings",
     "RunResults",
     "build_summary",
     "default_paths",

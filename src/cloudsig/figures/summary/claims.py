@@ -1,65 +1,69 @@
 """The claims registry: :data:`RULES` (claim id -> rule), the :func:`rule` decorator and the
 helpers the rules share.
 
-A rule takes a claim of ``dissertation_numbers.yaml`` and the run's :class:`RunResults` and returns
-an :data:`Outcome`: (this run's value as text, holds, rule text), ``holds`` being one of ``yes``,
-``partly``, ``no``, ``not tested``; it raises :class:`Missing` when an input is not in the run.
-The rules themselves are in :mod:`.claims_data` (Chapters 3-4), :mod:`.claims_learning`
-(Section 5.2) and :mod:`.claims_impact` (Section 5.3); importing :mod:`cloudsig.figures.summary`
-imports all three, so :data:`RULES` is complete whichever module is imported first.
+A rule takes a claim of ``dissertation_numbers.yaml``, the run's :class:`RunResults` and the
+:class:`~.evidence.VerdictSettings`, and returns an :class:`Outcome`: this run's value as text,
+the verdict (:data:`~.evidence.VERDICTS`), the rule's text (what it tests), the p-value and the
+interval of the difference where a test was made, and the basis of the verdict. It raises
+:class:`Missing` when an input is not in the run. The rules themselves are in
+:mod:`.claims_data` (Chapters 3-4), :mod:`.claims_learning` (Section 5.2) and
+:mod:`.claims_impact` (Section 5.3); importing :mod:`cloudsig.figures.summary` imports all three,
+so :data:`RULES` is complete whichever module is imported first.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import Any, NamedTuple
+
+import numpy as np
 
 from cloudsig.catalog.figures import MODEL_LABELS, describe
+from cloudsig.learning.significance import PairedTest, corrected_resampled_ttest, mcnemar_test
 
+from .evidence import (
+    CONTRADICTED,
+    HOLDS,
+    INCONCLUSIVE,
+    NOT_TESTED,
+    Comparison,
+    VerdictSettings,
+    against_published,
+    binomial_standard_error_at,
+    format_p,
+)
 from .inputs import VECTORS, Missing, RunResults
 
-__all__ = ["RULES", "Outcome", "rule"]
+__all__ = ["BASES", "RULES", "Outcome", "rule"]
+
+#: What a verdict rests on (the ``basis`` column).
+BASES = {
+    "paired": "corrected resampled t-test on the same folds",
+    "published": "against the published figure, with both uncertainties",
+    "exact": "an exact property of the run",
+    "descriptive": "a description of the fitted models (no sampling uncertainty measured)",
+    "machine": "depends on the machine",
+}
 
 
-# --------------------------------------------------------------------------- comparison rules
-def _pct(x: float) -> str:
-    return f"{x:.2f} %"
+class Outcome(NamedTuple):
+    """A claim's verdict: this run's value, the verdict, the rule, and the test behind it."""
+
+    this_run: str
+    verdict: str
+    rule: str
+    p_value: float | None = None
+    interval: str = ""
+    basis: str = "descriptive"
 
 
-def _numeric(kind: str, published: float, measured: float) -> tuple[str, str, str]:
-    """(this run's value as text, holds, rule) of a numeric claim."""
-    if measured is None or not math.isfinite(measured):
-        return "n/a", "not tested", "value is not finite"
-    if kind == "percent":
-        d = measured - published
-        holds = "yes" if abs(d) <= 5 else ("partly" if abs(d) <= 10 else "no")
-        return f"{measured:.2f} %", holds, f"|Δ| ≤ 5 pp yes, ≤ 10 pp partly (Δ = {d:+.2f} pp)"
-    if kind == "roc":
-        d = measured - published
-        holds = "yes" if abs(d) <= 0.02 else ("partly" if abs(d) <= 0.05 else "no")
-        return f"{measured:.3f}", holds, f"|Δ| ≤ 0.02 yes, ≤ 0.05 partly (Δ = {d:+.3f})"
-    if kind == "count":
-        rel = abs(measured - published) / max(abs(published), 1e-12)
-        holds = "yes" if rel <= 0.10 else ("partly" if rel <= 0.25 else "no")
-        return f"{measured:g}", holds, f"within 10 % yes, 25 % partly (off by {100 * rel:.0f} %)"
-    if kind == "seconds":
-        ratio = max(measured, 1e-9) / max(published, 1e-9)
-        r = max(ratio, 1 / ratio)
-        holds = "yes" if r <= 3 else ("partly" if r <= 10 else "no")
-        return f"{measured:.3f} s", holds, f"within a factor 3 yes, 10 partly (×{ratio:.2g}; machine-dependent)"
-    if kind == "exact":
-        holds = "yes" if measured == published else "no"
-        return f"{measured:g}", holds, "equal"
-    raise ValueError(f"unknown numeric kind {kind!r}")
+Rule = Callable[[Mapping[str, Any], RunResults, VerdictSettings], Outcome]
+RULES: dict[str, Rule] = {}
 
 
-Outcome = tuple[str, str, str]
-RULES: dict[str, Callable[[Mapping[str, Any], RunResults], Outcome]] = {}
-
-
-def rule(*ids: str) -> Callable[[Callable[..., Outcome]], Callable[..., Outcome]]:
-    def register(fn: Callable[..., Outcome]) -> Callable[..., Outcome]:
+def rule(*ids: str) -> Callable[[Rule], Rule]:
+    def register(fn: Rule) -> Rule:
         for i in ids:
             RULES[i] = fn
         return fn
@@ -67,12 +71,23 @@ def rule(*ids: str) -> Callable[[Callable[..., Outcome]], Callable[..., Outcome]
     return register
 
 
+# --------------------------------------------------------------------------- small helpers
+def _pct(x: float) -> str:
+    return f"{x:.2f} %"
+
+
 def _tail(claim: Mapping[str, Any], n: int = 1) -> list[str]:
     return claim["id"].split(".")[-n:]
 
 
-def _both(results: Sequence[bool]) -> str:
-    return "yes" if all(results) else ("partly" if any(results) else "no")
+def _descriptive(matches: Sequence[bool]) -> str:
+    """Holds when every part matches, contradicted when none does, inconclusive when some do."""
+    return HOLDS if all(matches) else (INCONCLUSIVE if any(matches) else CONTRADICTED)
+
+
+def _exact(measured: Any, published: Any) -> Outcome:
+    text = f"{measured:g}" if isinstance(measured, (int, float)) else str(measured)
+    return Outcome(text, HOLDS if measured == published else CONTRADICTED, "equal", basis="exact")
 
 
 def _model_text(model: str, value: float | None = None, percent: bool = True) -> str:
@@ -92,3 +107,66 @@ def _both_vectors(r: RunResults, fn: Callable[[str], Any]) -> dict[str, Any]:
     if not out:
         raise Missing("no vector")
     return out
+
+
+def _test_text(comparison: Comparison, scale: float = 100.0, unit: str = "pp", digits: int = 1) -> str:
+    return f"Δ = {comparison.interval(scale, digits)} {unit}".rstrip()
+
+
+# --------------------------------------------------------------------------- paired tests
+def paired(r: RunResults, a: tuple[str, str], b: tuple[str, str], settings: VerdictSettings,
+           metric: str = "accuracy") -> tuple[PairedTest, str]:
+    """The corrected t-test of run ``a`` minus run ``b`` (each ``(vector, model)``) on their
+    common folds, and McNemar's test on their per-object predictions as a second opinion (text;
+    empty when the predictions are not in the run or the metric is not accuracy)."""
+    fa, fb = r.folds(*a, metric=metric), r.folds(*b, metric=metric)
+    test = corrected_resampled_ttest(fa, fb, r.test_train_ratio(*a), settings.alpha)
+    return test, mcnemar_text(r, a, b) if metric == "accuracy" else ""
+
+
+def mcnemar_text(r: RunResults, a: tuple[str, str], b: tuple[str, str]) -> str:
+    """``McNemar p = ...`` for two runs' per-object correctness, or empty when not available."""
+    try:
+        ca, cb = r.correct(*a), r.correct(*b)
+    except Missing:
+        return ""
+    common = ca.index.intersection(cb.index)
+    if len(common) == 0:
+        return ""
+    m = mcnemar_test(ca.loc[common].to_numpy(), cb.loc[common].to_numpy())
+    return f"McNemar p = {format_p(m.p_value)} ({m.only_a_correct} vs {m.only_b_correct} discordant)"
+
+
+def published_accuracy(measured: float, standard_error: float, published_percent: float,
+                       settings: VerdictSettings) -> Outcome:
+    """An accuracy against the dissertation's figure, with both uncertainties."""
+    pub = published_percent / 100.0
+    c = against_published(measured, standard_error, pub, binomial_standard_error_at(pub),
+                          settings.margin_pp / 100.0, settings.alpha)
+    text = f"{_pct(100 * measured)} ± {100 * standard_error:.1f}" if math.isfinite(standard_error) else _pct(100 * measured)
+    return Outcome(text, c.verdict, _published_rule(settings, "pp", settings.margin_pp),
+                   c.p_value, _test_text(c), "published")
+
+
+def _published_rule(settings: VerdictSettings, unit: str, margin: float) -> str:
+    return (f"this run (± its SE) against the published value (± its binomial SE at n = 300); holds: not "
+            f"significant at α = {settings.alpha:g} and |Δ| ≤ {margin:g} {unit}; contradicted: significant "
+            f"and |Δ| > {margin:g} {unit}")
+
+
+def fold_means(r: RunResults, vector: str, models: Sequence[str], metric: str = "accuracy") -> np.ndarray:
+    """Per fold, the mean over ``models`` of their per-fold values (a family's mean)."""
+    return np.mean([r.folds(vector, m, metric=metric) for m in models], axis=0)
+
+
+def verdict_of(parts: Sequence[Comparison]) -> str:
+    from .evidence import combine
+
+    return combine(c.verdict for c in parts)
+
+
+def p_of(parts: Sequence[Comparison]) -> float | None:
+    """The largest p-value of the parts (the weakest link of a claim made on several)."""
+    ps = [c.p_value for c in parts if math.isfinite(c.p_value)]
+    return max(ps) if ps else None
+

@@ -9,48 +9,51 @@ from typing import Any
 
 from cloudsig.catalog.figures import VECTOR_SHORT
 
-from .claims import Outcome, _both, _both_vectors, _numeric, _tail, rule
+from .claims import Outcome, _both_vectors, _exact, _tail, rule
+from .evidence import CONTRADICTED, HOLDS, INCONCLUSIVE, VerdictSettings
 from .inputs import FP, GSP, RunResults
 
 
 # Chapter 3 --------------------------------------------------------------
 @rule("dataset.n_objects")
-def _n_objects(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _numeric("exact", claim["value"], len(r.manifest))
+def _n_objects(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _exact(len(r.manifest), claim["value"])
 
 
 @rule("dataset.n_classes")
-def _n_classes(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _numeric("exact", claim["value"], r.manifest["class"].nunique())
+def _n_classes(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _exact(int(r.manifest["class"].nunique()), claim["value"])
 
 
 @rule("dataset.largest_class")
-def _largest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _largest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     counts = r.manifest["class"].value_counts()
     top = sorted(counts[counts == counts.max()].index)
-    holds = "yes" if top == [claim["value"]] else ("partly" if claim["value"] in top else "no")
-    return f"{', '.join(top)} ({int(counts.max())})", holds, "the class with the most instances"
+    verdict = HOLDS if top == [claim["value"]] else (INCONCLUSIVE if claim["value"] in top else CONTRADICTED)
+    return Outcome(f"{', '.join(top)} ({int(counts.max())})", verdict,
+                   "the class with the most instances (inconclusive: tied)", basis="exact")
 
 
 # Chapter 4 --------------------------------------------------------------
 @rule(*[f"bbox.{c}" for c in ("boot", "chair", "clip", "glass_bottle", "truck")])
-def _bbox(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _bbox(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     f = r.example(_tail(claim)[0])
     mine = sorted(float(v) for v in f["bounding_box_mm"])
     theirs = sorted(float(v) for v in claim["value"])
     close = all(abs(a - b) <= 0.25 * b for a, b in zip(mine, theirs))
     ratio = math.prod(mine) / max(math.prod(theirs), 1e-12)
-    holds = "yes" if close else ("partly" if 0.5 <= ratio <= 2.0 else "no")
+    verdict = HOLDS if close else (INCONCLUSIVE if 0.5 <= ratio <= 2.0 else CONTRADICTED)
     text = " × ".join(f"{v:.1f}" for v in f["bounding_box_mm"]) + " mm"
-    return text, holds, ("sorted sides each within 25 % yes; box volume within a factor 2 partly "
-                         f"(volume ×{ratio:.2g}; axes differ: objects are randomly rotated)")
+    return Outcome(text, verdict, ("holds: sorted sides each within 25 %; inconclusive: box volume within a "
+                                   f"factor 2 (volume ×{ratio:.2g}; axes differ: objects are randomly rotated)"))
 
 
 @rule(*[f"size_class.{c}" for c in ("clip", "glass_bottle", "boot", "chair", "truck")])
-def _size(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _size(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     f = r.example(_tail(claim)[0])
     got = str(f["size_class"])
-    return f"{got} ({float(f['bbox_volume_cm3']):,.0f} cm³)", "yes" if got == claim["value"] else "no", "same size class"
+    return Outcome(f"{got} ({float(f['bbox_volume_cm3']):,.0f} cm³)", HOLDS if got == claim["value"] else CONTRADICTED,
+                   "same size class", basis="exact")
 
 
 def _descriptor_counts(columns: Sequence[str]) -> dict[str, int]:
@@ -65,33 +68,36 @@ def _descriptor_counts(columns: Sequence[str]) -> dict[str, int]:
 
 
 @rule(f"vector.length.{FP}", f"vector.length.{GSP}")
-def _length(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _numeric("exact", claim["value"], len(r.attribute_columns(_tail(claim)[0])))
+def _length(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _exact(len(r.attribute_columns(_tail(claim)[0])), claim["value"])
 
 
 @rule(f"vector.per_descriptor.{FP}", f"vector.per_descriptor.{GSP}")
-def _per_descriptor(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _per_descriptor(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     counts = _descriptor_counts(r.attribute_columns(_tail(claim)[0]))
     values = sorted(set(counts.values()))
     if len(values) != 1:
-        return ", ".join(f"{k}: {v}" for k, v in counts.items()), "no", "same count for all ten descriptors"
-    value, holds, rule_text = _numeric("exact", claim["value"], values[0])
-    return f"{value} × {len(counts)}", holds if len(counts) == 10 else "partly", rule_text + " (× 10 descriptors)"
+        return Outcome(", ".join(f"{k}: {v}" for k, v in counts.items()), CONTRADICTED,
+                       "same count for all ten descriptors", basis="exact")
+    ok = values[0] == claim["value"] and len(counts) == 10
+    return Outcome(f"{values[0]} × {len(counts)}", HOLDS if ok else CONTRADICTED,
+                   "equal, for each of the ten descriptors", basis="exact")
 
 
 def _per_vector_exact(claim: Mapping[str, Any], values: Mapping[str, Any]) -> Outcome:
     text = ", ".join(f"{VECTOR_SHORT.get(v, v)}: {x}" for v, x in values.items())
-    return text, _both([x == claim["value"] for x in values.values()]), "equal in every vector (partly: some)"
+    return Outcome(text, HOLDS if all(x == claim["value"] for x in values.values()) else CONTRADICTED,
+                   "equal in every vector", basis="exact")
 
 
 @rule("vector.poly")
-def _poly(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _poly(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     return _per_vector_exact(claim, _both_vectors(
         r, lambda v: sum(1 for c in r.attribute_columns(v) if c.startswith("poly."))))
 
 
 @rule("vector.nominal")
-def _nominal(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _nominal(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     def nominal(v: str) -> int:
         import pyarrow as pa
         import pyarrow.parquet as pq

@@ -1,27 +1,50 @@
 """Claim rules of Section 5.3: the information-gain ranking (5.3.1) and the attribute groups'
-impact, removed one at a time (subtraction) or used alone (singleton) (5.3.2)."""
+impact, removed one at a time (subtraction) or used alone (singleton) (5.3.2).
+
+Every impact run trains the vector's best model on the same CV folds as the full run, so the
+groups are compared with each other, and with the full vector, by the paired corrected t-test
+on their fold accuracies (:mod:`.evidence`).
+"""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
 from cloudsig.catalog.figures import VECTOR_SHORT
 
-from .claims import Outcome, _both, _both_vectors, _numeric, _pct, _tail, rule
+from .claims import Outcome, _both_vectors, _descriptive, _pct, _published_rule, _tail, _test_text, p_of, rule, verdict_of
+from .evidence import (
+    CONTRADICTED,
+    HOLDS,
+    INCONCLUSIVE,
+    VerdictSettings,
+    against_published,
+    binomial_standard_error_at,
+    rank_verdict,
+)
 from .inputs import FP, GSP, Missing, RunResults
 
 
-# 5.3 --------------------------------------------------------------------
+def _published_percent(claim_id: str) -> float:
+    """A published accuracy (percent) from the transcribed numbers."""
+    from .inputs import load_dissertation_numbers
+
+    return float(next(c["value"] for c in load_dissertation_numbers() if c["id"] == claim_id))
+
+
+# 5.3.1 ------------------------------------------------------------------
 @rule("infogain.size_class_first")
-def _ig_first(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _ig_first(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     tops = _both_vectors(r, lambda v: str(r.info_gain(v).sort_values("rank").iloc[0]["attribute"]))
     text = ", ".join(f"{VECTOR_SHORT.get(v, v)}: {a}" for v, a in tops.items())
-    return text, _both([a == "size_class" for a in tops.values()]), "rank 1 of the information-gain ranking (info_gain.csv) on every vector"
+    return Outcome(text, _descriptive([a == "size_class" for a in tops.values()]),
+                   "rank 1 of the information-gain ranking (info_gain.csv) on every vector; inconclusive: on one")
 
 
 @rule("infogain.lowest")
-def _ig_lowest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _ig_lowest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     from cloudsig.learning.infogain import group_info_gain
 
     def bottom(v: str) -> list[str]:
@@ -32,66 +55,118 @@ def _ig_lowest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
     want = set(claim["value"])
     exact = [set(b) == want for b in lows.values()]
     some = [bool(set(b) & want) for b in lows.values()]
-    holds = "yes" if all(exact) else ("partly" if any(some) else "no")
+    verdict = HOLDS if all(exact) else (INCONCLUSIVE if any(some) else CONTRADICTED)
     text = "; ".join(f"{VECTOR_SHORT.get(v, v)}: {', '.join(b)}" for v, b in lows.items())
-    return text, holds, "two descriptors with the lowest best-attribute gain are A2 and poly on every vector yes, any overlap partly"
+    return Outcome(text, verdict, "the two descriptors with the lowest best-attribute gain are A2 and poly on every "
+                                  "vector holds, some overlap inconclusive, none contradicted")
 
 
-def _impact_pick(r: RunResults, vector: str, analysis: str, metric: str, lowest: bool) -> tuple[list[str], Any]:
-    t = r.impact(vector, analysis)
-    col = metric
-    ordered = t.sort_values(col, ascending=lowest, kind="stable")
-    return list(ordered["group"]), ordered
+# 5.3.2 ------------------------------------------------------------------
+def _group_folds(r: RunResults, vector: str, analysis: str, metric: str) -> dict[str, Any]:
+    table = r.impact(vector, analysis)
+    return {str(g): r.impact_folds(vector, analysis, str(g), metric) for g in table["group"]}
+
+
+def _ratio(r: RunResults, vector: str, analysis: str) -> float:
+    groups = r.impact_details(vector, analysis).get("groups", {})
+    for metrics in groups.values():
+        if metrics.get("test_train_ratio") is not None:
+            return float(metrics["test_train_ratio"])
+    raise Missing(f"{vector} {analysis}: no test/train ratio")
+
+
+def _group_rank(r: RunResults, vector: str, analysis: str, metric: str, claimed: str, best: bool,
+                s: VerdictSettings) -> tuple[str, str, Any]:
+    cands = _group_folds(r, vector, analysis, metric)
+    if claimed not in cands:
+        raise Missing(f"{vector} {analysis}: {claimed}")
+    return rank_verdict(cands, claimed, _ratio(r, vector, analysis), s.alpha, best=best)
+
+
+def _rank_rule(what: str, s: VerdictSettings) -> str:
+    return (f"{what}: the claimed group against the observed extreme (or the runner-up when it is the extreme), "
+            f"corrected t-test on the same folds at α = {s.alpha:g}: holds if significantly apart in the claimed "
+            "direction, contradicted if significantly apart the other way, else inconclusive")
 
 
 @rule(f"subtraction.accuracy.{FP}", f"subtraction.roc.{FP}", f"subtraction.accuracy.{GSP}", f"subtraction.roc.{GSP}")
-def _subtraction(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _subtraction(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     _, which, vector = claim["id"].split(".")
     metric = "accuracy" if which == "accuracy" else "weighted_roc_auc"
-    groups, t = _impact_pick(r, vector, "subtraction", metric, lowest=True)
-    top = t.iloc[0]
-    change = float(top[metric]) - float(top[f"full_{metric}"])
-    value = f"{top['group']} ({'%+.2f pp' % (100 * change) if metric == 'accuracy' else '%+.3f' % change})"
-    rank = groups.index(claim["value"]) + 1 if claim["value"] in groups else 0
-    holds = "yes" if rank == 1 else ("partly" if 0 < rank <= 2 else "no")
-    return value, holds, f"largest drop when removed yes, second largest partly (published group ranks {rank})"
+    extreme, other, c = _group_rank(r, vector, "subtraction", metric, str(claim["value"]), False, s)
+    t = r.impact(vector, "subtraction").set_index("group")
+    change = float(t.at[extreme, metric]) - float(t.at[extreme, f"full_{metric}"])
+    shown = f"{extreme} ({100 * change:+.2f} pp)" if metric == "accuracy" else f"{extreme} ({change:+.3f})"
+    scale, unit, digits = (100.0, "pp", 1) if metric == "accuracy" else (1.0, "", 3)
+    return Outcome(f"largest drop: {shown}; claimed vs {other}", c.verdict,
+                   _rank_rule("removing the claimed group lowers the metric most", s), c.p_value,
+                   _test_text(c, scale, unit, digits), "paired")
 
 
 @rule(f"subtraction.torsion_drop.{GSP}")
-def _torsion_drop(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _torsion_drop(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    """The change when torsion is removed against the published -10 points: this run's change
+    has the paired SE against the full run; the dissertation's is the binomial SE of a
+    difference of two accuracies at n = 300 (unpaired: its folds are not known)."""
     t = r.impact(GSP, "subtraction")
     row = t[t["group"] == "torsion"]
     if row.empty:
         raise Missing("torsion")
-    change = 100 * (float(row.iloc[0]["accuracy"]) - float(row.iloc[0]["full_accuracy"]))
-    value, holds, rule_text = _numeric("percent", float(claim["value"]), change)
-    return value.replace(" %", " pp"), holds, rule_text
+    row = row.iloc[0]
+    change = float(row["accuracy"]) - float(row["full_accuracy"])
+    se = float(row["change_se"]) if "change_se" in row and row["change_se"] == row["change_se"] else math.nan
+    published = float(claim["value"]) / 100.0
+    full_pub = _published_percent(f"boosting_tree.accuracy.{GSP}") / 100.0  # the best GSP run the drop is from
+    pub_se = math.hypot(binomial_standard_error_at(full_pub), binomial_standard_error_at(full_pub + published))
+    c = against_published(change, se, published, pub_se, s.margin_pp / 100.0, s.alpha)
+    p_change = row.get("change_p_value", math.nan)
+    text = f"{100 * change:+.2f} pp" + (f" ± {100 * se:.1f} (vs the full run: p {float(p_change):.3f})" if math.isfinite(se) else "")
+    return Outcome(text, c.verdict, _published_rule(s, "pp", s.margin_pp), c.p_value, _test_text(c), "published")
 
 
 @rule(f"singleton.distance.{FP}", f"singleton.torsion.{GSP}", f"singleton.symmetry.{FP}", f"singleton.symmetry.{GSP}")
-def _singleton_value(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _singleton_value(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    from .claims import published_accuracy
+
     _, group, vector = claim["id"].split(".")
     t = r.impact(vector, "singleton")
     row = t[t["group"] == group]
     if row.empty:
         raise Missing(group)
-    return _numeric("percent", float(claim["value"]), 100 * float(row.iloc[0]["accuracy"]))
+    row = row.iloc[0]
+    se = float(row["accuracy_se"]) if "accuracy_se" in row else math.nan
+    return published_accuracy(float(row["accuracy"]), se, float(claim["value"]), s)
 
 
 @rule(f"singleton.strongest.{FP}", f"singleton.strongest.{GSP}")
-def _singleton_strongest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _singleton_strongest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     vector = _tail(claim)[0]
-    acc_groups, ta = _impact_pick(r, vector, "singleton", "accuracy", lowest=False)
-    roc_groups, tr = _impact_pick(r, vector, "singleton", "weighted_roc_auc", lowest=False)
-    checks = [acc_groups[0] == claim["value"], roc_groups[0] == claim["value"]]
-    text = (f"accuracy: {acc_groups[0]} ({_pct(100 * float(ta.iloc[0]['accuracy']))}); "
-            f"ROC: {roc_groups[0]} ({float(tr.iloc[0]['weighted_roc_auc']):.3f})")
-    return text, _both(checks), "strongest group alone by accuracy and by ROC area yes, by one partly"
+    parts, texts = [], []
+    for metric in ("accuracy", "weighted_roc_auc"):
+        extreme, other, c = _group_rank(r, vector, "singleton", metric, str(claim["value"]), True, s)
+        parts.append(c)
+        scale, unit, digits = (100.0, "pp", 1) if metric == "accuracy" else (1.0, "", 3)
+        texts.append(f"{'accuracy' if metric == 'accuracy' else 'ROC'}: {extreme} strongest; claimed vs {other} "
+                     f"{c.interval(scale, digits)} {unit}".rstrip())
+    return Outcome("; ".join(texts), verdict_of(parts),
+                   _rank_rule("the claimed group alone is the strongest, by accuracy and by ROC area", s),
+                   p_of(parts), "", "paired")
 
 
 @rule("singleton.weakest")
-def _singleton_weakest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    lows = _both_vectors(r, lambda v: _impact_pick(r, v, "singleton", "accuracy", lowest=True)[1].iloc[0])
-    text = "; ".join(f"{VECTOR_SHORT.get(v, v)}: {row['group']} ({_pct(100 * float(row['accuracy']))})"
-                     for v, row in lows.items())
-    return text, _both([row["group"] == claim["value"] for row in lows.values()]), "weakest group alone by accuracy on every vector (partly: one)"
+def _singleton_weakest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    parts, texts = [], []
+    for vector in (FP, GSP):
+        try:
+            extreme, other, c = _group_rank(r, vector, "singleton", "accuracy", str(claim["value"]), False, s)
+        except Missing:
+            continue
+        acc = float(r.impact(vector, "singleton").set_index("group").at[extreme, "accuracy"])
+        parts.append(c)
+        texts.append(f"{VECTOR_SHORT.get(vector, vector)}: {extreme} ({_pct(100 * acc)}), claimed vs {other} "
+                     f"{c.interval(100)} pp")
+    if not parts:
+        raise Missing("singleton tables")
+    return Outcome("; ".join(texts), verdict_of(parts),
+                   _rank_rule("the claimed group alone is the weakest by accuracy on every vector", s),
+                   p_of(parts), "", "paired")

@@ -1,35 +1,145 @@
 """Claim rules of Section 5.2: the decision tree and the primitive models (5.2.1), the ensembles,
-best models, the two feature vectors compared, learnability and invariance (5.2.2)."""
+best models, the two feature vectors compared, learnability and invariance (5.2.2).
+
+Comparisons between runs use the corrected resampled t-test on their common folds (every run
+of a configuration shares its folds: same labels, same seed), with McNemar's test on the same
+objects as a second opinion in the rule's text; see :mod:`.evidence`.
+"""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from cloudsig.catalog.figures import MODEL_FAMILIES, VECTOR_SHORT
+import numpy as np
 
-from .claims import Outcome, _both, _both_vectors, _model_text, _numeric, _pct, _tail, rule
+from cloudsig.catalog.figures import MODEL_FAMILIES, VECTOR_SHORT
+from cloudsig.learning.significance import corrected_resampled_ttest, mean_estimate
+
+from .claims import (
+    Outcome,
+    _both_vectors,
+    _descriptive,
+    _exact,
+    _model_text,
+    _pct,
+    _published_rule,
+    _tail,
+    _test_text,
+    fold_means,
+    p_of,
+    paired,
+    published_accuracy,
+    rule,
+    verdict_of,
+)
+from .evidence import (
+    CONTRADICTED,
+    HOLDS,
+    INCONCLUSIVE,
+    NOT_TESTED,
+    VerdictSettings,
+    against_published,
+    binomial_standard_error_at,
+    format_p,
+    paired_sameness,
+    rank_verdict,
+    superiority,
+)
 from .inputs import FP, GSP, VECTORS, Missing, RunResults
+
+_ENSEMBLES = tuple(m for f in ("bagging", "boosting", "stacking") for m in MODEL_FAMILIES[f])
+
+
+def _short(vector: str) -> str:
+    return VECTOR_SHORT.get(vector, vector)
+
+
+def _superiority_rule(settings: VerdictSettings, what: str) -> str:
+    return (f"{what}; corrected resampled t-test on the same folds at α = {settings.alpha:g}: holds if "
+            "significantly better, contradicted if significantly worse, else inconclusive")
 
 
 # 5.2.1 ------------------------------------------------------------------
-@rule(*[f"tree.{k}.{v}" for k in ("accuracy", "build_time_s", "n_leaves", "n_nodes", "weighted_roc_auc",
-                                  "n_correct", "n_incorrect") for v in VECTORS])
-def _tree(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+@rule(f"tree.accuracy.{FP}", f"tree.accuracy.{GSP}")
+def _tree_accuracy(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    metrics = r.run(_tail(claim)[0], "tree")
+    return published_accuracy(float(metrics["accuracy"]), float(metrics.get("accuracy_se", math.nan)),
+                              float(claim["value"]), s)
+
+
+@rule(*[f"tree.{k}.{v}" for k in ("n_correct", "n_incorrect") for v in VECTORS])
+def _tree_counts(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    """A count of (in)correctly classified objects is an accuracy times n: tested as one."""
     key, vector = claim["id"].split(".")[1:3]
     metrics = r.run(vector, "tree")
-    value = metrics.get(key)
-    if value is None:
+    if metrics.get(key) is None:
         raise Missing(key)
-    value = float(value) * (100.0 if key == "accuracy" else 1.0)
-    return _numeric(claim["kind"], float(claim["value"]), value)
+    n = int(metrics["n_correct"]) + int(metrics["n_incorrect"])
+    value, published = float(metrics[key]), float(claim["value"])
+    se = float(metrics.get("accuracy_se", math.nan)) * n
+    pub_se = binomial_standard_error_at(published / 300.0) * 300.0
+    margin = s.margin_pp / 100.0 * n
+    c = against_published(value, se, published, pub_se, margin, s.alpha)
+    return Outcome(f"{value:g} of {n}", c.verdict, _published_rule(s, "objects", margin), c.p_value,
+                   _test_text(c, 1.0, "objects", 1), "published")
+
+
+@rule(*[f"tree.{k}.{v}" for k in ("n_leaves", "n_nodes") for v in VECTORS])
+def _tree_size(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    """The tree's size against Table 5.1; its uncertainty is the spread of the ten fold trees'
+    sizes (each grown on nine tenths of the objects), the published one unknown (0)."""
+    key, vector = claim["id"].split(".")[1:3]
+    metrics = r.run(vector, "tree")
+    if metrics.get(key) is None:
+        raise Missing(key)
+    per_fold = metrics.get(f"{key}_per_fold") or []
+    se = float(np.std(per_fold, ddof=1)) if len(per_fold) > 1 else math.nan
+    value, published = float(metrics[key]), float(claim["value"])
+    margin = s.margin_relative * published
+    c = against_published(value, se, published, 0.0, margin, s.alpha)
+    text = f"{value:g}" + (f" (fold trees {np.mean(per_fold):.0f} ± {se:.1f})" if math.isfinite(se) else "")
+    rule_text = (f"the tree on all objects against Table 5.1, with the fold trees' spread as its SE; holds: not "
+                 f"significant at α = {s.alpha:g} and within {100 * s.margin_relative:.0f} %; contradicted: "
+                 f"significant and beyond")
+    return Outcome(text, c.verdict, rule_text, c.p_value, _test_text(c, 1.0, "", 1), "published")
+
+
+def _roc_against_published(metrics: Mapping[str, Any], published: float, s: VerdictSettings) -> Outcome:
+    from .inputs import _fold_array
+
+    folds = _fold_array(metrics, "weighted_roc_auc", "run")
+    se = mean_estimate(folds, float(metrics["test_train_ratio"]), s.alpha).standard_error
+    value = float(metrics["weighted_roc_auc"])
+    c = against_published(value, se, published, 0.0, s.margin_roc, s.alpha)
+    rule_text = (f"this run's weighted ROC area (± its corrected SE over the folds) against the published value; "
+                 f"holds: not significant at α = {s.alpha:g} and |Δ| ≤ {s.margin_roc:g}; contradicted: "
+                 f"significant and |Δ| > {s.margin_roc:g}")
+    return Outcome(f"{value:.3f} ± {se:.3f}", c.verdict, rule_text, c.p_value, _test_text(c, 1.0, "", 3), "published")
+
+
+@rule(f"tree.weighted_roc_auc.{FP}", f"tree.weighted_roc_auc.{GSP}")
+def _tree_roc(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _roc_against_published(r.run(_tail(claim)[0], "tree"), float(claim["value"]), s)
+
+
+@rule(f"tree.build_time_s.{FP}", f"tree.build_time_s.{GSP}")
+def _tree_time(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    value = r.run(_tail(claim)[0], "tree").get("build_time_s")
+    if value is None:
+        raise Missing("build_time_s")
+    return Outcome(f"{float(value):.3f} s", NOT_TESTED, "a timing depends on the machine: shown, not judged",
+                   basis="machine")
 
 
 @rule("tree.root")
-def _root(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _root(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     roots = _both_vectors(r, lambda v: (r.selection(v).get("root") or {}).get("group", "none"))
-    text = ", ".join(f"{VECTOR_SHORT.get(v, v)}: {g}" for v, g in roots.items())
-    return text, _both([g == "size_class" for g in roots.values()]), "root of the tree fitted on all objects is size class (attribute_selection.json)"
+    text = ", ".join(f"{_short(v)}: {g}" for v, g in roots.items())
+    return Outcome(text, _descriptive([g == "size_class" for g in roots.values()]),
+                   "root of the tree fitted on all objects is size class (attribute_selection.json); "
+                   "inconclusive: on one vector")
 
 
 def _first_level(r: RunResults, vector: str) -> list[str]:
@@ -37,236 +147,305 @@ def _first_level(r: RunResults, vector: str) -> list[str]:
 
 
 @rule("tree.first_level_symmetry")
-def _first_sym(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _first_sym(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     levels = _both_vectors(r, lambda v: _first_level(r, v))
-    text = "; ".join(f"{VECTOR_SHORT.get(v, v)}: {', '.join(dict.fromkeys(ds)) or '—'}" for v, ds in levels.items())
-    return text, _both(["symmetry" in ds for ds in levels.values()]), "symmetry among the first-level attributes"
+    text = "; ".join(f"{_short(v)}: {', '.join(dict.fromkeys(ds)) or '—'}" for v, ds in levels.items())
+    return Outcome(text, _descriptive(["symmetry" in ds for ds in levels.values()]),
+                   "symmetry among the first-level attributes; inconclusive: on one vector")
 
 
 @rule(f"tree.first_level.{FP}", f"tree.first_level.{GSP}")
-def _first_set(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _first_set(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     got = list(dict.fromkeys(_first_level(r, _tail(claim)[0])))
     want = set(claim["value"])
     common = want & set(got)
-    holds = "yes" if set(got) == want else ("partly" if common else "no")
-    return ", ".join(got) or "—", holds, f"same descriptors yes, some shared partly ({len(common)} of {len(want)} shared)"
+    verdict = HOLDS if set(got) == want else (INCONCLUSIVE if common else CONTRADICTED)
+    return Outcome(", ".join(got) or "—", verdict,
+                   f"same descriptors holds, some shared inconclusive, none contradicted ({len(common)} of {len(want)} shared)")
 
 
 @rule(f"mlp.hidden.{FP}", f"mlp.hidden.{GSP}")
-def _hidden(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _hidden(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     value = r.run(_tail(claim)[0], "mlp").get("mlp_hidden_units")
     if value is None:
         raise Missing("mlp_hidden_units")
-    return _numeric("exact", claim["value"], int(value))
+    return _exact(int(value), claim["value"])
 
 
-def _argbest(rows: Any, metric: str = "accuracy", worst: bool = False) -> tuple[str, float]:
-    rows = rows.sort_values(metric, ascending=worst, kind="stable")
-    return str(rows.iloc[0]["model"]), float(rows.iloc[0][metric])
+def _candidates(r: RunResults, runs: Sequence[tuple[str, str]], metric: str = "accuracy") -> dict[str, np.ndarray]:
+    out = {}
+    for vector, model in runs:
+        try:
+            out[f"{vector}|{model}"] = r.folds(vector, model, metric=metric)
+        except Missing:
+            continue
+    return out
+
+
+def _rank_outcome(r: RunResults, runs: Sequence[tuple[str, str]], claimed: tuple[str, str], s: VerdictSettings,
+                  best: bool, what: str, metric: str = "accuracy") -> Outcome:
+    """The claim "``claimed`` is the best (worst) of ``runs`` by ``metric``" (:func:`rank_verdict`)."""
+    cands = _candidates(r, runs, metric)
+    key = f"{claimed[0]}|{claimed[1]}"
+    if key not in cands:
+        raise Missing(f"{claimed[1]} on {claimed[0]}")
+    if len(cands) < 2:
+        raise Missing("another model to compare with")
+    ratio = r.test_train_ratio(*claimed)
+    extreme, other, c = rank_verdict(cands, key, ratio, s.alpha, best=best)
+    ev, em = extreme.split("|")
+    ov, om = other.split("|")
+    scale, unit, digits = (100.0, "pp", 1) if metric == "accuracy" else (1.0, "", 3)
+    value = float(np.mean(cands[extreme]))
+    shown = _model_text(em, value, percent=metric == "accuracy")
+    if len({v for v, _ in runs}) > 1:
+        shown += f" on {_short(ev)}"
+    versus = f"{_model_text(om)}" + (f" on {_short(ov)}" if len({v for v, _ in runs}) > 1 else "")
+    mc = ""
+    if metric == "accuracy":
+        from .claims import mcnemar_text
+
+        mc = mcnemar_text(r, claimed, (ov, om))
+    word = "best" if best else "worst"
+    rule_text = (f"{what}: the claimed model against {'the runner-up' if extreme == key else 'the observed ' + word} "
+                 f"({versus}); corrected t-test at α = {s.alpha:g}: holds if the claimed model is significantly "
+                 f"{'ahead' if best else 'behind'}, contradicted if significantly {'behind' if best else 'ahead'}"
+                 + (f"; {mc}" if mc else ""))
+    return Outcome(f"{word}: {shown}", c.verdict, rule_text, c.p_value, _test_text(c, scale, unit, digits), "paired")
+
+
+def _runs(vector: str, models: Sequence[str] | None, r: RunResults) -> list[tuple[str, str]]:
+    rows = r.models(vector, models)
+    return [(vector, str(m)) for m in rows["model"]]
 
 
 @rule("primitive.best_gsp")
-def _best_primitive(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    model, acc = _argbest(r.models(GSP, MODEL_FAMILIES["primitive"]))
-    return _model_text(model, acc), "yes" if model == "tree" else "no", "the most accurate primitive model is the tree"
+def _best_primitive(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _rank_outcome(r, _runs(GSP, MODEL_FAMILIES["primitive"], r), (GSP, "tree"), s, True,
+                         "the tree is the most accurate primitive model")
 
 
 @rule("primitive.forest_lowest_gsp")
-def _forest_lowest(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    rows = r.models(GSP, MODEL_FAMILIES["primitive"])
-    if "forest" not in set(rows["model"]) or len(rows) < 2:
-        raise Missing("forest and another primitive model")
-    model, acc = _argbest(rows, worst=True)
-    return f"least accurate: {_model_text(model, acc)}", "yes" if model == "forest" else "no", "the least accurate primitive model is the forest"
+def _forest_lowest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _rank_outcome(r, _runs(GSP, MODEL_FAMILIES["primitive"], r), (GSP, "forest"), s, False,
+                         "the forest is the least accurate primitive model")
 
 
-def _fp_beats_gsp(model: str, r: RunResults) -> Outcome:
+def _fp_beats_gsp(model: str, r: RunResults, s: VerdictSettings) -> Outcome:
+    test, mc = paired(r, (FP, model), (GSP, model), s)
+    c = superiority(test)
     fp, gsp = r.model_value(FP, model, "accuracy"), r.model_value(GSP, model, "accuracy")
-    return f"FP {_pct(100 * fp)}, GSP {_pct(100 * gsp)}", "yes" if fp > gsp else "no", "FP accuracy > GSP accuracy"
+    return Outcome(f"FP {_pct(100 * fp)}, GSP {_pct(100 * gsp)}", c.verdict,
+                   _superiority_rule(s, "FP accuracy > GSP accuracy") + (f"; {mc}" if mc else ""),
+                   c.p_value, _test_text(c), "paired")
 
 
 @rule("primitive.forest_fp_beats_gsp")
-def _forest_fp(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _fp_beats_gsp("forest", r)
+def _forest_fp(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _fp_beats_gsp("forest", r, s)
 
 
 @rule("primitive.mlp_fp_beats_gsp")
-def _mlp_fp(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _fp_beats_gsp("mlp", r)
+def _mlp_fp(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _fp_beats_gsp("mlp", r, s)
 
 
 @rule("primitive.roc_vs_accuracy_gsp")
-def _roc_vs_acc(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    t_acc, t_roc = r.model_value(GSP, "tree", "accuracy"), r.model_value(GSP, "tree", "weighted_roc_auc")
-    checks, parts = [], []
+def _roc_vs_acc(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    parts, texts = [], []
     for m in ("mlp", "forest"):
         try:
-            acc, roc = r.model_value(GSP, m, "accuracy"), r.model_value(GSP, m, "weighted_roc_auc")
+            acc, _ = paired(r, (GSP, "tree"), (GSP, m), s)
+            roc, _ = paired(r, (GSP, m), (GSP, "tree"), s, metric="weighted_roc_auc")
         except Missing:
             continue
-        checks.append(acc < t_acc and roc > t_roc)
-        parts.append(f"{m}: {_pct(100 * acc)} / {roc:.3f}")
-    if not checks:
+        a, b = superiority(acc), superiority(roc)
+        parts += [a, b]
+        texts.append(f"{m}: accuracy {a.interval(100)} pp below the tree (p {format_p(a.p_value)}), "
+                     f"ROC {b.interval(1, 3)} above (p {format_p(b.p_value)})")
+    if not parts:
         raise Missing("mlp or forest")
-    text = f"tree {_pct(100 * t_acc)} / {t_roc:.3f}; " + "; ".join(parts)
-    return text, _both(checks), "each of net and forest: lower accuracy and higher ROC area than the tree (partly: one)"
+    return Outcome("; ".join(texts), verdict_of(parts),
+                   _superiority_rule(s, "each of net and forest: lower accuracy and higher ROC area than the tree "
+                                        "(every part must hold)"), p_of(parts), "", "paired")
 
 
-def _consistency(r: RunResults, names: Sequence[str] | None) -> Outcome:
-    stds = {}
+def _consistency(r: RunResults, names: Sequence[str] | None, s: VerdictSettings) -> Outcome:
+    """"FP is the more consistent vector": per fold, the spread (sd) of the models' fold
+    accuracies on each vector; the paired test of GSP's spread minus FP's on the same folds."""
+    spreads, texts = {}, []
     for v in VECTORS:
-        rows = r.models(v, names)
-        if len(rows) < 2:
+        models = list(r.models(v, names)["model"])
+        if len(models) < 2:
             raise Missing("fewer than two models")
-        stds[v] = float(rows["accuracy"].std(ddof=0)) * 100
-    text = f"std of accuracy across models: FP {stds[FP]:.2f} pp, GSP {stds[GSP]:.2f} pp"
-    return text, "yes" if stds[FP] < stds[GSP] else "no", "FP's standard deviation of accuracy across the models is lower"
+        per_model = np.array([r.folds(v, m) for m in models])
+        spreads[v] = np.std(per_model, axis=0, ddof=1)
+        texts.append(f"{_short(v)} {100 * float(r.models(v, names)['accuracy'].std(ddof=0)):.2f} pp")
+    test = corrected_resampled_ttest(spreads[GSP], spreads[FP], r.test_train_ratio(FP, models[0]), s.alpha)
+    c = superiority(test)
+    return Outcome("std of accuracy across models: " + ", ".join(texts), c.verdict,
+                   _superiority_rule(s, "FP's spread of accuracy across the models is lower (per fold, the models' sd; "
+                                        "GSP minus FP)"), c.p_value, _test_text(c), "paired")
 
 
 @rule("primitive.fp_consistent")
-def _fp_consistent_primitive(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _consistency(r, MODEL_FAMILIES["primitive"])
+def _fp_consistent_primitive(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _consistency(r, MODEL_FAMILIES["primitive"], s)
 
 
 # 5.2.2 ------------------------------------------------------------------
 @rule(f"bagging_forest.accuracy.{FP}", f"bagging_tree.accuracy.{GSP}", f"boosting_tree.accuracy.{GSP}",
-      f"stacking_mlp.accuracy.{FP}", f"boosting_tree.weighted_roc_auc.{FP}")
-def _model_metric(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    model, metric, vector = claim["id"].split(".")
-    value = r.model_value(vector, model, metric) * (100.0 if metric == "accuracy" else 1.0)
-    return _numeric(claim["kind"], float(claim["value"]), value)
+      f"stacking_mlp.accuracy.{FP}")
+def _model_accuracy(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    model, _, vector = claim["id"].split(".")
+    accuracy = r.model_value(vector, model, "accuracy")
+    try:
+        se = r.model_value(vector, model, "accuracy_se")
+    except (KeyError, Missing):
+        se = math.nan  # a summary from before the uncertainty columns
+    return published_accuracy(accuracy, se, float(claim["value"]), s)
 
 
-def _rank_of(rows: Any, model: str, metric: str) -> int:
-    ordered = list(rows.sort_values(metric, ascending=False, kind="stable")["model"])
-    return ordered.index(model) + 1 if model in ordered else 0
+@rule(f"boosting_tree.weighted_roc_auc.{FP}")
+def _model_roc(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    model, _, vector = claim["id"].split(".")
+    return _roc_against_published(r.run(vector, model), float(claim["value"]), s)
 
 
 @rule(f"best.{FP}", f"best.{GSP}")
-def _best(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _best(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     vector = _tail(claim)[0]
-    best = r.best(vector)
-    rows = r.models(vector)
-    if claim["value"] not in set(rows["model"]):
-        return _model_text(best["model"], best["accuracy"]), "not tested", f"{claim['value']} not run"
-    rank = _rank_of(rows, claim["value"], "accuracy")
-    holds = "yes" if best["model"] == claim["value"] else ("partly" if rank <= 3 else "no")
-    return (_model_text(best["model"], best["accuracy"]), holds,
-            f"same best model (best_models.json) yes, published model in the top 3 partly (rank {rank} of {len(rows)})")
+    runs = _runs(vector, None, r)
+    if (vector, claim["value"]) not in runs:
+        best = r.best(vector)
+        return Outcome(_model_text(best["model"], best["accuracy"]), NOT_TESTED, f"{claim['value']} not run")
+    return _rank_outcome(r, runs, (vector, str(claim["value"])), s, True, f"{claim['value']} is the most accurate model")
 
 
 @rule(f"best_roc.{FP}", f"best_roc.{GSP}")
-def _best_roc(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _best_roc(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     vector = _tail(claim)[0]
-    rows = r.models(vector)
-    model, roc = _argbest(rows, "weighted_roc_auc")
-    if claim["value"] not in set(rows["model"]):
-        return _model_text(model, roc, percent=False), "not tested", f"{claim['value']} not run"
-    rank = _rank_of(rows, claim["value"], "weighted_roc_auc")
-    holds = "yes" if model == claim["value"] else ("partly" if rank <= 3 else "no")
-    return _model_text(model, roc, percent=False), holds, f"highest ROC area yes, top 3 partly (rank {rank} of {len(rows)})"
+    runs = _runs(vector, None, r)
+    if (vector, claim["value"]) not in runs:
+        return Outcome("—", NOT_TESTED, f"{claim['value']} not run")
+    return _rank_outcome(r, runs, (vector, str(claim["value"])), s, True,
+                         f"{claim['value']} has the highest weighted ROC area", metric="weighted_roc_auc")
 
 
 @rule("best_stacking")
-def _best_stacking(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    rows = r.summary[r.summary["model"].isin(MODEL_FAMILIES["stacking"])]
-    if rows.empty:
-        raise Missing("stacking")
-    rows = rows.sort_values("accuracy", ascending=False, kind="stable")
-    top = rows.iloc[0]
-    ok_model, ok_vector = top["model"] == "stacking_mlp", top["vector"] == FP
-    holds = "yes" if ok_model and ok_vector else ("partly" if ok_model else "no")
-    return (f"{_model_text(str(top['model']), float(top['accuracy']))} on {VECTOR_SHORT.get(top['vector'], top['vector'])}",
-            holds, "most accurate stacking run: neural-net meta on FP yes, neural-net meta on GSP partly")
-
-
-def _family_means(r: RunResults, vector: str, families: Sequence[str]) -> dict[str, float]:
-    s = r.models(vector)
-    out = {}
-    for f in families:
-        rows = s[s["model"].isin(MODEL_FAMILIES[f])]
-        if not rows.empty:
-            out[f] = float(rows["accuracy"].mean())
-    return out
+def _best_stacking(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    runs = [run for v in VECTORS for run in _runs(v, MODEL_FAMILIES["stacking"], r)]
+    return _rank_outcome(r, runs, (FP, "stacking_mlp"), s, True,
+                         "stacking with a network meta classifier on FP is the most accurate stacking run")
 
 
 @rule("ensembles_beat_primitive")
-def _ensembles(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    ensemble = [m for f in ("bagging", "boosting", "stacking") for m in MODEL_FAMILIES[f]]
-    checks, parts = [], []
+def _ensembles(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    parts, texts = [], []
     for v in VECTORS:
         try:
-            em, ea = _argbest(r.models(v, ensemble))
-            pm, pa = _argbest(r.models(v, MODEL_FAMILIES["primitive"]))
+            ens = r.models(v, _ENSEMBLES).sort_values("accuracy", ascending=False, kind="stable").iloc[0]
+            pri = r.models(v, MODEL_FAMILIES["primitive"]).sort_values("accuracy", ascending=False, kind="stable").iloc[0]
+            test, _ = paired(r, (v, str(ens["model"])), (v, str(pri["model"])), s)
         except Missing:
             continue
-        checks.append(ea > pa)
-        parts.append(f"{VECTOR_SHORT[v]}: ensemble {_pct(100 * ea)} vs primitive {_pct(100 * pa)}")
-    if not checks:
+        c = superiority(test)
+        parts.append(c)
+        texts.append(f"{_short(v)}: {_model_text(str(ens['model']), float(ens['accuracy']))} vs "
+                     f"{_model_text(str(pri['model']), float(pri['accuracy']))}, Δ {c.interval(100)} pp")
+    if not parts:
         raise Missing("ensemble and primitive models")
-    return "; ".join(parts), _both(checks), "best ensemble accuracy > best primitive accuracy on every vector (partly: one)"
+    return Outcome("; ".join(texts), verdict_of(parts),
+                   _superiority_rule(s, "the best ensemble beats the best primitive model on every vector"),
+                   p_of(parts), "", "paired")
 
 
-def _family_extreme(r: RunResults, family: str, worst: bool) -> Outcome:
-    checks, parts = [], []
+def _family_extreme(r: RunResults, family: str, worst: bool, s: VerdictSettings) -> Outcome:
+    """A family's mean accuracy over its models is the highest (lowest) of the ensemble families:
+    per fold, each family's mean over its models; the family against each other, paired."""
+    parts, texts = [], []
     for v in VECTORS:
+        members = {f: [m for m in MODEL_FAMILIES[f] if m in set(r.models(v)["model"])]
+                   for f in ("bagging", "boosting", "stacking")}
+        members = {f: ms for f, ms in members.items() if ms}
+        if family not in members or len(members) < 2:
+            continue
         try:
-            means = _family_means(r, v, ("bagging", "boosting", "stacking"))
+            means = {f: fold_means(r, v, ms) for f, ms in members.items()}
         except Missing:
             continue
-        if family not in means or len(means) < 2:
-            continue
-        pick = (min if worst else max)(means, key=means.get)
-        checks.append(pick == family)
-        parts.append(f"{VECTOR_SHORT[v]}: " + ", ".join(f"{f} {_pct(100 * a)}" for f, a in means.items()))
-    if not checks:
+        ratio = r.test_train_ratio(v, members[family][0])
+        for other in members:
+            if other == family:
+                continue
+            a, b = (means[other], means[family]) if worst else (means[family], means[other])
+            c = superiority(corrected_resampled_ttest(a, b, ratio, s.alpha))
+            parts.append(c)
+            texts.append(f"{_short(v)} {family} − {other}: {('−' if worst else '')}{c.interval(100)} pp")
+    if not parts:
         raise Missing(f"{family} and another ensemble family")
     word = "lowest" if worst else "highest"
-    return "; ".join(parts), _both(checks), f"{family}'s mean accuracy over its models is the {word} of the ensemble families on every vector (partly: one)"
+    return Outcome("; ".join(texts), verdict_of(parts),
+                   _superiority_rule(s, f"{family}'s mean accuracy over its models is the {word} of the ensemble "
+                                        "families, against each other family on every vector"),
+                   p_of(parts), "", "paired")
 
 
 @rule("bagging_best_family")
-def _bagging_best(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _family_extreme(r, "bagging", worst=False)
+def _bagging_best(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _family_extreme(r, "bagging", False, s)
 
 
 @rule("stacking_worst_family")
-def _stacking_worst(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    return _family_extreme(r, "stacking", worst=True)
+def _stacking_worst(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    return _family_extreme(r, "stacking", True, s)
 
 
 @rule("fp_more_consistent")
-def _fp_consistent(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _fp_consistent(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     common = sorted(set(r.models(FP)["model"]) & set(r.models(GSP)["model"]))
-    return _consistency(r, common)
+    return _consistency(r, common, s)
 
 
 @rule("vectors_similar")
-def _similar(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    fp, gsp = float(r.models(FP)["accuracy"].max()), float(r.models(GSP)["accuracy"].max())
-    d = 100 * abs(fp - gsp)
-    holds = "yes" if d <= 5 else ("partly" if d <= 10 else "no")
-    return f"best FP {_pct(100 * fp)}, best GSP {_pct(100 * gsp)}", holds, f"|Δ best accuracy| ≤ 5 pp yes, ≤ 10 pp partly (Δ = {d:.2f} pp)"
+def _similar(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    best = {v: r.models(v).sort_values("accuracy", ascending=False, kind="stable").iloc[0] for v in VECTORS}
+    test, mc = paired(r, (FP, str(best[FP]["model"])), (GSP, str(best[GSP]["model"])), s)
+    c = paired_sameness(test, s.margin_pp / 100.0)
+    text = (f"best FP {_model_text(str(best[FP]['model']), float(best[FP]['accuracy']))}, "
+            f"best GSP {_model_text(str(best[GSP]['model']), float(best[GSP]['accuracy']))}")
+    rule_text = (f"best FP minus best GSP, paired on the same folds; holds: not significant at α = {s.alpha:g} and "
+                 f"|Δ| ≤ {s.margin_pp:g} pp; contradicted: significant and |Δ| > {s.margin_pp:g} pp"
+                 + (f"; {mc}" if mc else ""))
+    return Outcome(text, c.verdict, rule_text, c.p_value, _test_text(c), "paired")
 
 
 @rule("learnable")
-def _learnable(claim: Mapping[str, Any], r: RunResults) -> Outcome:
-    s = r.summary
-    top = s.sort_values("accuracy", ascending=False, kind="stable").iloc[0]
+def _learnable(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
+    top = r.summary.sort_values("accuracy", ascending=False, kind="stable").iloc[0]
+    metrics = r.run(str(top["vector"]), str(top["model"]))
+    low, high = float(metrics.get("accuracy_ci_low", math.nan)), float(metrics.get("accuracy_ci_high", math.nan))
     chance = 1.0 / max(r.manifest["class"].nunique(), 1)
-    acc = float(top["accuracy"])
-    holds = "yes" if acc >= 0.5 else ("partly" if acc >= 5 * chance else "no")
-    return (f"{_model_text(str(top['model']), acc)} on {VECTOR_SHORT.get(top['vector'], top['vector'])}; chance {_pct(100 * chance)}",
-            holds, "best accuracy ≥ 50 % yes, ≥ 5 × chance partly")
+    if not (math.isfinite(low) and math.isfinite(high)):
+        verdict = INCONCLUSIVE
+    else:
+        verdict = HOLDS if low >= 0.5 else (CONTRADICTED if high < 0.5 else INCONCLUSIVE)
+    return Outcome(f"{_model_text(str(top['model']), float(top['accuracy']))} on {_short(str(top['vector']))} "
+                   f"[{100 * low:.1f}, {100 * high:.1f}]; chance {_pct(100 * chance)}", verdict,
+                   f"the best run's {100 * (1 - s.alpha):g} % interval: holds if it lies above 50 %, "
+                   "contradicted if below, else inconclusive", None,
+                   f"[{100 * low:.1f}, {100 * high:.1f}] %", "published")
 
 
 @rule("invariance")
-def _invariance(claim: Mapping[str, Any], r: RunResults) -> Outcome:
+def _invariance(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     rep = r.invariance()
     rep = rep[rep["align"] == "none"] if "none" in set(rep["align"]) else rep
     cols = [c for c in rep.columns if c.endswith("_within_noise")]
     flags = rep[cols].astype(str).apply(lambda col: col.str.lower() == "true").to_numpy().ravel()
     share = float(flags.mean()) if len(flags) else float("nan")
-    holds = "yes" if share == 1.0 else ("partly" if share >= 0.5 else "no")
-    return (f"{int(flags.sum())} of {len(flags)} (group, transform) pairs within noise ({100 * share:.0f} %)", holds,
-            "all feature groups within 2 × the shuffle noise floor under translation, scaling, rotation (align: none) yes, ≥ 50 % partly")
+    verdict = HOLDS if share == 1.0 else (INCONCLUSIVE if share >= 0.5 else CONTRADICTED)
+    return Outcome(f"{int(flags.sum())} of {len(flags)} (group, transform) pairs within noise ({100 * share:.0f} %)",
+                   verdict, "every feature group within 2 × the shuffle noise floor under translation, scaling, "
+                            "rotation (align: none) holds; at least half inconclusive; fewer contradicted")
+

@@ -54,6 +54,18 @@ class Missing(Exception):
     """An input of a claim is not in this run (model or vector not configured, file absent)."""
 
 
+def _fold_array(metrics: Mapping[str, Any], metric: str, what: str) -> Any:
+    """The flattened per-fold values of a run's metrics (``fold_accuracies`` or
+    ``fold_weighted_roc_auc``)."""
+    import numpy as np
+
+    key = {"accuracy": "fold_accuracies", "weighted_roc_auc": "fold_weighted_roc_auc"}[metric]
+    values = metrics.get(key)
+    if not values:
+        raise Missing(f"{what}: no per-fold {metric} (a run from before per-fold results)")
+    return np.asarray([v for repeat in values for v in repeat], dtype=np.float64)
+
+
 def _exists(path: Any, what: str = "") -> Path:
     if path is None:
         raise Missing(f"{what or 'file'} not in this run")
@@ -98,6 +110,8 @@ class RunResults:
         row = s[(s["vector"] == vector) & (s["model"] == model)]
         if row.empty:
             raise Missing(f"{vector}/{model}")
+        if metric not in row.columns:
+            raise Missing(f"{metric} (a summary from before this column)")
         return float(row.iloc[0][metric])
 
     def models(self, vector: str, names: Sequence[str] | None = None) -> Any:
@@ -118,6 +132,39 @@ class RunResults:
 
     def run(self, vector: str, model: str) -> Mapping[str, Any]:
         return self.json(self._vector_path(vector, model))
+
+    def folds(self, vector: str, model: str, metric: str = "accuracy") -> Any:
+        """A run's per-fold values of ``metric`` (``accuracy`` or ``weighted_roc_auc``), all
+        repeats in order: what a paired test pairs."""
+        return _fold_array(self.run(vector, model), metric, f"{vector}/{model}")
+
+    def test_train_ratio(self, vector: str, model: str) -> float:
+        ratio = self.run(vector, model).get("test_train_ratio")
+        if ratio is None:
+            raise Missing(f"{vector}/{model}: no test/train ratio")
+        return float(ratio)
+
+    def correct(self, vector: str, model: str) -> Any:
+        """Per (repeat, object), whether the run classified it correctly (its predictions file)."""
+        def load() -> Any:
+            import pandas as pd
+
+            frame = pd.read_parquet(self._vector_path(vector, f"{model}.predictions"),
+                                    columns=["object_id", "repeat", "true", "predicted"])
+            hit = frame["true"].astype(str) == frame["predicted"].astype(str)
+            return pd.Series(hit.to_numpy(), index=pd.MultiIndex.from_frame(frame[["repeat", "object_id"]]))
+
+        return self._load(f"correct:{vector}:{model}", load)
+
+    def impact_details(self, vector: str, analysis: str) -> Mapping[str, Any]:
+        return self.json(self._vector_path(vector, f"{analysis}_details"))
+
+    def impact_folds(self, vector: str, analysis: str, group: str, metric: str = "accuracy") -> Any:
+        """The per-fold values of one impact run (a group removed or used alone)."""
+        groups = self.impact_details(vector, analysis).get("groups", {})
+        if group not in groups:
+            raise Missing(f"{vector} {analysis}: {group}")
+        return _fold_array(groups[group], metric, f"{vector} {analysis} {group}")
 
     def selection(self, vector: str) -> Mapping[str, Any]:
         return self.json(self._vector_path(vector, "attribute_selection"))

@@ -9,16 +9,26 @@ from typing import Any
 
 from cloudsig.catalog.figures import MODEL_LABELS, describe
 
-from .claims import RULES
+from .claims import BASES, RULES, Outcome
+from .evidence import DEFAULT_SETTINGS, VERDICTS, VerdictSettings, format_p
 from .inputs import Missing, RunResults, load_dissertation_numbers
 
 #: Columns of ``summary.csv`` / ``summary.md``.
-COLUMNS = ("section", "claim", "dissertation", "this_run", "holds", "rule", "id")
+COLUMNS = ("section", "claim", "dissertation", "this_run", "verdict", "p_value", "interval", "basis", "rule", "id")
 
 HEADER = (
     "# Reproduction summary\n\n"
     "Each row puts a number or claim printed in the dissertation beside the value computed from "
-    "this run's results, and says whether the claim holds here under the stated rule.\n\n"
+    "this run's results, and judges the claim by evidence: **holds** (the run supports it at the "
+    "stated significance level), **contradicted** (the run goes against it at that level), "
+    "**inconclusive** (the run cannot tell: the difference is within the noise, or it agrees in "
+    "part) or **not tested** (an input is missing, or the claim is about the machine). "
+    "Comparisons between runs use the corrected resampled t-test on the same folds (Nadeau and "
+    "Bengio; Weka Experimenter's PairedCorrectedTTester), with McNemar's test on the same objects "
+    "as a second opinion; a figure against the dissertation's uses this run's standard error and "
+    "the dissertation's own binomial standard error at its n = 300. `p_value` and `interval` (the "
+    "difference and its interval) belong to the test the rule names; the basis column says what "
+    "the verdict rests on.\n\n"
 )
 SYNTHETIC_NOTE = (
     "**Note:** this run uses the embedded *synthetic stand-in* dataset (procedurally generated "
@@ -45,8 +55,10 @@ def _published(claim: Mapping[str, Any]) -> str:
     return str(value)
 
 
-def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] | None = None) -> Any:
-    """One row per claim: section, claim, dissertation, this_run, holds, rule, id (a DataFrame)."""
+def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] | None = None,
+                  settings: VerdictSettings = DEFAULT_SETTINGS) -> Any:
+    """One row per claim (a DataFrame of :data:`COLUMNS`), each judged by its rule under
+    ``settings`` (the significance level and the margins of sameness)."""
     import pandas as pd
 
     claims = load_dissertation_numbers() if claims is None else claims
@@ -57,12 +69,16 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
         if fn is None:
             raise KeyError(f"no rule computes claim {claim['id']!r}")
         try:
-            value, holds, rule_text = fn(claim, results)
+            out = fn(claim, results, settings)
         except Missing as missing:
-            value, holds, rule_text = "not in this run", "not tested", f"input missing: {missing}"
+            out = Outcome("not in this run", "not tested", f"input missing: {missing}", basis="")
         rows.append({"section": claim["section"], "claim": claim["claim"], "dissertation": _published(claim),
-                     "this_run": value, "holds": holds, "rule": rule_text, "id": claim["id"]})
-    return pd.DataFrame(rows, columns=list(COLUMNS))
+                     "this_run": out.this_run, "verdict": out.verdict, "p_value": format_p(out.p_value),
+                     "interval": out.interval, "basis": BASES.get(out.basis, out.basis), "rule": out.rule,
+                     "id": claim["id"]})
+    frame = pd.DataFrame(rows, columns=list(COLUMNS))
+    frame.attrs["verdict_settings"] = settings
+    return frame
 
 
 def run_facts(paths: Mapping[str, Any]) -> str:
@@ -83,9 +99,12 @@ def run_facts(paths: Mapping[str, Any]) -> str:
 
 
 def _tally(frame: Any) -> str:
-    counts = frame["holds"].value_counts()
-    parts = [f"{counts.get(k, 0)} {k}" for k in ("yes", "partly", "no", "not tested")]
-    return f"{len(frame)} claims: " + ", ".join(parts) + ".\n\n"
+    settings = frame.attrs.get("verdict_settings", DEFAULT_SETTINGS)
+    counts = frame["verdict"].value_counts()
+    parts = [f"{counts.get(k, 0)} {k}" for k in VERDICTS]
+    return (f"{len(frame)} claims: " + ", ".join(parts) + f" (α = {settings.alpha:g}; the same within "
+            f"{settings.margin_pp:g} pp for accuracies, {settings.margin_roc:g} for ROC areas, "
+            f"{100 * settings.margin_relative:g} % for counts).\n\n")
 
 
 def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str:
@@ -100,13 +119,13 @@ def summary_html(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     """A standalone HTML page of the summary (for the Snakemake report)."""
     import html
 
-    colors = {"yes": "#d4edda", "partly": "#fff3cd", "no": "#f8d7da", "not tested": "#e2e3e5"}
+    colors = {"holds": "#d4edda", "inconclusive": "#fff3cd", "contradicted": "#f8d7da", "not tested": "#e2e3e5"}
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS if c != "id")
     body = []
     for row in frame.itertuples(index=False):
         cells = "".join(
-            f"<td style='background:{colors.get(row.holds, '')}'>{html.escape(str(getattr(row, c)))}</td>"
-            if c == "holds" else f"<td>{html.escape(str(getattr(row, c)))}</td>"
+            f"<td style='background:{colors.get(row.verdict, '')}'>{html.escape(str(getattr(row, c)))}</td>"
+            if c == "verdict" else f"<td>{html.escape(str(getattr(row, c)))}</td>"
             for c in COLUMNS if c != "id"
         )
         body.append(f"<tr>{cells}</tr>")

@@ -1,0 +1,259 @@
+"""The reproduction summary's verdicts by evidence: the decision rules against hand-computed
+cases, and the whole summary on a crafted results folder whose per-fold values are chosen so
+that each claim resolves a known way (a clean case that holds, a noisy one that cannot tell)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from cloudsig.catalog.models import MODEL_FAMILIES
+from cloudsig.features.distributions import DESCRIPTORS
+from cloudsig.figures.summary.evidence import (
+    CONTRADICTED,
+    HOLDS,
+    INCONCLUSIVE,
+    VerdictSettings,
+    against_published,
+    combine,
+    rank_verdict,
+    sameness,
+    superiority,
+)
+from cloudsig.learning.models import MODEL_NAMES
+from cloudsig.learning.significance import corrected_resampled_ttest
+
+FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
+VECTORS = (FP, GSP)
+GROUPS = ("size_class", "symmetry", "distance", "angle", "torsion", "area", "volume", "polynomial")
+EXAMPLES = ("boot", "chair", "clip", "glass_bottle", "truck")
+K = 10
+RATIO = 1 / 9
+
+
+# ----------------------------------------------------------------------------- decision rules
+def test_superiority_by_hand():
+    a = np.array([0.80, 0.70, 0.90, 0.75, 0.85, 0.80, 0.70, 0.90, 0.75, 0.85])
+    b = a - np.array([0.10, 0.05, 0.10, 0.05, 0.08, 0.10, 0.05, 0.10, 0.05, 0.08])
+    d = a - b
+    t = d.mean() / math.sqrt((1 / 10 + RATIO) * d.var(ddof=1))
+    p = 2 * stats.t.sf(abs(t), 9)
+    c = superiority(corrected_resampled_ttest(a, b, RATIO))
+    assert c.p_value == pytest.approx(p) and p < 0.05
+    assert c.verdict == HOLDS
+    assert superiority(corrected_resampled_ttest(b, a, RATIO)).verdict == CONTRADICTED
+
+
+def test_superiority_within_noise_is_inconclusive():
+    rng = np.random.default_rng(3)
+    a = 0.7 + rng.normal(0, 0.08, K)
+    b = a - 0.01 + rng.normal(0, 0.08, K)
+    assert superiority(corrected_resampled_ttest(a, b, RATIO)).verdict == INCONCLUSIVE
+
+
+def test_sameness_bands():
+    # not significant and small: holds; significant and large: contradicted; otherwise inconclusive
+    assert sameness(0.01, 0.02, 0.6, (-0.03, 0.05), 0.05, 0.05).verdict == HOLDS
+    assert sameness(0.12, 0.02, 0.001, (0.08, 0.16), 0.05, 0.05).verdict == CONTRADICTED
+    assert sameness(0.08, 0.06, 0.2, (-0.04, 0.20), 0.05, 0.05).verdict == INCONCLUSIVE
+    assert sameness(0.03, 0.01, 0.003, (0.01, 0.05), 0.05, 0.05).verdict == INCONCLUSIVE
+    assert sameness(0.0, math.nan, math.nan, (math.nan, math.nan), 0.05, 0.05).verdict == INCONCLUSIVE
+
+
+def test_against_published_combines_both_uncertainties():
+    # ours 0.71 +- 0.03, published 0.75 at n = 300: se = sqrt(0.75 * 0.25 / 300) = 0.025
+    pub_se = math.sqrt(0.75 * 0.25 / 300)
+    c = against_published(0.71, 0.03, 0.75, pub_se, 0.05, 0.05)
+    z = -0.04 / math.hypot(0.03, pub_se)
+    assert c.p_value == pytest.approx(2 * stats.norm.sf(abs(z)))
+    assert c.ci_low == pytest.approx(-0.04 - 1.959964 * math.hypot(0.03, pub_se), rel=1e-5)
+    assert c.verdict == HOLDS  # |z| = 1.02: not significant, and |Δ| = 4 pp is within the margin
+    assert against_published(0.55, 0.03, 0.75, pub_se, 0.05, 0.05).verdict == CONTRADICTED
+
+
+def test_rank_verdict_tests_the_claim_against_the_extreme_or_the_runner_up():
+    base = np.linspace(0.6, 0.8, K)
+    clean = {"tree": base + 0.10, "mlp": base + np.tile([0.0, 0.01], 5), "forest": base - 0.05}
+    extreme, other, c = rank_verdict(clean, "tree", RATIO, 0.05, best=True)
+    assert (extreme, other, c.verdict) == ("tree", "mlp", HOLDS)
+    extreme, other, c = rank_verdict(clean, "mlp", RATIO, 0.05, best=True)
+    assert (extreme, other, c.verdict) == ("tree", "tree", CONTRADICTED)
+    extreme, other, c = rank_verdict(clean, "forest", RATIO, 0.05, best=False)
+    assert (extreme, c.verdict) == ("forest", HOLDS)
+    extreme, _, c = rank_verdict(clean, "tree", RATIO, 0.05, best=False)
+    assert extreme == "forest" and c.verdict == CONTRADICTED
+
+
+def test_combine():
+    assert combine([HOLDS, HOLDS]) == HOLDS
+    assert combine([HOLDS, INCONCLUSIVE]) == INCONCLUSIVE
+    assert combine([HOLDS, CONTRADICTED, INCONCLUSIVE]) == CONTRADICTED
+
+
+def test_verdict_settings_refuse_unknown_keys():
+    assert VerdictSettings.from_mapping({"alpha": 0.01}).alpha == 0.01
+    with pytest.raises(ValueError, match="margin"):
+        VerdictSettings.from_mapping({"margins": 1})
+
+
+# ----------------------------------------------------------------------------- a crafted run
+def _write_json(path: Path, payload) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(payload))
+
+
+def _run(vector: str, model: str, folds: np.ndarray, rocs: np.ndarray, **extra) -> dict:
+    acc = float(np.mean(folds))
+    se = math.sqrt((1 / K + RATIO) * float(np.var(folds, ddof=1)))
+    return {"model": model, "provenance": {"vector": vector}, "accuracy": acc, "accuracy_se": se,
+            "accuracy_ci_low": acc - 2.26 * se, "accuracy_ci_high": acc + 2.26 * se,
+            "weighted_roc_auc": float(np.mean(rocs)), "fold_accuracies": [list(map(float, folds))],
+            "fold_weighted_roc_auc": [list(map(float, rocs))], "fold_sizes": [[30] * K],
+            "test_train_ratio": RATIO, **extra}
+
+
+def _crafted(root: Path, noise: float) -> Path:
+    """Every model's folds: a shared per-fold difficulty plus a model effect plus ``noise``.
+
+    FP's forest leads GSP's forest by 8 points; the tree is the best primitive model on GSP,
+    the forest the worst; bagged forests are FP's best model; singleton distance is FP's strongest."""
+    rng = np.random.default_rng(7)
+    difficulty = rng.normal(0, 0.04, K)
+    effect = {m: 0.55 + 0.01 * i for i, m in enumerate(MODEL_NAMES)}
+    effect |= {"tree": 0.76, "mlp": 0.66, "forest": 0.58, "bagging_forest": 0.85, "boosting_tree": 0.83}
+    r = root / "results"
+    ids = [(f"{c}_{i:03d}", c) for c in ("car", "boot", "chair", "clip", "glass_bottle", "truck") for i in range(5)]
+    (r / "dataset").mkdir(parents=True)
+    pd.DataFrame({"object_id": [o for o, _ in ids], "class": [c for _, c in ids]}).to_csv(
+        r / "dataset/manifest.tsv", sep="\t", index=False)
+    rows = []
+    for v in VECTORS:
+        shift = 0.08 if v == FP else 0.0
+        for m in MODEL_NAMES:
+            folds = np.clip(effect[m] + (shift if m == "forest" else 0.0) + difficulty + rng.normal(0, noise, K), 0, 1)
+            rocs = np.clip(0.85 + 0.1 * (folds - 0.6) + rng.normal(0, noise / 4, K), 0, 1)
+            extra = {"n_leaves": 50, "n_nodes": 99, "n_leaves_per_fold": [48, 52] * 5,
+                     "n_nodes_per_fold": [95, 103] * 5, "n_correct": 228, "n_incorrect": 72,
+                     "build_time_s": 0.3} if m == "tree" else {}
+            if m == "mlp":
+                extra = {"mlp_hidden_units": 127 if v == FP else 157}
+            run = _run(v, m, folds, rocs, **extra)
+            _write_json(r / f"learning/runs/{v}/{m}.json", run)
+            rows.append({"vector": v, "model": m, "accuracy": run["accuracy"],
+                         "weighted_roc_auc": run["weighted_roc_auc"]})
+    summary = pd.DataFrame(rows)
+    summary.to_csv(r / "learning/summary.csv", index=False)
+    best = {v: summary[summary.vector == v].sort_values("accuracy").iloc[-1] for v in VECTORS}
+    _write_json(r / "impact/best_models.json", {"best": {v: {"model": b["model"], "accuracy": b["accuracy"],
+                                                              "weighted_roc_auc": b["weighted_roc_auc"]}
+                                                          for v, b in best.items()}})
+    for v in VECTORS:
+        _write_json(r / f"impact/{v}/attribute_selection.json", {
+            "root": {"group": "size_class"}, "first_level": [{"descriptor": "symmetry"}, {"descriptor": "A2"}]})
+        pd.DataFrame([{"attribute": a, "info_gain": g, "descriptor": a.split(".")[0], "group": "x", "rank": k + 1}
+                      for k, (a, g) in enumerate([("size_class", 2.0), ("D1.f.a0", 1.0), ("A2.f.a0", 0.1),
+                                                  ("poly.p00", 0.05)])]).to_csv(r / f"impact/{v}/info_gain.csv",
+                                                                                  index=False)
+        for analysis, level in (("subtraction", {"distance": 0.60, "torsion": 0.74}), ("singleton",
+                                                                                       {"distance": 0.75, "symmetry": 0.12})):
+            table, details = [], {}
+            for g in GROUPS:
+                value = level.get(g, 0.80 if analysis == "subtraction" else 0.40)
+                folds = np.clip(value + difficulty + rng.normal(0, noise, K), 0, 1)
+                run = _run(v, "bagging_forest", folds, np.clip(0.5 + folds / 2, 0, 1))
+                details[g] = run
+                table.append({"group": g, "accuracy": run["accuracy"], "accuracy_se": run["accuracy_se"],
+                              "weighted_roc_auc": run["weighted_roc_auc"], "full_accuracy": 0.85,
+                              "full_weighted_roc_auc": 0.95, "change_se": run["accuracy_se"],
+                              "change_p_value": 0.01})
+            pd.DataFrame(table).to_csv(r / f"impact/{v}/{analysis}.csv", index=False)
+            _write_json(r / f"impact/{v}/{analysis}.json", {"groups": details})
+        n = 18 if v == FP else 24
+        cols = {"object_id": ["a"], "label": ["x"], "split": ["all"], "size_class": ["small"], "symmetry": [1.0]}
+        cols |= {f"{d}.m.c{k}": [0.0] for d in DESCRIPTORS for k in range(n)} | {f"poly.p{k}": [0.0] for k in range(21)}
+        (r / "matrices").mkdir(exist_ok=True)
+        pd.DataFrame(cols).to_parquet(r / f"matrices/{v}.parquet")
+    (r / "reports").mkdir()
+    pd.DataFrame([{"align": "none", "group": "D1", "translation_within_noise": True,
+                   "scaling_within_noise": True, "rotation_within_noise": True}]).to_csv(r / "reports/invariance.csv",
+                                                                                         index=False)
+    for c in EXAMPLES:
+        _write_json(r / f"features/{c}_000.json", {"features": {"bounding_box_mm": [10.0, 10.0, 10.0],
+                                                                "bbox_volume_cm3": 1e4, "size_class": "medium"}})
+    return r
+
+
+def _summary(root: Path, noise: float):
+    from cloudsig.figures.summary import build_summary, default_paths
+
+    results = _crafted(root, noise)
+    return build_summary(default_paths(results, VECTORS, {c: f"{c}_000" for c in EXAMPLES})).set_index("id")
+
+
+def test_every_claim_gets_a_verdict_with_its_test(tmp_path):
+    from cloudsig.figures.summary import VERDICTS, load_dissertation_numbers
+
+    frame = _summary(tmp_path, noise=0.005)
+    assert list(frame.index) == [c["id"] for c in load_dissertation_numbers()]
+    assert set(frame["verdict"]) <= set(VERDICTS)
+    paired = frame[frame["basis"].str.startswith("corrected")]
+    assert len(paired) >= 20 and (paired["p_value"] != "").all()
+    assert frame.at[f"tree.build_time_s.{FP}", "verdict"] == "not tested"
+
+
+def test_a_clean_difference_holds_and_a_noisy_one_is_inconclusive(tmp_path):
+    clean = _summary(tmp_path / "clean", noise=0.005)
+    noisy = _summary(tmp_path / "noisy", noise=0.15)
+    claim = "primitive.forest_fp_beats_gsp"  # FP's forest leads GSP's by 8 points in both
+    assert clean.at[claim, "verdict"] == HOLDS
+    assert noisy.at[claim, "verdict"] == INCONCLUSIVE
+    assert float(clean.at[claim, "p_value"].replace("< ", "")) < 0.05
+    assert clean.at["primitive.best_gsp", "verdict"] == HOLDS  # the tree leads the network by 10 points
+    assert clean.at["primitive.forest_lowest_gsp", "verdict"] == HOLDS
+    assert clean.at[f"best.{FP}", "verdict"] == HOLDS  # bagged forests 0.85 against boosted trees 0.83 + noise
+    assert clean.at[f"singleton.strongest.{FP}", "verdict"] == HOLDS
+    assert clean.at["singleton.weakest", "verdict"] == HOLDS
+    assert clean.at[f"subtraction.accuracy.{FP}", "verdict"] == HOLDS
+    assert clean.at[f"subtraction.accuracy.{GSP}", "verdict"] == CONTRADICTED  # distance, not torsion, hurts most
+
+
+def test_numeric_claims_use_both_uncertainties(tmp_path):
+    frame = _summary(tmp_path, noise=0.005)
+    # the GSP tree: 0.76 + difficulty against the published 76 %: the same within the noise
+    assert frame.at[f"tree.accuracy.{GSP}", "verdict"] == HOLDS
+    assert frame.at[f"tree.accuracy.{GSP}", "interval"].startswith("Δ = ")
+    # singleton symmetry on FP: 12 % against 11.33 %
+    assert frame.at[f"singleton.symmetry.{FP}", "verdict"] == HOLDS
+    # the tree's size: 50 leaves (fold trees 48-52) against 54: within 10 %, not significant
+    assert frame.at[f"tree.n_leaves.{FP}", "verdict"] == HOLDS
+    assert frame.at["vector.nominal", "verdict"] == HOLDS
+    assert frame.at[f"mlp.hidden.{GSP}", "verdict"] == HOLDS
+
+
+def test_summary_markdown_counts_the_verdicts(tmp_path):
+    from cloudsig.figures.summary import summary_markdown
+
+    frame = _summary(tmp_path, noise=0.005).reset_index()
+    text = summary_markdown(frame)
+    counts = frame["verdict"].value_counts()
+    assert f"{len(frame)} claims: {counts.get(HOLDS, 0)} holds, {counts.get(CONTRADICTED, 0)} contradicted" in text
+
+
+def test_runs_without_folds_are_not_tested(tmp_path):
+    from cloudsig.figures.summary import build_summary, default_paths
+
+    results = _crafted(tmp_path, noise=0.005)
+    path = results / f"learning/runs/{GSP}/forest.json"
+    run = json.loads(path.read_text())
+    del run["fold_accuracies"]
+    path.write_text(json.dumps(run))
+    frame = build_summary(default_paths(results, VECTORS, {})).set_index("id")
+    assert frame.at["primitive.forest_fp_beats_gsp", "verdict"] == "not tested"
+    assert "per-fold" in frame.at["primitive.forest_fp_beats_gsp", "rule"]
+    assert MODEL_FAMILIES["primitive"]  # the catalog the crafted run follows
