@@ -11,7 +11,10 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
   one sigmoid hidden layer of ``a`` units, plain SGD with momentum
   (:class:`cloudsig.learning.mlp.SigmoidMLP`; ``implementation: sklearn`` gives the
   equivalent ``MinMaxScaler`` + ``MLPClassifier`` pipeline).
-- ``forest``: RandomForest ``-I 10`` with K = int(log2 M) + 1 features per split.
+- ``forest``: RandomForest ``-I 10`` with K = int(log2 M) + 1 features per split ->
+  :class:`cloudsig.learning.random_tree.WekaRandomForest`, Bagging of Weka 3.6's RandomTree,
+  which draws attributes past K until one has gain (``implementation: sklearn`` gives
+  scikit-learn's ``RandomForestClassifier``, which stops at K).
 - ``bagging_X``: Bagging ``-P 100 -I 10``; ``boosting_X``: AdaBoostM1 ``-P 100 -I 10``
   (:class:`cloudsig.learning.boosting.AdaBoostM1`); ``stacking_X``: Stacking ``-X 10`` of the
   fixed stack tree + forest + mlp with ``X`` as the meta classifier.
@@ -62,6 +65,7 @@ from cloudsig.learning.columns import (
 from cloudsig.learning.folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
 from cloudsig.learning.j48 import J48Tree, j48_collapsed_structure
 from cloudsig.learning.mlp import SigmoidMLP
+from cloudsig.learning.random_tree import WekaRandomForest
 
 __all__ = [
     "DEFAULT_HYPERPARAMETERS",
@@ -100,7 +104,7 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
         "scale": "minmax_-1_1",
         "implementation": "numpy",
     },
-    "forest": {"n_estimators": 10, "max_features": "log2+1", "criterion": "entropy"},
+    "forest": {"n_estimators": 10, "max_features": "log2+1", "criterion": "entropy", "implementation": "weka"},
     "bagging": {"n_estimators": 10, "max_samples": 1.0},
     "boosting": {"n_estimators": 10, "use_resampling": "auto"},
     "stacking": {"cv_folds": 10},
@@ -184,6 +188,7 @@ def mlp_hidden_units(hidden: Any, n_attributes: int, n_classes: int) -> int:
 
 
 def _max_features(rule: Any, n_attributes: int) -> Any:
+    """The forest's attributes per split: ``"log2+1"`` is Weka's K = int(log2 M) + 1 (5.2.1)."""
     if rule == "log2+1":
         return max(1, min(n_attributes, int(math.log2(max(n_attributes, 1))) + 1))
     return rule
@@ -252,6 +257,19 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
         )
     if name == "forest":
         f = hp["forest"]
+        impl = f.get("implementation", "weka")
+        if impl == "weka":  # Weka 3.6's RandomForest: its trees draw attributes until one has gain
+            if f["criterion"] != "entropy":
+                raise ConfigError("learning.hyperparameters.forest.criterion",
+                                  "implementation 'weka' splits by information gain: use 'entropy'")
+            k = _max_features(f["max_features"], n_attr)
+            if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
+                raise ConfigError("learning.hyperparameters.forest.max_features",
+                                  "implementation 'weka' takes 'log2+1' or a positive integer")
+            return WekaRandomForest(n_estimators=int(f["n_estimators"]), max_features=int(k),
+                                    random_state=seed)
+        if impl != "sklearn":
+            raise ConfigError("learning.hyperparameters.forest.implementation", "'weka' or 'sklearn'")
         return RandomForestClassifier(
             n_estimators=int(f["n_estimators"]),
             criterion=f["criterion"],

@@ -49,6 +49,8 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
         "cloudsig.learning.models.J48Tree",
         "cloudsig.learning.models.QuietMLPClassifier",
         "cloudsig.learning.models.WekaStratifiedKFold",
+        "cloudsig.learning.random_tree.RandomTree",
+        "cloudsig.learning.random_tree.WekaRandomForest",
         "numpy.dtype",
         "sklearn.ensemble._hist_gradient_boosting.predictor.TreePredictor",
         "sklearn.neural_network._stochastic_optimizers.SGDOptimizer",
