@@ -22,6 +22,7 @@ cloud:
   n_points: 10000         # [cloudsig choice] points per object (surface samples)
   method: uniform         # uniform (area-weighted) | poisson (blue-noise elimination)
   resample_point_clouds: false   # inputs that are already clouds: keep as given (false) or resample to n_points
+  grid_bits: 30           # [cloudsig choice] points stored on a grid of 2^-30 of the cloud's extent, the same on every machine (docs/deviations.md, "Stored precision"); null = unsnapped
   scan:                   # the scanner simulation of Sections 3.3-3.4
     n_horizontal: 8       # views on the 360-degree horizontal ring
     n_vertical: 4         # views on the vertical passes
@@ -54,6 +55,7 @@ descriptors:              # the ten shape distributions of 4.3.5; sampling_rate 
 fits:
   order: 8                # gauss8 / sin8 / fourier8 (Appendix A)
   poly_degree: 5          # Poly(5,5) surface
+  stored_digits: 6        # [cloudsig choice] significant digits of every stored feature value (fits, R^2, RMSE, symmetry; "Stored precision"); null = full precision
   style: well_posed       # well_posed (centres on the slice grid, frequencies on the cycle grid) | matlab (the text's free gauss8 / sin8: configs/dissertation-fits.yaml)
 
 symmetry:

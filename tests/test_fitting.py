@@ -474,18 +474,26 @@ def test_default_data_histograms_get_no_sub_bin_gaussian_and_no_near_zero_freque
     mesh = generator.generate_object(class_name, seed)
     points = sample_surface(mesh, config["cloud"]["n_points"], np.random.default_rng(seed))
     document = extract_features(points, feature_params(config), seed)
+    rtol = _stored_rtol(config["fits"])
     for name, entry in document["descriptors"].items():
         edges = np.asarray(entry["histogram"]["edges"])
         width, span = edges[1] - edges[0], edges[-1] - edges[0]
         for model, fit in entry["fits"].items():
             c = np.asarray(fit["coefficients"], dtype=float)
             if model == "gauss":
-                assert (c[2::3] >= width * (1 - 1e-9)).all(), (name, c[2::3] / width)
+                assert (c[2::3] >= width * (1 - rtol)).all(), (name, c[2::3] / width)
                 assert (c[0::3] >= 0).all(), name
             if model == "sin":
                 cycles = np.maximum(0.5, np.arange(c.size // 3))
-                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=1e-9, err_msg=name)
+                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=rtol, err_msg=name)
                 assert np.abs(c[0::3]).max() < 2 * max(entry["histogram"]["probabilities"]), name
+
+
+def _stored_rtol(fits: dict) -> float:
+    """Half a unit in the last stored digit (``fits.stored_digits``), relative: how far a stored
+    value may be from the exact one (1e-9 at full precision)."""
+    digits = fits.get("stored_digits")
+    return 1e-9 if digits is None else 0.5 * 10.0 ** (1 - int(digits))
 
 
 def test_a_linear_problem_has_no_jacobian():
@@ -570,6 +578,7 @@ def test_default_fit_style_is_the_well_posed_one(chair_points, feature_params):
 
     default, doc = fits(feature_params)
     assert fits(legacy)[0] == default
+    rtol = _stored_rtol(feature_params["fits"])
     free = fits(matlab)[0]
     for name, entry in doc["descriptors"].items():
         edges = np.asarray(entry["histogram"]["edges"])
@@ -578,10 +587,10 @@ def test_default_fit_style_is_the_well_posed_one(chair_points, feature_params):
             c = np.asarray(fit["coefficients"], dtype=float)
             if model == "gauss":
                 centres = fitting.gaussian.slice_centres(edges[0], edges[-1], 8)
-                np.testing.assert_allclose(c[1::3], centres, rtol=1e-12, atol=1e-12 * spacing, err_msg=name)
+                np.testing.assert_allclose(c[1::3], centres, rtol=rtol, atol=1e-12 * spacing, err_msg=name)
             elif model == "sin":
                 cycles = np.maximum(0.5, np.arange(8))
-                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=1e-9, err_msg=name)
+                np.testing.assert_allclose(c[1::3], 2 * np.pi * cycles / span, rtol=rtol, err_msg=name)
             if model == "fourier":
                 assert free[name][model] == fit, name
             else:

@@ -79,6 +79,12 @@ properties:
       resample_point_clouds:
         type: boolean
         description: Resample inputs that are already point clouds to n_points.
+      grid_bits:
+        type: [integer, "null"]
+        minimum: 8
+        maximum: 50
+        default: null
+        description: Points snapped to a grid of 2^-grid_bits of the cloud's extent, so that the same points are stored on every machine; null = unsnapped.
       scan:
         type: object
         additionalProperties: false
@@ -132,6 +138,12 @@ properties:
     properties:
       order: {type: integer, minimum: 1, maximum: 8, description: Order of gauss / sin / fourier (8 in Appendix A).}
       poly_degree: {type: integer, minimum: 1, maximum: 5, description: Degree of the Poly(n,n) surface.}
+      stored_digits:
+        type: [integer, "null"]
+        minimum: 3
+        maximum: 17
+        default: null
+        description: Significant digits of every stored feature value (fit coefficients, R2, RMSE, symmetry); null = full precision.
       style:
         enum: [well_posed, matlab]
         default: well_posed

@@ -76,7 +76,7 @@ def measure_features(
     fits, the Poly(5,5) surface, the symmetry), each with its own peak. Meant to run in a fresh
     process (:func:`measure_in_subprocess`) so peaks of different sizes do not mix.
     """
-    from cloudsig.features.extraction import CURVE_MODELS, compute_descriptor, extract_features, fit_style
+    from cloudsig.features.extraction import CURVE_MODELS, compute_descriptor, extract_features, fit_style, stored_digits
     from cloudsig.features.fitting import fit_poly_surface
     from cloudsig.features.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
     from cloudsig.features.symmetry import degree_of_symmetry
@@ -101,7 +101,8 @@ def measure_features(
         for name, dparams in params["descriptors"].items():
             with _Peak() as peak:
                 entry = compute_descriptor(normalized, name, dparams, int(params["fits"]["order"]),
-                                           float(norm["cube_side"]), seed, style=fit_style(params))
+                                           float(norm["cube_side"]), seed, style=fit_style(params),
+                                           digits=stored_digits(params))
             timings = entry["timings_s"]
             rows.append({"step": f"{name}.distribution", "wall_s": timings["distribution"],
                          "population": entry["population"], "peak_rss_mb": peak.peak_mb,

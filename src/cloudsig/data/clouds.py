@@ -20,7 +20,9 @@ def make_cloud(
 
     ``row`` holds ``path``, ``source`` (cad, scan, mesh or cloud) and ``seed``; ``cloud`` is the
     ``cloud`` section of the configuration; ``max_bytes`` the input-size limit
-    (:func:`cloudsig.data.io.load_geometry`'s default if None).
+    (:func:`cloudsig.data.io.load_geometry`'s default if None). The points are snapped to the
+    grid of ``cloud["grid_bits"]`` (:func:`cloudsig.precision.snap_to_grid`; none when unset),
+    so that the last bits of the sampling's arithmetic do not depend on the machine.
     """
     from cloudsig.data.io import PointCloud, load_geometry, validate_points
     from cloudsig.data.sampling import resample_points, sample_surface
@@ -41,4 +43,6 @@ def make_cloud(
     else:
         points = sample_surface(geometry, n_points, rng, method=str(cloud["method"]))
     validate_points(points, path)
-    return np.asarray(points, dtype=np.float64)
+    from cloudsig.precision import snap_to_grid
+
+    return snap_to_grid(points, cloud.get("grid_bits"))

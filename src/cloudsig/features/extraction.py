@@ -56,6 +56,13 @@ def fit_style(params: Mapping[str, Any]) -> str:
     return str(params["fits"].get("style", "well_posed"))
 
 
+def stored_digits(params: Mapping[str, Any]) -> int | None:
+    """Significant digits of every stored feature value (``fits.stored_digits``; ``None``, full
+    precision, when the section predates the setting): :mod:`cloudsig.precision`."""
+    digits = params["fits"].get("stored_digits")
+    return None if digits is None else int(digits)
+
+
 def descriptor_seed(object_seed: int, descriptor: str) -> np.random.Generator:
     """The random stream of one descriptor of one object (independent of the other nine)."""
     return np.random.default_rng([int(object_seed), DESCRIPTORS.index(descriptor)])
@@ -81,12 +88,14 @@ def compute_descriptor(
     object_seed: int,
     source: str = "",
     style: str = "well_posed",
+    digits: int | None = None,
 ) -> dict[str, Any]:
     """One shape distribution and its curve fits, as a JSON-ready dict.
 
     x of every fit is the bin centre in the descriptor's own units (cube sides for D, Ar, V;
     radians for A, T); y is the probability per bin. ``style`` is the fit style
-    (:func:`fit_style`).
+    (:func:`fit_style`); ``digits`` the significant digits the fits are stored with
+    (:func:`stored_digits`).
     """
     from cloudsig.features import fitting
 
@@ -107,7 +116,7 @@ def compute_descriptor(
     fit_times: dict[str, float] = {}
     for model in CURVE_MODELS[descriptor]:
         t0 = time.perf_counter()
-        fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).to_dict()
+        fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).rounded(digits).to_dict()
         fit_times[model] = time.perf_counter() - t0
     return {
         "histogram": {
@@ -160,6 +169,7 @@ def extract_features(
     """
     from cloudsig.features.fitting import fit_poly_surface
     from cloudsig.features.symmetry import degree_of_symmetry
+    from cloudsig.precision import stored_value
 
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
@@ -172,6 +182,7 @@ def extract_features(
 
     digest = points_digest(points)
     style = fit_style(params)
+    digits = stored_digits(params)
     descriptors: dict[str, Any] = {}
     for descriptor in DESCRIPTORS:
         dparams = dict(params["descriptors"][descriptor])
@@ -183,6 +194,7 @@ def extract_features(
                 "params": dparams,
                 "fit_order": params["fits"]["order"],
                 "fit_style": style,
+                "stored_digits": digits,
                 "seed": int(object_seed),
                 "code": code_digest("features"),
             }
@@ -193,14 +205,14 @@ def extract_features(
         if entry is None:
             entry = compute_descriptor(
                 normalized, descriptor, dparams, int(params["fits"]["order"]),
-                float(norm["cube_side"]), object_seed, source, style,
+                float(norm["cube_side"]), object_seed, source, style, digits,
             )
             if cached_path is not None:
                 _write_cached(cached_path, key, entry)
         descriptors[descriptor] = {**entry, "params": dparams, "cache_key": key, "computed": computed}
 
     t0 = time.perf_counter()
-    poly = fit_poly_surface(normalized, degree=int(params["fits"]["poly_degree"]))
+    poly = fit_poly_surface(normalized, degree=int(params["fits"]["poly_degree"])).rounded(digits)
     timings["poly_surface"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     sym = params["symmetry"]
@@ -216,7 +228,7 @@ def extract_features(
         "bounding_box_mm": (np.asarray(bbox_m) * 1000.0).tolist(),
         "bbox_volume_cm3": float(volume),
         "size_class": size,
-        "symmetry": float(symmetry),
+        "symmetry": stored_value(float(symmetry), digits),
         "descriptors": descriptors,
         "poly_surface": poly.to_dict(),
         "timings_s": timings,

@@ -132,7 +132,7 @@ def recompute_distributions(
     were made with, so a setting equal to the run's reproduces its descriptors exactly.
     """
     from cloudsig.features.distributions import DESCRIPTORS
-    from cloudsig.features.extraction import compute_descriptor, fit_style
+    from cloudsig.features.extraction import compute_descriptor, fit_style, stored_digits
     from cloudsig.features.geometry import normalize
 
     start = time.perf_counter()
@@ -142,7 +142,7 @@ def recompute_distributions(
     features["descriptors"] = {
         descriptor: compute_descriptor(
             normalized, descriptor, params["descriptors"][descriptor], int(params["fits"]["order"]),
-            float(norm["cube_side"]), object_seed, style=fit_style(params),
+            float(norm["cube_side"]), object_seed, style=fit_style(params), digits=stored_digits(params),
         )
         for descriptor in DESCRIPTORS
     }

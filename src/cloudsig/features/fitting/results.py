@@ -14,6 +14,8 @@ evaluation of the Appendix A models and MATLAB's goodness of fit.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -108,6 +110,16 @@ class FitResult:
     def ok(self) -> bool:
         """True when the fit converged (``status == "ok"``)."""
         return self.status == "ok"
+
+    def rounded(self, digits: int | None) -> FitResult:
+        """This fit with its coefficients, R² and RMSE at ``digits`` significant digits, the
+        stored precision (:mod:`cloudsig.precision`); ``None`` returns it unchanged."""
+        if digits is None:
+            return self
+        from cloudsig.precision import stored_value, stored_values
+
+        return dataclasses.replace(self, coefficients=stored_values(self.coefficients, digits),
+                                   r2=stored_value(self.r2, digits), rmse=stored_value(self.rmse, digits))
 
     def as_mapping(self) -> dict[str, float]:
         """Coefficient name -> value (NaN kept as NaN)."""
