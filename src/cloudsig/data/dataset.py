@@ -15,6 +15,9 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from cloudsig.atomic import atomic_write_text
 from cloudsig.errors import BadInputError
 
@@ -62,6 +65,28 @@ def synthetic_manifest(
             }
         )
     return rows
+
+
+def synthetic_object_cloud(
+    object_id: str, dataset: Mapping[str, Any], global_seed: int, cloud: Mapping[str, Any], mesh_dir: str | Path
+) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """One object of the embedded dataset made as the workflow makes it: its mesh generated
+    into ``mesh_dir`` (PLY, as :func:`synthetic_manifest` writes it) and its point cloud
+    (:func:`cloudsig.data.clouds.make_cloud`); returns the cloud and the object's plan entry
+    (``object_id``, ``class``, ``source``, ``seed``). Raises ``KeyError`` for an unknown id."""
+    from cloudsig.data.clouds import make_cloud
+    from cloudsig.data.generator import dataset_plan, generate_object
+    from cloudsig.data.io import write_ply_mesh
+
+    plan = dataset_plan(global_seed, scan_fraction=float(dataset.get("scan_fraction", 0.3)),
+                        classes=dataset.get("classes"), instances_per_class=dataset.get("max_per_class"))
+    spec = next((s for s in plan if s.object_id == object_id), None)
+    if spec is None:
+        raise KeyError(f"{object_id}: not an object of the embedded dataset")
+    path = Path(mesh_dir) / f"{object_id}.ply"
+    write_ply_mesh(path, generate_object(spec.class_name, spec.seed))
+    row = {"object_id": object_id, "class": spec.class_name, "source": spec.source, "seed": spec.seed}
+    return make_cloud({**row, "path": str(path)}, cloud), row
 
 
 def folder_manifest(

@@ -236,6 +236,24 @@ def extract_features(
     }
 
 
+def feature_digests(features: Mapping[str, Any]) -> dict[str, str]:
+    """Short digests of what an object's features store, one per part: the cloud, the size
+    class, the degree of symmetry, the Poly(5,5) surface and every descriptor's histogram and
+    fits (``D1.histogram``, ``D1.gauss``, ...). Two machines that store the same features give
+    the same digests; a part that differs is named by its key (``tests/golden``)."""
+    parts: dict[str, Any] = {
+        "cloud": features["cloud_digest"],
+        "size_class": features["size_class"],
+        "symmetry": features["symmetry"],
+        "poly": features["poly_surface"]["coefficients"],
+    }
+    for name, entry in features["descriptors"].items():
+        parts[f"{name}.histogram"] = entry["histogram"]["probabilities"]
+        for model, fit in entry["fits"].items():
+            parts[f"{name}.{model}"] = [fit["coefficients"], fit["r2"], fit["rmse"]]
+    return {key: cache_key({"value": value}) for key, value in sorted(parts.items())}
+
+
 def read_feature_document(path: str | Path) -> dict[str, Any]:
     """One object's feature document, as the features stage writes it: ``object_id``, ``label``,
     ``split``, ``parameters`` and ``features`` (the output of :func:`extract_features`), or, for
