@@ -501,3 +501,19 @@ def test_load_refuses_pickles_tampering_and_foreign_types(small, tmp_path):
     save_model(foreign, _Foreign().fit(X, y), {})
     with pytest.raises(CloudsigError, match="allow-list"):
         load_model(foreign)
+
+
+def test_values_beyond_float32_keep_float64_instead_of_becoming_infinite():
+    """The text's free gauss8 fits can give amplitudes of 1e42: asked for float32, the encoding
+    keeps float64 rather than turn them into inf; a matrix within range gets float32."""
+    import pandas as pd
+
+    from cloudsig.learning.columns import encode_features
+
+    frame = pd.DataFrame({"object_id": ["a", "b"], "label": ["x", "y"], "size_class": ["small", "large"],
+                          "D1.gauss.a1": [1.9e42, -2.0], "symmetry": [0.5, np.nan]})
+    columns = ["size_class", "D1.gauss.a1", "symmetry"]
+    wide = encode_features(frame, columns, dtype=np.float32)
+    assert wide.dtype == np.float64 and wide[0, 1] == 1.9e42 and not np.isinf(wide).any()
+    narrow = encode_features(frame.assign(**{"D1.gauss.a1": [3.0, -2.0]}), columns, dtype=np.float32)
+    assert narrow.dtype == np.float32 and narrow[0, 1] == 3.0 and np.isnan(narrow[1, 2])

@@ -53,7 +53,10 @@ def encode_features(
 
     ``size_class`` (an ordered nominal, Section 4.2) becomes its ordinal code 0..4 in
     :data:`SIZE_CLASS_ORDER`; every other column is taken as numeric. Missing values stay NaN
-    (trees and forests handle them; the MLP pipeline imputes column means).
+    (trees and forests handle them; the MLP pipeline imputes column means). A matrix with a
+    finite value beyond the range of ``dtype`` (the text's own free gauss8 fits can give
+    cancelling amplitudes of 1e42, past float32's 3.4e38) is returned as float64 instead: in
+    ``dtype`` the value would become infinite.
 
     Raises
     ------
@@ -63,7 +66,7 @@ def encode_features(
     missing = [c for c in columns if c not in df.columns]
     if missing:
         raise CloudsigError(f"feature matrix lacks columns {missing[:5]}")
-    out = np.empty((len(df), len(columns)), dtype=dtype)
+    out = np.empty((len(df), len(columns)), dtype=np.float64)
     code = {name: i for i, name in enumerate(SIZE_CLASS_ORDER)}
     for j, col in enumerate(columns):
         values = df[col]
@@ -83,5 +86,8 @@ def encode_features(
                 )
             except (TypeError, ValueError) as exc:
                 raise CloudsigError(f"column '{col}' is not numeric: {exc}") from exc
-    return out
+    finite = out[np.isfinite(out)]
+    if finite.size and float(np.abs(finite).max()) > float(np.finfo(dtype).max):
+        return out
+    return out.astype(dtype, copy=False)
 
