@@ -503,9 +503,12 @@ def test_load_refuses_pickles_tampering_and_foreign_types(small, tmp_path):
         load_model(foreign)
 
 
-def test_values_beyond_float32_keep_float64_instead_of_becoming_infinite():
+def test_values_beyond_float32_are_clipped_with_a_warning_instead_of_becoming_infinite():
     """The text's free gauss8 fits can give amplitudes of 1e42: asked for float32, the encoding
-    keeps float64 rather than turn them into inf; a matrix within range gets float32."""
+    clips them to float32's largest value and says so, rather than turn them into inf; a
+    matrix within range is encoded as it is."""
+    import warnings
+
     import pandas as pd
 
     from cloudsig.learning.columns import encode_features
@@ -513,7 +516,12 @@ def test_values_beyond_float32_keep_float64_instead_of_becoming_infinite():
     frame = pd.DataFrame({"object_id": ["a", "b"], "label": ["x", "y"], "size_class": ["small", "large"],
                           "D1.gauss.a1": [1.9e42, -2.0], "symmetry": [0.5, np.nan]})
     columns = ["size_class", "D1.gauss.a1", "symmetry"]
-    wide = encode_features(frame, columns, dtype=np.float32)
-    assert wide.dtype == np.float64 and wide[0, 1] == 1.9e42 and not np.isinf(wide).any()
-    narrow = encode_features(frame.assign(**{"D1.gauss.a1": [3.0, -2.0]}), columns, dtype=np.float32)
-    assert narrow.dtype == np.float32 and narrow[0, 1] == 3.0 and np.isnan(narrow[1, 2])
+    with pytest.warns(UserWarning, match=r"1 value\(s\) beyond the range of float32 .*D1\.gauss\.a1"):
+        clipped = encode_features(frame, columns, dtype=np.float32)
+    assert clipped.dtype == np.float32 and clipped[0, 1] == np.finfo(np.float32).max
+    assert not np.isinf(clipped).any() and np.isnan(clipped[1, 2])
+    assert encode_features(frame, columns, dtype=np.float64)[0, 1] == 1.9e42
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        narrow = encode_features(frame.assign(**{"D1.gauss.a1": [3.0, -2.0]}), columns, dtype=np.float32)
+    assert narrow.dtype == np.float32 and narrow[0, 1] == 3.0
