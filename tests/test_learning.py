@@ -504,9 +504,9 @@ def test_load_refuses_pickles_tampering_and_foreign_types(small, tmp_path):
 
 
 def test_values_beyond_float32_are_clipped_with_a_warning_instead_of_becoming_infinite():
-    """The text's free gauss8 fits can give amplitudes of 1e42: asked for float32, the encoding
-    clips them to float32's largest value and says so, rather than turn them into inf; a
-    matrix within range is encoded as it is."""
+    """The text's free gauss8 fits can give amplitudes of 1e42: the encoding clips them to
+    float32's largest value (the trees split in float32) and says so, rather than turn them
+    into inf; a matrix within range is encoded as it is."""
     import warnings
 
     import pandas as pd
@@ -520,7 +520,9 @@ def test_values_beyond_float32_are_clipped_with_a_warning_instead_of_becoming_in
         clipped = encode_features(frame, columns, dtype=np.float32)
     assert clipped.dtype == np.float32 and clipped[0, 1] == np.finfo(np.float32).max
     assert not np.isinf(clipped).any() and np.isnan(clipped[1, 2])
-    assert encode_features(frame, columns, dtype=np.float64)[0, 1] == 1.9e42
+    with pytest.warns(UserWarning, match="beyond the range of float32"):
+        wide = encode_features(frame, columns, dtype=np.float64)
+    assert wide.dtype == np.float64 and wide[0, 1] == np.finfo(np.float32).max
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         narrow = encode_features(frame.assign(**{"D1.gauss.a1": [3.0, -2.0]}), columns, dtype=np.float32)

@@ -54,10 +54,10 @@ def encode_features(
     ``size_class`` (an ordered nominal, Section 4.2) becomes its ordinal code 0..4 in
     :data:`SIZE_CLASS_ORDER`; every other column is taken as numeric. Missing values stay NaN
     (trees and forests handle them; the MLP pipeline imputes column means). A finite value
-    beyond the range of ``dtype`` (the text's own free gauss8 fits can give cancelling
-    amplitudes of 1e42, past float32's 3.4e38) is clipped to the largest finite value of
-    ``dtype``, with a warning naming its columns: cast, it would become infinite, and
-    scikit-learn's trees split in float32 whatever they are given.
+    beyond float32's range (the text's own free gauss8 fits can give cancelling amplitudes of
+    1e42, past 3.4e38) is clipped to float32's largest value, whatever ``dtype``, with a warning
+    naming its columns: cast to float32 it would become infinite, and scikit-learn's trees
+    split in float32 whatever they are given.
 
     Raises
     ------
@@ -87,13 +87,13 @@ def encode_features(
                 )
             except (TypeError, ValueError) as exc:
                 raise CloudsigError(f"column '{col}' is not numeric: {exc}") from exc
-    limit = float(np.finfo(dtype).max)
+    limit = float(np.finfo(np.float32).max)
     beyond = np.isfinite(out) & (np.abs(out) > limit)
     if beyond.any():
         import warnings
 
         names = [columns[j] for j in np.flatnonzero(beyond.any(axis=0))]
-        warnings.warn(f"{int(beyond.sum())} value(s) beyond the range of {np.dtype(dtype).name} clipped to "
+        warnings.warn(f"{int(beyond.sum())} value(s) beyond the range of float32 clipped to "
                       f"+-{limit:.3g} in column(s) {names[:5]}{' ...' if len(names) > 5 else ''}", stacklevel=2)
         out = np.where(beyond, np.sign(out) * limit, out)
     return out.astype(dtype, copy=False)
