@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from crafted_results import write_shape_matrix
 from workflow_copy import copy_workflow
 
 from cloudsig.catalog import figures as catalog
@@ -445,11 +446,7 @@ def crafted_results(tmp_path):
         _impact_frame(v, "subtraction", drops).to_csv(r / f"impact/{v}/subtraction.csv", index=False)
         alone = {g: 0.3 for g in GROUPS} | {"distance": 0.7567, "symmetry": 0.1133}
         _impact_frame(v, "singleton", alone).to_csv(r / f"impact/{v}/singleton.csv", index=False)
-        n = 18 if v == FP else 24
-        cols = {"object_id": ["a"], "label": ["x"], "split": ["all"], "size_class": ["small"], "symmetry": [1.0]}
-        cols |= {f"{d}.m.c{k}": [0.0] for d in DESCRIPTORS for k in range(n)} | {f"poly.p{k}": [0.0] for k in range(21)}
-        (r / "matrices").mkdir(exist_ok=True)
-        pd.DataFrame(cols).to_parquet(r / f"matrices/{v}.parquet")
+        write_shape_matrix(r, v)
     (r / "reports").mkdir()
     pd.DataFrame([{"align": "none", "group": "D1.histogram", "translation_within_noise": True,
                    "scaling_within_noise": True, "rotation_within_noise": False}]).to_csv(r / "reports/invariance.csv", index=False)

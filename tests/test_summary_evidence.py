@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from crafted_results import write_shape_matrix
 from scipy import stats
 
 from cloudsig.catalog.models import MODEL_FAMILIES
-from cloudsig.features.distributions import DESCRIPTORS
 from cloudsig.figures.summary.evidence import (
     CONTRADICTED,
     HOLDS,
@@ -174,11 +174,7 @@ def _crafted(root: Path, noise: float) -> Path:
                               "change_p_value": 0.01})
             pd.DataFrame(table).to_csv(r / f"impact/{v}/{analysis}.csv", index=False)
             _write_json(r / f"impact/{v}/{analysis}.json", {"groups": details})
-        n = 18 if v == FP else 24
-        cols = {"object_id": ["a"], "label": ["x"], "split": ["all"], "size_class": ["small"], "symmetry": [1.0]}
-        cols |= {f"{d}.m.c{k}": [0.0] for d in DESCRIPTORS for k in range(n)} | {f"poly.p{k}": [0.0] for k in range(21)}
-        (r / "matrices").mkdir(exist_ok=True)
-        pd.DataFrame(cols).to_parquet(r / f"matrices/{v}.parquet")
+        write_shape_matrix(r, v)
     (r / "reports").mkdir()
     pd.DataFrame([{"align": "none", "group": "D1", "translation_within_noise": True,
                    "scaling_within_noise": True, "rotation_within_noise": True}]).to_csv(r / "reports/invariance.csv",

@@ -248,9 +248,9 @@ def _fold_metrics(
     hit = predictions["true"].to_numpy() == predictions["predicted"].to_numpy()
     proba = predictions[[f"proba.{c}" for c in classes]].to_numpy()
     true = predictions["true"].to_numpy()
+    repeats, folds = predictions["repeat"].to_numpy(), predictions["fold"].to_numpy()
     for r in range(n_repeats):
-        in_repeat = predictions["repeat"].to_numpy() == r
-        folds = predictions["fold"].to_numpy()
+        in_repeat = repeats == r
         masks = [in_repeat & (folds == f) for f in np.unique(folds[in_repeat])]
         accs.append([float(np.mean(hit[m])) for m in masks])
         sizes.append([int(m.sum()) for m in masks])
