@@ -4,6 +4,7 @@ mistake gives (one line, never a traceback), the packaged defaults and folder in
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,9 +21,9 @@ DATA = Path(__file__).parent / "data"
 CUBE = DATA / "modelnet_quirk_cube.off"
 
 
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "cloudsig.cli", *args], capture_output=True, text=True, check=False,
-                          cwd=cwd, timeout=300)
+                          cwd=cwd, timeout=timeout)
 
 
 def assert_one_line_error(result: subprocess.CompletedProcess, *fragments: str) -> None:
@@ -118,6 +119,27 @@ def test_features_with_a_bad_config_gives_one_line(tmp_path, content, fragment):
     if content is not None:
         config.write_text(content)
     assert_one_line_error(run_cli("features", str(CUBE), "--config", str(config)), "cloudsig features:", fragment)
+
+
+@pytest.mark.parametrize("kind", ["fifo", "symlink to /dev/zero"])
+def test_features_on_a_fifo_or_a_device_returns_at_once_with_the_reason(tmp_path, kind):
+    """A named pipe would make the reader wait for a writer forever, /dev/zero never ends: both
+    are refused before a byte is read (the run's timeout would otherwise end it)."""
+    path = tmp_path / ("pipe.off" if kind == "fifo" else "zero.ply")
+    if kind == "fifo":
+        os.mkfifo(path)
+    else:
+        os.symlink("/dev/zero", path)
+    reason = "a named pipe (FIFO)" if kind == "fifo" else "a character device"
+    assert_one_line_error(run_cli("features", str(path), timeout=60), "cloudsig features:",
+                          f"{path}: not a regular file: {reason}")
+
+
+def test_a_folder_given_to_predict_lists_a_fifo_so_that_it_is_refused_by_name(tmp_path):
+    from cloudsig.learning.predict import expand_inputs
+
+    os.mkfifo(tmp_path / "pipe.ply")
+    assert [Path(p).name for p in expand_inputs([str(tmp_path)])] == ["pipe.ply"]
 
 
 def test_features_refuses_both_config_and_model(tmp_path):

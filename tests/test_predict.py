@@ -318,7 +318,7 @@ def test_the_input_limit_comes_from_the_pipeline(tmp_path, small_pipeline):
     from cloudsig.errors import BadInputError
 
     limit = CUBE.stat().st_size - 1
-    with pytest.raises(BadInputError, match=rf"file too large: above the limit of {limit} bytes"):
+    with pytest.raises(BadInputError, match=rf"file too large: {limit + 1} bytes, above the limit of {limit} bytes"):
         file_features(str(CUBE), {**small_pipeline, "max_bytes": limit}, 20161212)
     with pytest.raises(BadInputError, match=r"missing\.off: file not found$"):
         file_features(str(tmp_path / "missing.off"), small_pipeline, 20161212)

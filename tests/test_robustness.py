@@ -154,6 +154,13 @@ BAD: dict[str, tuple[bytes, Callable[[Path], None], str, str]] = {
     "non-UTF-8 file name": (
         b"mug/caf\xe9.ply", _good_mesh_bytes, "mug__caf__", r"file name is not valid UTF-8"
     ),
+    # a reader that opened these would wait for a writer, or read forever
+    "FIFO with a mesh extension": (
+        b"clip/pipe.off", os.mkfifo, "clip__pipe", r"not a regular file: a named pipe \(FIFO\)"
+    ),
+    "symlink to /dev/zero": (
+        b"mug/zero.ply", lambda p: os.symlink("/dev/zero", p), "mug__zero", r"not a regular file: a character device"
+    ),
 }
 
 #: Odd but usable files: case -> (relative path, writer, object id).

@@ -149,13 +149,16 @@ def folder_objects(dataset: Mapping[str, Any], global_seed: int) -> list[dict[st
     scan), so the per-object jobs can be planned before the manifest validates the files.
 
     Rows hold ``object_id``, ``class``, ``split``, ``seed`` and ``path``, equal to the
-    manifest's for every object the manifest keeps. A file whose name is not valid UTF-8 is
-    left out here; the manifest lists it as excluded (or, in ``fail`` mode, stops on it).
+    manifest's for every object the manifest keeps. A file whose name is not valid UTF-8, and a
+    name that is not a regular file (a FIFO, socket or device), are left out here; the manifest
+    lists them as excluded (or, in ``fail`` mode, stops on them).
     """
     from cloudsig.data.generator import object_seed
 
     rows = []
     for entry in _chosen_entries(dataset):
+        if not entry.regular:
+            continue
         try:
             _check_utf8_name(entry.path)
         except BadInputError:

@@ -41,26 +41,17 @@ def input_limit(pipeline: Mapping[str, Any]) -> int:
 
 
 def read_input(path: str, max_bytes: int) -> bytes:
-    """The bytes of one input file, read once and never more than ``max_bytes`` of them.
+    """The bytes of one input file, read once, never more than ``max_bytes`` of them and never
+    waiting on a FIFO or a device (:func:`cloudsig.data.io.common.read_input_bytes`).
 
     Raises
     ------
     BadInputError
-        Naming the file: missing, unreadable, or larger than ``max_bytes``.
+        Naming the file: missing, unreadable, not a regular file, or larger than ``max_bytes``.
     """
-    from cloudsig.errors import BadInputError
+    from cloudsig.data.io.common import read_input_bytes
 
-    try:
-        with open(path, "rb") as handle:
-            data = handle.read(max_bytes + 1)
-    except FileNotFoundError:
-        raise BadInputError(str(path), "file not found") from None
-    except OSError as exc:
-        raise BadInputError(str(path), f"cannot read: {exc.strerror}") from None
-    if len(data) > max_bytes:
-        limit = f"above the limit of {max_bytes} bytes (dataset.max_file_mb)"
-        raise BadInputError(str(path), f"file too large: {limit}")
-    return data
+    return read_input_bytes(path, max_bytes)
 
 
 def file_features(path: str, pipeline: Mapping[str, Any], seed: int) -> dict[str, Any]:
@@ -126,7 +117,9 @@ def expand_inputs(paths: Sequence[str], recursive: bool = False) -> list[str]:
             files.append(str(path))
             continue
         candidates = folder.rglob("*") if recursive else folder.iterdir()
-        found = sorted(str(f) for f in candidates if f.is_file() and f.suffix.lower() in DEFAULT_EXTENSIONS)
+        # every name with an input extension that is not a folder: a FIFO or a device is then
+        # refused by name when it is read, not skipped in silence
+        found = sorted(str(f) for f in candidates if not f.is_dir() and f.suffix.lower() in DEFAULT_EXTENSIONS)
         if not found:
             where = "or its sub-folders " if recursive else ""
             raise CloudsigError(f"{path}: no mesh or cloud file ({' '.join(DEFAULT_EXTENSIONS)}) in this folder {where}")

@@ -3,8 +3,11 @@
 
 from __future__ import annotations
 
+import math
 import os
 import re
+import stat
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,15 +33,114 @@ class PointCloud:
         object.__setattr__(self, "points", np.asarray(self.points, dtype=np.float64).reshape(-1, 3))
 
 
-def _read_bytes(path: str | os.PathLike[str]) -> bytes:
+#: The longest one input file may take to read (seconds): a read that makes less progress is
+#: stopped with an error naming the file, so a slow or stalled source cannot hold a job forever.
+DEFAULT_READ_SECONDS = 300.0
+
+#: Bytes read per step of :func:`read_input_bytes` (the deadline is checked between steps).
+_READ_BLOCK = 1 << 22
+
+_FILE_KINDS = (
+    (stat.S_ISFIFO, "a named pipe (FIFO)"),
+    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISDIR, "a directory"),
+)
+
+
+def not_regular_reason(mode: int) -> str | None:
+    """Why a file of this ``st_mode`` is refused as input (``None`` for a regular file).
+
+    Only regular files are read: a FIFO or a socket would make the reader wait for a writer
+    forever, a device (``/dev/zero``) never ends.
+    """
+    if stat.S_ISREG(mode):
+        return None
+    kind = next((name for test, name in _FILE_KINDS if test(mode)), "not a file")
+    return f"not a regular file: {kind}"
+
+
+def check_regular_file(path: str | os.PathLike[str]) -> os.stat_result:
+    """The ``stat`` of an input file (symlinks followed), or :class:`BadInputError` naming it:
+    missing, unreadable, or not a regular file (:func:`not_regular_reason`). Never opens it."""
     try:
-        data = Path(path).read_bytes()
+        info = os.stat(path)
     except FileNotFoundError:
         raise BadInputError(str(path), "file not found") from None
-    except IsADirectoryError:
-        raise BadInputError(str(path), "is a directory, not a file") from None
     except OSError as exc:
         raise BadInputError(str(path), f"cannot read: {exc.strerror}") from None
+    reason = not_regular_reason(info.st_mode)
+    if reason is not None:
+        raise BadInputError(str(path), reason)
+    return info
+
+
+def read_input_bytes(
+    path: str | os.PathLike[str], max_bytes: int | None = None, max_seconds: float = DEFAULT_READ_SECONDS
+) -> bytes:
+    """The bytes of one input file, bounded in size and in time.
+
+    The file is opened without blocking (a FIFO cannot hold the open) and checked on its
+    open descriptor to be a regular file, so a FIFO, socket or device, or a symlink to one, is
+    refused at once with "not a regular file". At most ``max_bytes`` are read (a larger file is
+    refused); a read slower than ``max_seconds`` in all is stopped.
+
+    Raises
+    ------
+    BadInputError
+        Naming the file: missing, a directory, unreadable, not a regular file, larger than
+        ``max_bytes``, or too slow to read.
+    """
+    source = str(path)
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        raise BadInputError(source, "file not found") from None
+    except IsADirectoryError:
+        raise BadInputError(source, "is a directory, not a file") from None
+    except OSError as exc:
+        raise BadInputError(source, f"cannot read: {exc.strerror}") from None
+    try:
+        info = os.fstat(fd)
+        reason = not_regular_reason(info.st_mode)
+        if reason is not None:
+            raise BadInputError(source, reason)
+        if max_bytes is not None and info.st_size > max_bytes:
+            raise BadInputError(source, f"file too large: {_size(info.st_size)}, above the limit of "
+                                        f"{_size(max_bytes)} (dataset.max_file_mb)")
+        return _read_until(fd, source, max_bytes, max_seconds)
+    except OSError as exc:
+        raise BadInputError(source, f"cannot read: {exc.strerror}") from None
+    finally:
+        os.close(fd)
+
+
+def _read_until(fd: int, source: str, max_bytes: int | None, max_seconds: float) -> bytes:
+    """Read ``fd`` to its end in blocks, within ``max_bytes`` and ``max_seconds``."""
+    deadline = time.monotonic() + float(max_seconds)
+    limit = math.inf if max_bytes is None else max_bytes
+    blocks, total = [], 0
+    while True:
+        block = os.read(fd, _READ_BLOCK)
+        if not block:
+            break
+        blocks.append(block)
+        total += len(block)
+        if total > limit:  # the file grew while it was read
+            raise BadInputError(source, f"file too large: above the limit of {_size(int(limit))} (dataset.max_file_mb)")
+        if time.monotonic() > deadline:
+            raise BadInputError(source, f"reading took longer than {max_seconds:g} s; stopped after {_size(total)}")
+    return b"".join(blocks)
+
+
+def _size(n_bytes: int) -> str:
+    return f"{n_bytes} bytes" if n_bytes < 2**20 else f"{n_bytes / 2**20:.1f} MB"
+
+
+def _read_bytes(path: str | os.PathLike[str]) -> bytes:
+    """The bytes of a reader's input file (:func:`read_input_bytes`); an empty file is refused."""
+    data = read_input_bytes(path)
     if not data:
         raise BadInputError(str(path), "empty file")
     return data

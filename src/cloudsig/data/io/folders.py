@@ -24,6 +24,9 @@ class DatasetEntry:
     class_name: str
     path: Path
     split: str
+    #: a regular file (symlinks followed); a FIFO, socket or device is listed so that the
+    #: manifest can exclude or refuse it with its reason, never read
+    regular: bool = True
 
 
 def _safe_part(part: str) -> str:
@@ -75,7 +78,9 @@ def scan_dataset(
     The class label is the first folder; files in a ``train`` or ``test`` subfolder get that split,
     files directly in the class folder get ``"all"``. Other subfolders and hidden files are ignored;
     extensions match case-insensitively. Entries are sorted by their path bytes, so the order is
-    the same on every machine and locale. Raises :class:`ConfigError` (key ``dataset.root``) if the
+    the same on every machine and locale. A matching name that is not a regular file (a FIFO,
+    socket, device, broken symlink or a symlink to one of those) is listed with
+    ``regular=False``: the manifest excludes or refuses it with the reason. Raises :class:`ConfigError` (key ``dataset.root``) if the
     root is missing, holds no matching file, or two files map to the same object id.
     """
     base = Path(root)
@@ -85,15 +90,16 @@ def scan_dataset(
     found: list[tuple[bytes, DatasetEntry]] = []
 
     def add(entry: os.DirEntry[str], class_name: str, split: str, relative: str) -> None:
-        if entry.is_file() and os.path.splitext(entry.name)[1].lower() in wanted:
-            found.append(
-                (
-                    os.fsencode(relative),
-                    DatasetEntry(
-                        object_id_from_path(relative), class_name, Path(entry.path), split
-                    ),
-                )
+        if entry.is_dir() or os.path.splitext(entry.name)[1].lower() not in wanted:
+            return
+        found.append(
+            (
+                os.fsencode(relative),
+                DatasetEntry(
+                    object_id_from_path(relative), class_name, Path(entry.path), split, entry.is_file()
+                ),
             )
+        )
 
     with os.scandir(base) as classes:
         for class_dir in _visible(classes):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud
+from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud, _size, check_regular_file
 from cloudsig.data.io.npy import _read_npy
 from cloudsig.data.io.obj import _read_obj
 from cloudsig.data.io.off import _read_off
@@ -48,20 +48,12 @@ DEFAULT_MAX_FILE_BYTES = 256 * 2**20
 
 
 def _check_size(path: Path, max_bytes: int) -> None:
-    try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise BadInputError(str(path), "file not found") from None
-    except OSError as exc:
-        raise BadInputError(str(path), f"cannot read: {exc.strerror}") from None
+    """Refuse, before reading, a file that is missing, not a regular file or too large."""
+    size = check_regular_file(path).st_size
     if size > max_bytes:
         raise BadInputError(
             str(path), f"file too large: {_size(size)}, above the limit of {_size(max_bytes)} (dataset.max_file_mb)"
         )
-
-
-def _size(n_bytes: int) -> str:
-    return f"{n_bytes} bytes" if n_bytes < 2**20 else f"{n_bytes / 2**20:.1f} MB"
 
 
 def load_geometry(
