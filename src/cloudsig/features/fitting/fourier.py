@@ -80,13 +80,7 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     grid = np.geomspace(lb[0], max(lb[0], ub[0] / n), FOURIER_GRID_POINTS).tolist()
     candidates = peak_starts + grid
     labels = [f"w_peak/{k}" for k in range(1, n + 1)] + [f"grid {i}" for i in range(len(grid))]
-    costs = []
-    for w in candidates:
-        try:
-            with np.errstate(all="ignore"):
-                costs.append(problem.linear(np.array([w]))[1])
-        except np.linalg.LinAlgError:
-            costs.append(math.inf)
+    costs = problem.costs([np.array([w]) for w in candidates])
     ranked = sorted(range(len(candidates)), key=lambda i: (not math.isfinite(costs[i]), costs[i], i))
     starts = [(labels[i], np.array([candidates[i]])) for i in ranked[:n]]
     attempt, tried, log = _run_starts(problem, starts, lb, ub)

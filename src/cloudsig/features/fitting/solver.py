@@ -211,6 +211,39 @@ class _VarPro:
         jac -= np.einsum("mkq,kq->mk", self.pinv_t[:, cols], gtf)
         return jac
 
+    def costs(self, thetas: Sequence[NDArray[np.float64]]) -> list[float]:
+        """The cost ``0.5 ||f||^2`` at each of ``thetas``, as :meth:`linear` gives it (the same
+        bits: the same basis, SVD, cut-off and products), with one stacked SVD for all of them
+        instead of one call each; ``inf`` where a solve fails. For ranking start points (the
+        Fourier fit ranks 40 start frequencies); it leaves the problem's state alone."""
+        if self.nonnegative or not thetas:
+            return [self._cost_alone(theta) for theta in thetas]
+        with np.errstate(all="ignore"):
+            phis = np.stack([self.basis(theta) for theta in thetas])
+            try:
+                u_, s, vt = np.linalg.svd(phis, full_matrices=False)
+            except np.linalg.LinAlgError:
+                return [self._cost_alone(theta) for theta in thetas]
+            cut = INNER_RCOND if self.rcond is _MODULE_RCOND else self.rcond
+            rcond = max(phis.shape[1:]) * _EPS if cut is None else cut
+            out = []
+            for phi, ui, si, vti in zip(phis, u_, s, vt):
+                tol = (si[0] if si.size else 0.0) * rcond
+                r = int(np.count_nonzero(si > tol)) if si.size and si[0] > 0.0 else 0
+                ur, sr, vr = ui[:, :r], si[:r], vti[:r].T
+                lin = np.zeros(phi.shape[1])
+                lin[:] = vr @ ((ur.T @ self.v) / sr)
+                f = phi @ lin - self.v
+                out.append(0.5 * float(f @ f))
+        return out
+
+    def _cost_alone(self, theta: NDArray[np.float64]) -> float:
+        try:
+            with np.errstate(all="ignore"):
+                return self.linear(theta)[1]
+        except np.linalg.LinAlgError:
+            return math.inf
+
     def linear(self, theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, int]:
         """Linear coefficients, cost 0.5*||f||^2 and rank of the basis at ``theta``."""
         self._solve(theta)
