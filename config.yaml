@@ -65,6 +65,7 @@ symmetry:
 
 execution:
   objects_per_job: 25     # objects per cloud / features job, on average (docs/performance.md)
+  max_batches: 500        # at most this many batches a stage: larger datasets double objects_per_job until they fit; null = no limit
 
 invariance:
   n_objects: 12           # objects sampled for the invariance report

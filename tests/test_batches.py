@@ -124,3 +124,15 @@ def test_the_parse_time_listing_agrees_with_the_manifest(tmp_path):
     assert len(listed) == len(rows) + 1
     for row in rows:
         assert {key: row[key] for key in listed[row["object_id"]]} == listed[row["object_id"]]
+
+
+def test_a_large_dataset_doubles_the_batch_size_until_it_fits_the_batch_limit():
+    from cloudsig.batches import scaled_objects_per_job
+
+    assert scaled_objects_per_job(300, 25, 500) == 25
+    assert scaled_objects_per_job(12_500, 25, 500) == 25  # exactly 500 batches of 25
+    assert scaled_objects_per_job(12_501, 25, 500) == 50
+    assert scaled_objects_per_job(50_000, 25, 500) == 100
+    assert scaled_objects_per_job(50_000, 25, None) == 25
+    # stable while the dataset grows: the same size from 25 001 to 50 000 objects
+    assert {scaled_objects_per_job(n, 25, 500) for n in range(25_001, 50_001, 997)} == {100}

@@ -127,7 +127,7 @@ def test_the_run_shows_the_per_object_progress_and_ends_with_a_summary_line(work
 
 #: The rules of the reports on the method (workflow/rules/reports.smk and the invariance report).
 REPORT_RULES = {"stability_part", "stability", "fig_stability", "invariance_object", "invariance",
-                "ablation_setting", "ablation", "fig_ablation"}
+                "ablation_population", "ablation", "fig_ablation"}
 
 
 def job_priorities(log: str) -> list[tuple[str, str, float]]:
@@ -145,15 +145,19 @@ def job_priorities(log: str) -> list[tuple[str, str, float]]:
     return jobs
 
 
-def test_the_study_goes_before_the_reports_and_the_costliest_ablation_setting_first(workdir):
+def test_the_study_goes_before_the_reports_and_the_costliest_ablation_population_first(workdir):
     jobs = job_priorities((workdir / "first_run.log").read_text(encoding="utf-8"))
     study = {rule: p for rule, _, p in jobs if rule not in REPORT_RULES | {"all"}}
     assert {"features_b_car_001", "matrix", "model_run", "impact_analysis", "fig_models"} <= set(study)
-    assert set(study.values()) == {10.0}
-    assert {p for rule, _, p in jobs if rule in REPORT_RULES - {"ablation_setting"}} == {0.0}
-    ablation = [(w, p) for rule, w, p in jobs if rule == "ablation_setting"]
+    assert all(10 <= p < 11 for p in study.values())
+    # within the study the long learning jobs first: the base layers, the network, the ensembles
+    runs = {w.split("model=")[-1] if "model=" in w else "base layer": p
+            for rule, w, p in jobs if rule in ("model_run", "stacking_base_layer")}
+    assert runs["base layer"] > runs["mlp"] > runs["boosting_tree"] > runs["tree"] == 10
+    assert {p for rule, _, p in jobs if rule in REPORT_RULES - {"ablation_population"}} == {0.0}
+    ablation = [(w, p) for rule, w, p in jobs if rule == "ablation_population"]
     assert len(ablation) == 2 and all(1 <= p < 2 for _, p in ablation)
-    by_cost = sorted(ablation, key=lambda job: float(re.search(r"rate([0-9.]+)_", job[0]).group(1)))
+    by_cost = sorted(ablation, key=lambda job: float(re.search(r"rate([0-9.]+)", job[0]).group(1)))
     assert [p for _, p in by_cost] == sorted(p for _, p in ablation)
 
 
@@ -196,8 +200,9 @@ def test_stability_report_and_ablation(workdir):
     assert set(zip(ablation["sampling_rate"], ablation["bins"])) == grid
     assert len(ablation) == 2 * len(grid) and (ablation["n_objects"] == 24).all()
     assert (ablation["feature_seconds_per_object"] > 0).all()
-    own = json.loads((reports / "ablation/rate0.5_bins32.json").read_text())  # exact, unlike the CSV
-    assert len(own["rows"]) == 2
+    population = json.loads((reports / "ablation/rate0.5.json").read_text())  # exact, unlike the CSV
+    (own,) = [entry for entry in population["settings"] if entry["setting"] == population["run_setting"]]
+    assert own["features_reused"] and len(own["rows"]) == 2
     for row in own["rows"]:
         run = json.loads((workdir / f"results/learning/runs/{row['vector']}/tree.json").read_text())
         assert row["accuracy"] == run["accuracy"]

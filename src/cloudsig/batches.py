@@ -63,6 +63,22 @@ def batch_name(first_object: str) -> str:
     return "b_" + re.sub(r"[^A-Za-z0-9_]", "_", first_object)
 
 
+def scaled_objects_per_job(n_objects: int, objects_per_job: int, max_batches: int | None) -> int:
+    """``objects_per_job`` doubled until ``n_objects`` make at most ``max_batches`` batches.
+
+    Snakemake plans one rule per batch and stage, and planning costs it milliseconds a rule, so
+    a 50 000-object dataset at 25 objects a job (4 000 rules) takes half a minute to plan.
+    Doubling (not ``n / max_batches``) keeps the batches of a growing dataset stable until its
+    size doubles past the limit. ``max_batches`` None: no limit.
+    """
+    size = int(objects_per_job)
+    if max_batches is None:
+        return size
+    while n_objects > size * int(max_batches):
+        size *= 2
+    return size
+
+
 def batch_objects(object_ids: Iterable[str], objects_per_job: int) -> list[ObjectBatch]:
     """Partition ``object_ids`` into stable batches of about ``objects_per_job`` objects.
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from cloudsig.batches import batch_objects
+from cloudsig.batches import batch_objects, scaled_objects_per_job
 from cloudsig.catalog import figures as figcat
 from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES, GROUP_NAMES, VECTOR_NAMES
 from cloudsig.catalog.layout import RESULTS as LAYOUT
@@ -76,7 +76,9 @@ CONFIG_DIGEST = cache_key(
 )
 
 #: The per-object jobs' batches: stable under adding or removing an object (cloudsig.batches).
-BATCHES = batch_objects(OBJECTS, config["execution"]["objects_per_job"])
+OBJECTS_PER_JOB = scaled_objects_per_job(len(OBJECTS), config["execution"]["objects_per_job"],
+                                         config["execution"].get("max_batches", 500))
+BATCHES = batch_objects(OBJECTS, OBJECTS_PER_JOB)
 #: Where a run records its per-object batches when it starts (cloudsig.batches.progress_line).
 PROGRESS_PLAN = ".snakemake/cloudsig/progress.json"
 
@@ -251,7 +253,7 @@ def stability_parts():
     """The stability report's sampled objects cut into jobs of about objects_per_job
     re-computations each: a list of object-id lists."""
     picked = _sampled_objects(config["stability"]["n_objects"])
-    per_part = max(1, config["execution"]["objects_per_job"] // config["stability"]["n_repeats"])
+    per_part = max(1, OBJECTS_PER_JOB // config["stability"]["n_repeats"])
     return [picked[i : i + per_part] for i in range(0, len(picked), per_part)]
 
 
@@ -275,20 +277,44 @@ def stability_part_clouds(wildcards):
 #: higher priority among ready jobs; none is negative, which its ILP scheduler would leave idle.
 STUDY_PRIORITY = 10
 
+#: Within the study, the learning stage's long jobs start first, so that the stage does not end
+#: on one of them with a core idle: a share of 1 by their cost in a default run
+#: (docs/performance.md: the stacking base layers ~110 s, the networks' bagging and boosting
+#: 75-110 s, the subtraction analyses ~80 s, the other runs 3-27 s).
+LONG_JOB_SHARE = {"stacking_base_layer": 0.9, "network_ensemble": 0.8, "subtraction": 0.8,
+                  "mlp": 0.5, "tree_or_forest_ensemble": 0.4}
+
+
+def model_run_priority(wildcards):
+    """The study's priority, raised for the runs that take longest (:data:`LONG_JOB_SHARE`)."""
+    entry = MODEL_CATALOG[wildcards.model]
+    if entry.base == "mlp" and entry.family in ("bagging", "boosting"):
+        return STUDY_PRIORITY + LONG_JOB_SHARE["network_ensemble"]
+    if entry.family in ("bagging", "boosting"):
+        return STUDY_PRIORITY + LONG_JOB_SHARE["tree_or_forest_ensemble"]
+    if wildcards.model == "mlp":
+        return STUDY_PRIORITY + LONG_JOB_SHARE["mlp"]
+    return STUDY_PRIORITY
+
+
+def impact_priority(wildcards):
+    return STUDY_PRIORITY + (LONG_JOB_SHARE["subtraction"] if wildcards.analysis == "subtraction" else 0.0)
+
 
 def ablation_priority(wildcards):
-    """Between 1 and 2, the costliest setting (largest population, then most bins) highest:
-    the longest report jobs start first, so the run does not end on one long job."""
-    from cloudsig.learning.ablation import parse_setting
+    """Between 1 and 2, the costliest population (most tuples) highest: the longest report jobs
+    start first, so the run does not end on one long job."""
+    from cloudsig.learning.ablation import parse_population
 
-    ordered = sorted(parse_setting(name) for name in ablation_setting_names())
-    return 1 + ordered.index(parse_setting(wildcards.setting)) / len(ordered)
+    ordered = sorted(float(rate) for rate in config["ablation"]["sampling_rates"])
+    return 1 + ordered.index(parse_population(wildcards.population)) / len(ordered)
 
 
-def ablation_setting_names():
-    from cloudsig.learning.ablation import settings
+def ablation_population_names():
+    """One ablation job per population: its tuples serve every bin count of the grid."""
+    from cloudsig.learning.ablation import population_name
 
-    return settings(config["ablation"]["sampling_rates"], config["ablation"]["bins"])
+    return [population_name(rate) for rate in config["ablation"]["sampling_rates"]]
 
 
 def ablation_targets():

@@ -79,7 +79,7 @@ rule impact_analysis:
     resources:
         mem_mb=3000,
         runtime=60,
-    priority: STUDY_PRIORITY
+    priority: impact_priority
     conda:
         "../../envs/cloudsig.yaml"
     script:

@@ -23,7 +23,7 @@ rule stacking_base_layer:
     resources:
         mem_mb=1500,
         runtime=60,
-    priority: STUDY_PRIORITY
+    priority: STUDY_PRIORITY + LONG_JOB_SHARE["stacking_base_layer"]
     conda:
         "../../envs/cloudsig.yaml"
     script:
@@ -49,7 +49,7 @@ rule model_run:
     resources:
         mem_mb=1500,
         runtime=60,
-    priority: STUDY_PRIORITY
+    priority: model_run_priority
     conda:
         "../../envs/cloudsig.yaml"
     script:

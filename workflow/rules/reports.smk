@@ -72,13 +72,13 @@ rule fig_stability:
         "../scripts/fig_stability.py"
 
 
-rule ablation_setting:
+rule ablation_population:
     input:
         manifest=LAYOUT.manifest,
         cloud_batches=[batch_index("clouds", batch) for batch in BATCHES],
         feature_batches=feature_batch_indexes(),
     output:
-        result=LAYOUT.ablation_setting,
+        result=LAYOUT.ablation_population,
     params:
         features=feature_params(),
         ablation=config["ablation"],
@@ -90,25 +90,25 @@ rule ablation_setting:
         cloud_pattern=lambda wildcards: LAYOUT.cloud,
         code=code_digest("ablation"),
     wildcard_constraints:
-        setting=r"rate[0-9.e+-]+_bins[0-9]+",
+        population=r"rate[0-9.e+-]+",
     log:
-        log_path("reports", "ablation_{setting}"),
+        log_path("reports", "ablation_{population}"),
     benchmark:
-        LAYOUT.benchmark("ablation_setting", "{setting}")
+        LAYOUT.benchmark("ablation_population", "{population}")
     priority: ablation_priority
     threads: 1
     resources:
         mem_mb=2000 + config["cloud"]["n_points"] // 100,
-        runtime=120,
+        runtime=360,
     conda:
         "../../envs/cloudsig.yaml"
     script:
-        "../scripts/ablation_setting.py"
+        "../scripts/ablation_population.py"
 
 
 rule ablation:
     input:
-        settings=expand(LAYOUT.ablation_setting, setting=ablation_setting_names()),
+        populations=expand(LAYOUT.ablation_population, population=ablation_population_names()),
     output:
         csv=LAYOUT.ablation("csv"),
         md=LAYOUT.ablation("md"),

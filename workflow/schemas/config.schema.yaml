@@ -164,8 +164,16 @@ properties:
     type: object
     additionalProperties: false
     description: How the per-object work is cut into workflow jobs (results do not depend on it).
-    default: {objects_per_job: 25}
+    default: {objects_per_job: 25, max_batches: 500}
     properties:
+      max_batches:
+        type: [integer, "null"]
+        minimum: 1
+        default: 500
+        description: >-
+          Most per-object batches a stage is cut into: a larger dataset doubles objects_per_job
+          until it fits (planning 4 000 batch rules costs Snakemake tens of seconds). null = no
+          limit.
       objects_per_job:
         type: integer
         minimum: 1
@@ -194,11 +202,13 @@ properties:
       sampling_rates:
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 100}
-        description: Populations, as tuples per point (0.5 = the dissertation's 50 %).
+        description: Populations, as tuples per point (0.5 = the dissertation's 50 %); one job each, its tuples binned at every bin count.
       bins:
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: integer, minimum: 8, maximum: 4096}
         description: Histogram bin counts.
       model:

@@ -14,12 +14,14 @@ def main(snakemake):
     from cloudsig.learning.ablation import ablation_markdown, compare_settings, reference_setting
 
     records, run_settings = [], set()
-    for path in snakemake.input.settings:
+    for path in snakemake.input.populations:
         with open(path, encoding="utf-8") as handle:
             result = json.load(handle)
-        setting = {key: result[key] for key in ("setting", "sampling_rate", "bins", "feature_seconds_per_object",
-                                                "wall_seconds", "load_average")}
-        records += [{**setting, **row} for row in result["rows"]]
+        for entry in result["settings"]:
+            setting = {key: entry[key] for key in ("setting", "sampling_rate", "bins", "feature_seconds_per_object",
+                                                   "features_reused")}
+            setting.update(population_wall_seconds=result["wall_seconds"], load_average=result["load_average"])
+            records += [{**setting, **row} for row in entry["rows"]]
         run_settings.add(result.get("run_setting"))
     frame = pd.DataFrame.from_records(records).sort_values(["vector", "sampling_rate", "bins"], kind="stable")
     run_setting = run_settings.pop() if len(run_settings) == 1 else None

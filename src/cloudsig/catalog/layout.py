@@ -78,8 +78,9 @@ class Layout:
         return self._p(f"reports/{names[kind]}")
 
     @property
-    def ablation_setting(self) -> str:
-        return self._p("reports/ablation/{setting}.json")
+    def ablation_population(self) -> str:
+        """One population's settings of the ablation (every bin count of the grid)."""
+        return self._p("reports/ablation/{population}.json")
 
     def ablation(self, ext: str) -> str:
         """The population x bins ablation: ``csv``, ``md`` or ``png``."""

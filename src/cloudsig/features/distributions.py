@@ -31,7 +31,7 @@ from its first to its second vertex, the front arm turns clockwise onto the back
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +53,7 @@ __all__ = [
     "measure_samples",
     "support",
     "shape_distribution",
+    "shape_distributions",
 ]
 
 #: The ten descriptors, in the order of 4.3.5 (named in :mod:`cloudsig.catalog.descriptors`).
@@ -308,8 +309,29 @@ def shape_distribution(
         Invalid points; fewer distinct points than needed; the cloud reaches outside the
         ball of radius ``cube_side / 2`` (not normalized); or no valid sample.
     """
-    if int(bins) != bins or bins < 1:
-        raise ConfigError("bins", f"must be a positive integer, got {bins!r}")
+    return shape_distributions(points, descriptor, population, (bins,), rng, cube_side, source)[0]
+
+
+def shape_distributions(
+    points: ArrayLike,
+    descriptor: str,
+    population: int,
+    bins: Sequence[int],
+    rng: np.random.Generator,
+    cube_side: float = 1.0,
+    source: str = "",
+) -> tuple[Histogram, ...]:
+    """One population of tuples binned at several bin counts: one :func:`shape_distribution`
+    per entry of ``bins``, each exactly what :func:`shape_distribution` gives for that count
+    with the same ``rng`` (the tuples are drawn once; histograms add over the chunks).
+
+    The population x bins ablation uses it so that a population's tuples serve all its bin
+    counts. Raises as :func:`shape_distribution`.
+    """
+    for b in bins:
+        if int(b) != b or b < 1:
+            raise ConfigError("bins", f"must be a positive integer, got {b!r}")
+    counts_of = [int(b) for b in bins]
     if not (np.isfinite(cube_side) and cube_side > 0):
         raise ConfigError("cube_side", f"must be a positive number, got {cube_side!r}")
     p, radius = _prepare(points, descriptor, population, source)
@@ -320,18 +342,26 @@ def shape_distribution(
             "normalize it first (cloudsig.features.geometry.normalize)",
         )
     lo, hi = support(descriptor, cube_side)
-    counts = np.zeros(int(bins), dtype=np.int64)
+    counts = [np.zeros(b, dtype=np.int64) for b in counts_of]
     n_valid = 0
     for values in _chunks(p, descriptor, int(population), rng, radius):
-        v = values[~np.isnan(values)]
+        v = np.clip(values[~np.isnan(values)], lo, hi)
         n_valid += v.size
-        counts += np.histogram(np.clip(v, lo, hi), bins=int(bins), range=(lo, hi))[0]
+        for b, c in zip(counts_of, counts):
+            c += np.histogram(v, bins=b, range=(lo, hi))[0]
     n_dropped = int(population) - n_valid
     if n_valid == 0:
         raise BadInputError(
             source, f"{descriptor}: no valid sample among {int(population)} (degenerate cloud)"
         )
-    edges = np.linspace(lo, hi, int(bins) + 1)
+    return tuple(_histogram(descriptor, lo, hi, c, n_valid, n_dropped) for c in counts)
+
+
+def _histogram(
+    descriptor: str, lo: float, hi: float, counts: NDArray[np.int64], n_valid: int, n_dropped: int
+) -> Histogram:
+    """A read-only :class:`Histogram` of bin ``counts`` over ``[lo, hi]``."""
+    edges = np.linspace(lo, hi, counts.size + 1)
     centers = 0.5 * (edges[:-1] + edges[1:])
     probabilities = counts / n_valid
     for a in (edges, centers, probabilities):

@@ -16,7 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from cloudsig.atomic import atomic_write_text
 from cloudsig.catalog.descriptors import DESCRIPTORS as CATALOG_DESCRIPTORS
 from cloudsig.catalog.descriptors import VECTORS as CATALOG_VECTORS
-from cloudsig.features.distributions import DESCRIPTORS, population_size, shape_distribution
+from cloudsig.features.distributions import DESCRIPTORS, population_size, shape_distributions
 from cloudsig.features.geometry import bbox_volume_cm3, bounding_box, normalize, size_class
 from cloudsig.provenance import code_digest
 
@@ -97,38 +97,59 @@ def compute_descriptor(
     (:func:`fit_style`); ``digits`` the significant digits the fits are stored with
     (:func:`stored_digits`).
     """
+    bins = int(descriptor_params["bins"])
+    return compute_descriptor_bins(
+        normalized, descriptor, float(descriptor_params["sampling_rate"]), (bins,), fit_order,
+        cube_side, object_seed, source, style, digits,
+    )[bins]
+
+
+def compute_descriptor_bins(
+    normalized: NDArray[np.float64],
+    descriptor: str,
+    sampling_rate: float,
+    bins: Sequence[int],
+    fit_order: int,
+    cube_side: float,
+    object_seed: int,
+    source: str = "",
+    style: str = "well_posed",
+    digits: int | None = None,
+) -> dict[int, dict[str, Any]]:
+    """:func:`compute_descriptor` at several bin counts of one population: the tuples are drawn
+    once (:func:`~cloudsig.features.distributions.shape_distributions`) and each bin count's
+    entry is exactly the one :func:`compute_descriptor` makes with that count. Each entry's
+    ``timings_s.distribution`` is the shared sampling's time (what that setting alone costs)."""
     from cloudsig.features import fitting
 
     fitters = fitting.curve_fitters(style)
     start = time.perf_counter()
-    population = population_size(len(normalized), float(descriptor_params["sampling_rate"]))
-    hist = shape_distribution(
-        normalized,
-        descriptor,
-        population=population,
-        bins=int(descriptor_params["bins"]),
-        rng=descriptor_seed(object_seed, descriptor),
-        cube_side=cube_side,
-        source=source,
+    population = population_size(len(normalized), float(sampling_rate))
+    hists = shape_distributions(
+        normalized, descriptor, population=population, bins=[int(b) for b in bins],
+        rng=descriptor_seed(object_seed, descriptor), cube_side=cube_side, source=source,
     )
-    sampled = time.perf_counter()
-    fits: dict[str, Any] = {}
-    fit_times: dict[str, float] = {}
-    for model in CURVE_MODELS[descriptor]:
-        t0 = time.perf_counter()
-        fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).rounded(digits).to_dict()
-        fit_times[model] = time.perf_counter() - t0
-    return {
-        "histogram": {
-            "edges": hist.edges.tolist(),
-            "probabilities": hist.probabilities.tolist(),
-            "n_samples": int(hist.n_samples),
-            "n_dropped": int(hist.n_dropped),
-        },
-        "population": population,
-        "fits": fits,
-        "timings_s": {"distribution": sampled - start, **{f"fit_{m}": t for m, t in fit_times.items()}},
-    }
+    sampling = time.perf_counter() - start
+    entries: dict[int, dict[str, Any]] = {}
+    for hist in hists:
+        fits: dict[str, Any] = {}
+        fit_times: dict[str, float] = {}
+        for model in CURVE_MODELS[descriptor]:
+            t0 = time.perf_counter()
+            fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).rounded(digits).to_dict()
+            fit_times[model] = time.perf_counter() - t0
+        entries[int(hist.probabilities.size)] = {
+            "histogram": {
+                "edges": hist.edges.tolist(),
+                "probabilities": hist.probabilities.tolist(),
+                "n_samples": int(hist.n_samples),
+                "n_dropped": int(hist.n_dropped),
+            },
+            "population": population,
+            "fits": fits,
+            "timings_s": {"distribution": sampling, **{f"fit_{m}": t for m, t in fit_times.items()}},
+        }
+    return entries
 
 
 def _entry_digest(entry: Mapping[str, Any]) -> str:

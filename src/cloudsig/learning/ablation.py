@@ -122,31 +122,63 @@ def with_setting(params: Mapping[str, Any], sampling_rate: float, bins: int) -> 
     return changed
 
 
-def recompute_distributions(
-    document: Mapping[str, Any], points: NDArray[np.float64], params: Mapping[str, Any], object_seed: int
-) -> tuple[dict[str, Any], float]:
-    """A copy of an object's feature document whose descriptors are re-computed with
-    ``params``; returns it with the seconds the re-computation took.
+def population_name(sampling_rate: float) -> str:
+    """The file-name form of one population (all its bin counts): ``rate0.5``."""
+    return f"rate{float(sampling_rate):g}"
 
-    The normalization is the feature stage's own, and the object's seed is the one its features
-    were made with, so a setting equal to the run's reproduces its descriptors exactly.
+
+def parse_population(name: str) -> float:
+    """Inverse of :func:`population_name`."""
+    if not name.startswith("rate"):
+        raise ValueError(f"not an ablation population name: {name!r} (expected rate<r>)")
+    return float(name[4:])
+
+
+def recompute_population(
+    document: Mapping[str, Any],
+    points: NDArray[np.float64],
+    params: Mapping[str, Any],
+    sampling_rate: float,
+    bins: Sequence[int],
+    object_seed: int,
+) -> dict[int, tuple[dict[str, Any], float]]:
+    """Copies of an object's feature document whose ten descriptors are re-computed at one
+    population (``sampling_rate`` tuples per point) for each bin count of ``bins``, with the
+    seconds each setting costs (the shared sampling plus that count's fits).
+
+    The tuples are drawn once per descriptor and binned at every count
+    (:func:`cloudsig.features.extraction.compute_descriptor_bins`), exactly as the feature stage
+    would draw and bin them at that setting; the normalization is the feature stage's own, and
+    the object's seed the one its features were made with, so a setting equal to the run's
+    reproduces its descriptors exactly.
     """
     from cloudsig.features.distributions import DESCRIPTORS
-    from cloudsig.features.extraction import compute_descriptor, fit_style, stored_digits
+    from cloudsig.features.extraction import compute_descriptor_bins, fit_style, stored_digits
     from cloudsig.features.geometry import normalize
 
     start = time.perf_counter()
     norm = params["normalization"]
     normalized = normalize(points, cube_side=float(norm["cube_side"]), align=str(norm["align"]))
-    features = dict(document["features"])
-    features["descriptors"] = {
-        descriptor: compute_descriptor(
-            normalized, descriptor, params["descriptors"][descriptor], int(params["fits"]["order"]),
+    shared = time.perf_counter() - start
+    per_bins: dict[int, dict[str, Any]] = {int(b): {} for b in bins}
+    seconds = {int(b): shared for b in bins}
+    for descriptor in DESCRIPTORS:
+        entries = compute_descriptor_bins(
+            normalized, descriptor, sampling_rate, list(per_bins), int(params["fits"]["order"]),
             float(norm["cube_side"]), object_seed, style=fit_style(params), digits=stored_digits(params),
         )
-        for descriptor in DESCRIPTORS
-    }
-    return {**document, "features": features}, time.perf_counter() - start
+        for b, entry in entries.items():
+            per_bins[b][descriptor] = entry
+            seconds[b] += sum(entry["timings_s"].values())
+    return {b: ({**document, "features": {**document["features"], "descriptors": descriptors}}, seconds[b])
+            for b, descriptors in per_bins.items()}
+
+
+def own_feature_seconds(document: Mapping[str, Any]) -> float:
+    """What the run's own ten distributions and their fits cost for one object, from the
+    timings its feature document recorded (the ablation reuses them rather than re-computing)."""
+    return float(sum(sum(entry.get("timings_s", {}).values())
+                     for entry in document["features"]["descriptors"].values()))
 
 
 def evaluate_vectors(
