@@ -54,7 +54,8 @@ def _module_file(module: str, root: Path) -> Path | None:
     return None
 
 
-def _imported_modules(path: Path, module: str) -> set[str]:
+@functools.cache
+def _imported_modules(path: Path, module: str) -> frozenset[str]:
     """Every ``cloudsig`` module the file imports, at any depth of its code (imports inside
     functions count: they run when the function does), with the packages that hold them."""
     import ast
@@ -77,7 +78,7 @@ def _imported_modules(path: Path, module: str) -> set[str]:
     for name in found:
         parts = name.split(".")
         closed.update(".".join(parts[:i]) for i in range(1, len(parts) + 1))
-    return {name for name in closed if name.split(".")[0] == "cloudsig"}
+    return frozenset(name for name in closed if name.split(".")[0] == "cloudsig")
 
 
 def _package_modules(package: str, folder: Path) -> list[str]:

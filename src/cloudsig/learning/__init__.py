@@ -11,25 +11,52 @@
 - :mod:`cloudsig.learning.infogain`: Weka's information-gain ranking with MDL discretization.
 - :mod:`cloudsig.learning.persistence`: skops model files with checked metadata.
 
-This package imports scikit-learn; ``cloudsig`` itself does not import this package.
+Its modules import scikit-learn; the package itself loads them on first use, and ``cloudsig``
+itself does not import this package.
 """
 
-from cloudsig.learning.boosting import AdaBoostM1
-from cloudsig.learning.columns import attribute_columns, encode_features
-from cloudsig.learning.evaluation import run_model
-from cloudsig.learning.folds import make_folds
-from cloudsig.learning.impact import (
-    descriptor_groups,
-    select_best,
-    singleton_sets,
-    subtraction_sets,
-    tree_top_attributes,
-)
-from cloudsig.learning.infogain import group_info_gain, info_gain_ranking
-from cloudsig.learning.j48 import J48Tree
-from cloudsig.learning.metrics import j48_tree_size, per_class_roc_auc, weighted_roc_auc
-from cloudsig.learning.models import DEFAULT_HYPERPARAMETERS, MODEL_NAMES, build_model
-from cloudsig.learning.persistence import load_model, save_model
+from importlib import import_module
+from typing import Any
+
+#: Where each public name lives. They load on first use (PEP 562), so that importing a light
+#: submodule (``cloudsig.learning.ablation``'s setting names, which the workflow reads when it
+#: plans the jobs) does not import scikit-learn (~2.5 s).
+_EXPORTS: dict[str, str] = {
+    "AdaBoostM1": "boosting",
+    "attribute_columns": "columns",
+    "encode_features": "columns",
+    "run_model": "evaluation",
+    "make_folds": "folds",
+    "descriptor_groups": "impact",
+    "select_best": "impact",
+    "singleton_sets": "impact",
+    "subtraction_sets": "impact",
+    "tree_top_attributes": "impact",
+    "group_info_gain": "infogain",
+    "info_gain_ranking": "infogain",
+    "J48Tree": "j48",
+    "j48_tree_size": "metrics",
+    "per_class_roc_auc": "metrics",
+    "weighted_roc_auc": "metrics",
+    "DEFAULT_HYPERPARAMETERS": "models",
+    "MODEL_NAMES": "models",
+    "build_model": "models",
+    "load_model": "persistence",
+    "save_model": "persistence",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'cloudsig.learning' has no attribute {name!r}")
+    value = getattr(import_module(f"cloudsig.learning.{_EXPORTS[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(list(globals()) + list(_EXPORTS))
+
 
 __all__ = [
     "AdaBoostM1",

@@ -107,7 +107,7 @@ def scan_dataset(
                 continue
             with os.scandir(class_dir.path) as items:
                 for item in _visible(items):
-                    if item.is_dir() and item.name.lower() in _SPLITS:
+                    if item.name.lower() in _SPLITS and item.is_dir():
                         with os.scandir(item.path) as files:
                             for f in _visible(files):
                                 add(
