@@ -154,6 +154,7 @@ def test_the_study_goes_before_the_reports_and_the_costliest_ablation_population
     runs = {w.split("model=")[-1] if "model=" in w else "base layer": p
             for rule, w, p in jobs if rule in ("model_run", "stacking_base_layer")}
     assert runs["base layer"] > runs["mlp"] > runs["boosting_tree"] > runs["tree"] == 10
+    assert {p for rule, _, p in jobs if rule == "matrix"} == {max(study.values())}  # each gates half the stage
     assert {p for rule, _, p in jobs if rule in REPORT_RULES - {"ablation_population"}} == {0.0}
     ablation = [(w, p) for rule, w, p in jobs if rule == "ablation_population"]
     assert len(ablation) == 2 and all(1 <= p < 2 for _, p in ablation)

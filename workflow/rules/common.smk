@@ -281,7 +281,8 @@ STUDY_PRIORITY = 10
 #: on one of them with a core idle: a share of 1 by their cost in a default run
 #: (docs/performance.md: the stacking base layers ~110 s, the networks' bagging and boosting
 #: 75-110 s, the subtraction analyses ~80 s, the other runs 3-27 s).
-LONG_JOB_SHARE = {"stacking_base_layer": 0.9, "network_ensemble": 0.8, "subtraction": 0.8,
+#: The matrices come before all of them: each gates half of the stage.
+LONG_JOB_SHARE = {"matrix": 0.95, "stacking_base_layer": 0.9, "network_ensemble": 0.8, "subtraction": 0.8,
                   "mlp": 0.5, "tree_or_forest_ensemble": 0.4}
 
 

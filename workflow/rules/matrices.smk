@@ -21,7 +21,7 @@ rule matrix:
     resources:
         mem_mb=1000,
         runtime=10,
-    priority: STUDY_PRIORITY
+    priority: STUDY_PRIORITY + LONG_JOB_SHARE["matrix"]
     conda:
         "../../envs/cloudsig.yaml"
     script:
