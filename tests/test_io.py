@@ -412,3 +412,23 @@ def test_a_ply_that_repeats_a_property_is_an_error(tmp_path):
                      b"property float z\nproperty float z\nend_header\n0 0 0 0\n")
     with pytest.raises(BadInputError, match="element 'vertex' repeats property 'z'"):
         load_geometry(path)
+
+
+def test_every_read_is_bounded_in_time_and_refuses_what_is_not_a_regular_file(tmp_path):
+    """read_input_bytes stops a read that takes longer than its bound (checked between blocks),
+    and refuses a FIFO on its descriptor without waiting for a writer."""
+    from cloudsig.data.io.common import read_input_bytes
+
+    path = tmp_path / "slow.xyz"
+    path.write_bytes(b"0 0 0\n" * 1000)
+    assert read_input_bytes(path) == path.read_bytes()
+    with pytest.raises(BadInputError, match=r"slow\.xyz: reading took longer than 0 s; stopped after 6000 bytes"):
+        read_input_bytes(path, max_seconds=0)
+    with pytest.raises(BadInputError, match=r"file too large: 6000 bytes, above the limit of 100 bytes"):
+        read_input_bytes(path, max_bytes=100)
+    fifo = tmp_path / "pipe.xyz"
+    os.mkfifo(fifo)
+    with pytest.raises(BadInputError, match=r"pipe\.xyz: not a regular file: a named pipe \(FIFO\)$"):
+        read_input_bytes(fifo)
+    with pytest.raises(BadInputError, match=r"is a directory|not a regular file: a directory"):
+        read_input_bytes(tmp_path)
