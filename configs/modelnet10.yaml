@@ -18,4 +18,4 @@ invariance:
   n_objects: 10
   n_trials: 1
 ablation:
-  max_per_class: 60       # the nine settings re-fit every distribution: 600 training objects (60 a class), 10-fold CV
+  max_per_class: 60       # the eight settings beyond the run's own re-fit every distribution: 600 training objects (60 a class), 10-fold CV
