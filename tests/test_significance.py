@@ -352,3 +352,31 @@ def test_verdicts_agree_with_wekas_paired_corrected_ttester(tmp_path):
         for factor, expected in ((1 + 1e-6, "v" if test.mean_difference > 0 else "*"), (1 - 1e-6, "")):
             _, weka = _weka_verdicts(tmp_path / "experiment.arff", column, test.p_value * factor)
             assert weka[scheme][1] == expected, (scheme, factor, test.p_value)
+
+
+def test_the_hold_out_paired_test_pairs_by_object_with_mcnemars_p():
+    """10 objects: 3 only a gets right, 1 only b, 4 both, 2 neither. By hand: difference
+    (3 - 1)/10 = 0.2; SE sqrt(3 + 1 - (3 - 1)^2/10)/10 = sqrt(3.6)/10; McNemar exact p =
+    2 * P(Bin(4, 1/2) <= 1) = 2 * 5/16 = 0.625."""
+    a = np.array([1, 1, 1, 0, 1, 1, 1, 1, 0, 0], dtype=bool)
+    b = np.array([0, 0, 0, 1, 1, 1, 1, 1, 0, 0], dtype=bool)
+    test = sig.holdout_paired_test(a, b, alpha=0.05)
+    assert test.mean_difference == pytest.approx(0.2)
+    assert test.standard_error == pytest.approx(math.sqrt(3.6) / 10)
+    assert test.p_value == pytest.approx(0.625)
+    half = stats.norm.ppf(0.975) * math.sqrt(3.6) / 10
+    assert (test.ci_low, test.ci_high) == pytest.approx((0.2 - half, 0.2 + half))
+    assert not test.significant and test.n == 10 and "McNemar" in test.method
+    with pytest.raises(ValueError, match="same objects"):
+        sig.holdout_paired_test(a, b[:5])
+
+
+def test_a_claim_on_one_hold_out_split_is_not_tested_by_the_fold_test():
+    from cloudsig.figures.summary.evidence import fold_test, rank_verdict
+    from cloudsig.figures.summary.inputs import Missing
+
+    with pytest.raises(Missing, match="one hold-out split has no folds"):
+        fold_test(np.array([0.8]), np.array([0.7]), 0.25, 0.05)
+    with pytest.raises(Missing, match="one hold-out split"):
+        rank_verdict({"a": np.array([0.8]), "b": np.array([0.7])}, "a", 0.25, 0.05)
+    assert fold_test(np.array([0.8, 0.7, 0.9]), np.array([0.6, 0.7, 0.8]), 0.1, 0.05).n == 3

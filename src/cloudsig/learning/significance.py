@@ -420,6 +420,30 @@ def corrected_resampled_ttest(a: ArrayLike, b: ArrayLike, ratio: float, alpha: f
     return PairedTest(mean, se, t, df, p, mean - half, mean + half, n, alpha)
 
 
+def holdout_paired_test(correct_a: ArrayLike, correct_b: ArrayLike, alpha: float = 0.05) -> PairedTest:
+    """Two classifiers on one hold-out split, as a :class:`PairedTest` of ``accuracy_a - accuracy_b``.
+
+    A single test set has no folds to resample, so the pairing is by object: the p-value is
+    McNemar's exact test (:func:`mcnemar_test`), the difference is ``(b - c) / n`` with ``b``
+    (``c``) the objects only ``a`` (only ``b``) classified correctly, and its standard error
+    the one of a difference of paired proportions, ``sqrt(b + c - (b - c)^2 / n) / n``, with a
+    normal ``(1 - alpha)`` interval. ``degrees_of_freedom`` is ``n - 1`` (unused by the test).
+    """
+    a = np.asarray(correct_a, dtype=bool).reshape(-1)
+    b_ = np.asarray(correct_b, dtype=bool).reshape(-1)
+    if a.shape != b_.shape or a.size == 0:
+        raise ValueError(f"need the same objects for both classifiers, got {a.size} and {b_.size}")
+    n = int(a.size)
+    exact = mcnemar_test(a, b_)
+    only_a, only_b = exact.only_a_correct, exact.only_b_correct
+    difference = (only_a - only_b) / n
+    standard_error = math.sqrt(max(only_a + only_b - (only_a - only_b) ** 2 / n, 0.0)) / n
+    half = float(stats.norm.ppf(1.0 - alpha / 2.0)) * standard_error
+    t = difference / standard_error if standard_error > 0 else (0.0 if difference == 0 else math.copysign(math.inf, difference))
+    return PairedTest(difference, standard_error, t, n - 1, exact.p_value, difference - half, difference + half, n,
+                      alpha, "exact McNemar test (one hold-out split), normal interval")
+
+
 def mcnemar_test(correct_a: ArrayLike, correct_b: ArrayLike) -> McNemarTest:
     """McNemar's exact test of two classifiers on the same objects.
 

@@ -20,7 +20,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from cloudsig.catalog.figures import MODEL_LABELS, describe
-from cloudsig.learning.significance import PairedTest, corrected_resampled_ttest, mcnemar_test
+from cloudsig.learning.significance import PairedTest, holdout_paired_test, mcnemar_test
 
 from .evidence import (
     CONTRADICTED,
@@ -31,6 +31,7 @@ from .evidence import (
     VerdictSettings,
     against_published,
     binomial_standard_error_at,
+    fold_test,
     format_p,
 )
 from .inputs import VECTORS, Missing, RunResults
@@ -40,6 +41,7 @@ __all__ = ["BASES", "RULES", "Outcome", "rule"]
 #: What a verdict rests on (the ``basis`` column).
 BASES = {
     "paired": "corrected resampled t-test on the same folds",
+    "paired_holdout": "paired by object on the one hold-out split (McNemar's exact test)",
     "published": "against the published figure, with both uncertainties",
     "exact": "an exact property of the run",
     "descriptive": "a description of the fitted models (no sampling uncertainty measured)",
@@ -118,9 +120,18 @@ def paired(r: RunResults, a: tuple[str, str], b: tuple[str, str], settings: Verd
            metric: str = "accuracy") -> tuple[PairedTest, str]:
     """The corrected t-test of run ``a`` minus run ``b`` (each ``(vector, model)``) on their
     common folds, and McNemar's test on their per-object predictions as a second opinion (text;
-    empty when the predictions are not in the run or the metric is not accuracy)."""
+    empty when the predictions are not in the run or the metric is not accuracy). On one
+    hold-out split (a single fold) accuracies are paired by object instead
+    (:func:`~cloudsig.learning.significance.holdout_paired_test`, McNemar's p); other metrics
+    are then not tested."""
     fa, fb = r.folds(*a, metric=metric), r.folds(*b, metric=metric)
-    test = corrected_resampled_ttest(fa, fb, r.test_train_ratio(*a), settings.alpha)
+    if min(fa.size, fb.size) < 2 and metric == "accuracy":  # one hold-out split: pair by object
+        ca, cb = r.correct(*a), r.correct(*b)
+        common = ca.index.intersection(cb.index)
+        if len(common) == 0:
+            raise Missing(f"{a} and {b}: no common test objects")
+        return holdout_paired_test(ca.loc[common].to_numpy(), cb.loc[common].to_numpy(), settings.alpha), ""
+    test = fold_test(fa, fb, r.test_train_ratio(*a), settings.alpha)
     return test, mcnemar_text(r, a, b) if metric == "accuracy" else ""
 
 

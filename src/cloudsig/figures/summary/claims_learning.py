@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from cloudsig.catalog.figures import MODEL_FAMILIES, VECTOR_SHORT
-from cloudsig.learning.significance import corrected_resampled_ttest, mean_estimate
+from cloudsig.learning.significance import mean_estimate
 
 from .claims import (
     Outcome,
@@ -42,6 +42,7 @@ from .evidence import (
     VerdictSettings,
     against_published,
     binomial_standard_error_at,
+    fold_test,
     format_p,
     paired_sameness,
     rank_verdict,
@@ -281,7 +282,7 @@ def _consistency(r: RunResults, names: Sequence[str] | None, s: VerdictSettings)
         per_model = np.array([r.folds(v, m) for m in models])
         spreads[v] = np.std(per_model, axis=0, ddof=1)
         texts.append(f"{_short(v)} {100 * float(r.models(v, names)['accuracy'].std(ddof=0)):.2f} pp")
-    test = corrected_resampled_ttest(spreads[GSP], spreads[FP], r.test_train_ratio(FP, models[0]), s.alpha)
+    test = fold_test(spreads[GSP], spreads[FP], r.test_train_ratio(FP, models[0]), s.alpha)
     c = superiority(test)
     return Outcome("std of accuracy across models: " + ", ".join(texts), c.verdict,
                    _superiority_rule(s, "FP's spread of accuracy across the models is lower (per fold, the models' sd; "
@@ -379,7 +380,7 @@ def _family_extreme(r: RunResults, family: str, worst: bool, s: VerdictSettings)
             if other == family:
                 continue
             a, b = (means[other], means[family]) if worst else (means[family], means[other])
-            c = superiority(corrected_resampled_ttest(a, b, ratio, s.alpha))
+            c = superiority(fold_test(a, b, ratio, s.alpha))
             parts.append(c)
             texts.append(f"{_short(v)} {family} − {other}: {('−' if worst else '')}{c.interval(100)} pp")
     if not parts:

@@ -36,6 +36,8 @@ from scipy import stats
 
 from cloudsig.learning.significance import PairedTest, corrected_resampled_ttest
 
+from .inputs import Missing
+
 __all__ = [
     "CONTRADICTED",
     "DEFAULT_SETTINGS",
@@ -47,6 +49,7 @@ __all__ = [
     "VerdictSettings",
     "against_published",
     "combine",
+    "fold_test",
     "rank_verdict",
     "sameness",
     "superiority",
@@ -153,6 +156,19 @@ def paired_sameness(test: PairedTest, margin: float) -> Comparison:
                     margin, test.alpha)
 
 
+def fold_test(a: Any, b: Any, ratio: float, alpha: float) -> PairedTest:
+    """The corrected resampled t-test of per-fold values ``a - b`` on the same folds.
+
+    Raises :class:`~.inputs.Missing` (the claim is then "not tested", with the reason) when a
+    side has fewer than two folds: one hold-out split is a single test set, with nothing to
+    resample (accuracies are then paired by object instead, :func:`cloudsig.learning.significance.holdout_paired_test`).
+    """
+    if min(np.size(a), np.size(b)) < 2:
+        raise Missing("one hold-out split has no folds to pair (no corrected t-test; accuracies are paired "
+                      "by object with McNemar's test where the claim compares two runs)")
+    return corrected_resampled_ttest(a, b, ratio, alpha)
+
+
 def rank_verdict(candidates: Mapping[str, np.ndarray], claimed: str, ratio: float, alpha: float,
                  best: bool = True) -> tuple[str, str, Comparison]:
     """The claim "``claimed`` is the best (``best``) or the worst of ``candidates``".
@@ -174,7 +190,7 @@ def rank_verdict(candidates: Mapping[str, np.ndarray], claimed: str, ratio: floa
     order = sorted(means, key=lambda name: -sign * means[name])  # stable: ties keep the input order
     extreme = order[0]
     other = order[1] if extreme == claimed else extreme
-    test = corrected_resampled_ttest(candidates[claimed], candidates[other], ratio, alpha)
+    test = fold_test(candidates[claimed], candidates[other], ratio, alpha)
     return extreme, other, superiority(test) if best else _flip(superiority(test))
 
 

@@ -138,6 +138,14 @@ class RunResults:
         repeats in order: what a paired test pairs."""
         return _fold_array(self.run(vector, model), metric, f"{vector}/{model}")
 
+    def holdout(self) -> bool:
+        """Whether the runs were evaluated on one hold-out split (``evaluation.protocol: holdout``)."""
+        try:
+            first = self.summary.iloc[0]
+            return self.run(str(first["vector"]), str(first["model"])).get("protocol") == "holdout"
+        except (Missing, IndexError):
+            return False
+
     def test_train_ratio(self, vector: str, model: str) -> float:
         ratio = self.run(vector, model).get("test_train_ratio")
         if ratio is None:

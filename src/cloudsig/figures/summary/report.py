@@ -63,6 +63,7 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
 
     claims = load_dissertation_numbers() if claims is None else claims
     results = RunResults(paths)
+    holdout = results.holdout()
     rows = []
     for claim in claims:
         fn = RULES.get(claim["id"])
@@ -74,7 +75,8 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
             out = Outcome("not in this run", "not tested", f"input missing: {missing}", basis="")
         rows.append({"section": claim["section"], "claim": claim["claim"], "dissertation": _published(claim),
                      "this_run": out.this_run, "verdict": out.verdict, "p_value": format_p(out.p_value),
-                     "interval": out.interval, "basis": BASES.get(out.basis, out.basis), "rule": out.rule,
+                     "interval": out.interval, "rule": out.rule,
+                     "basis": BASES.get("paired_holdout" if holdout and out.basis == "paired" else out.basis, out.basis),
                      "id": claim["id"]})
     frame = pd.DataFrame(rows, columns=list(COLUMNS))
     frame.attrs["verdict_settings"] = settings
