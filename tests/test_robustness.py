@@ -463,12 +463,13 @@ def test_skip_mode_matrices_hold_the_usable_files_and_no_nan(skip_run):
         assert not frame.isna().any(axis=None)
         assert "nan" not in (workdir / f"results/matrices/{vector}.arff").read_text().lower().split("@data")[1]
         # every other listed object is in the matrix's excluded list, with the manifest's reason
-        # (a file whose name is not UTF-8 is not listed for the per-object jobs at all)
+        # (a file whose name is not UTF-8, a FIFO and a device are not listed for the per-object
+        # jobs at all: no job is planned that would open them)
         dataset = pd.read_csv(workdir / "results/dataset/excluded.tsv", sep="\t", keep_default_na=False)
         matrix = pd.read_csv(workdir / f"results/matrices/{vector}.excluded.tsv", sep="\t", keep_default_na=False)
-        listed = dataset[~dataset["reason"].str.contains("not valid UTF-8")]
+        listed = dataset[~dataset["reason"].str.contains("not valid UTF-8|not a regular file")]
         assert dict(zip(matrix["object_id"], matrix["reason"])) == dict(zip(listed["object_id"], listed["reason"]))
-        assert len(listed) == len(BAD) - 1
+        assert len(listed) == len(BAD) - 3
     # the one-object class goes through cross-validation as documented (a miss, no error)
     metrics = json.loads((workdir / "results/learning/runs/fourier_polynomial/tree.json").read_text())
     assert metrics["per_class"]["cube"]["support"] == 1
