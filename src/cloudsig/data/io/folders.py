@@ -80,8 +80,9 @@ def scan_dataset(
     extensions match case-insensitively. Entries are sorted by their path bytes, so the order is
     the same on every machine and locale. A matching name that is not a regular file (a FIFO,
     socket, device, broken symlink or a symlink to one of those) is listed with
-    ``regular=False``: the manifest excludes or refuses it with the reason. Raises :class:`ConfigError` (key ``dataset.root``) if the
-    root is missing, holds no matching file, or two files map to the same object id.
+    ``regular=False``: the manifest excludes or refuses it with the reason. Raises
+    :class:`ConfigError` (key ``dataset.root``) if the root is missing, holds no matching file, or
+    two files map to the same object id.
     """
     base = Path(root)
     if not base.is_dir():
