@@ -8,6 +8,8 @@ import os
 import re
 import stat
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,21 +78,14 @@ def check_regular_file(path: str | os.PathLike[str]) -> os.stat_result:
     return info
 
 
-def read_input_bytes(
-    path: str | os.PathLike[str], max_bytes: int | None = None, max_seconds: float = DEFAULT_READ_SECONDS
-) -> bytes:
-    """The bytes of one input file, bounded in size and in time.
+@contextmanager
+def open_input(path: str | os.PathLike[str]) -> Iterator[tuple[int, os.stat_result]]:
+    """An input file's descriptor and ``stat``, closed on exit.
 
-    The file is opened without blocking (a FIFO cannot hold the open) and checked on its
-    open descriptor to be a regular file, so a FIFO, socket or device, or a symlink to one, is
-    refused at once with "not a regular file". At most ``max_bytes`` are read (a larger file is
-    refused); a read slower than ``max_seconds`` in all is stopped.
-
-    Raises
-    ------
-    BadInputError
-        Naming the file: missing, a directory, unreadable, not a regular file, larger than
-        ``max_bytes``, or too slow to read.
+    The file is opened without blocking (a FIFO cannot hold the open) and checked on its open
+    descriptor to be a regular file, so a FIFO, socket or device, or a symlink to one, is
+    refused at once with "not a regular file"; an ``OSError`` while it is open becomes a
+    :class:`BadInputError` naming the file.
     """
     source = str(path)
     try:
@@ -106,14 +101,38 @@ def read_input_bytes(
         reason = not_regular_reason(info.st_mode)
         if reason is not None:
             raise BadInputError(source, reason)
-        if max_bytes is not None and info.st_size > max_bytes:
-            raise BadInputError(source, f"file too large: {_size(info.st_size)}, above the limit of "
-                                        f"{_size(max_bytes)} (dataset.max_file_mb)")
-        return _read_until(fd, source, max_bytes, max_seconds)
+        yield fd, info
     except OSError as exc:
         raise BadInputError(source, f"cannot read: {exc.strerror}") from None
     finally:
         os.close(fd)
+
+
+def file_too_large(source: str, size: int, max_bytes: int) -> BadInputError:
+    """The error for an input above the size limit (``dataset.max_file_mb``)."""
+    return BadInputError(source, f"file too large: {_size(size)}, above the limit of {_size(max_bytes)} "
+                                 "(dataset.max_file_mb)")
+
+
+def read_input_bytes(
+    path: str | os.PathLike[str], max_bytes: int | None = None, max_seconds: float = DEFAULT_READ_SECONDS
+) -> bytes:
+    """The bytes of one input file, bounded in size and in time.
+
+    Opened by :func:`open_input` (never waits on a FIFO, refuses what is not a regular file). At
+    most ``max_bytes`` are read (a larger file is refused); a read slower than ``max_seconds``
+    in all is stopped.
+
+    Raises
+    ------
+    BadInputError
+        Naming the file: missing, a directory, unreadable, not a regular file, larger than
+        ``max_bytes``, or too slow to read.
+    """
+    with open_input(path) as (fd, info):
+        if max_bytes is not None and info.st_size > max_bytes:
+            raise file_too_large(str(path), info.st_size, max_bytes)
+        return _read_until(fd, str(path), max_bytes, max_seconds)
 
 
 def _read_until(fd: int, source: str, max_bytes: int | None, max_seconds: float) -> bytes:

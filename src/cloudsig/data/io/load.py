@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud, _size, check_regular_file
+from cloudsig.data.io.common import DEFAULT_EXTENSIONS, UNIT_FACTORS, PointCloud, check_regular_file, file_too_large
 from cloudsig.data.io.npy import _read_npy
 from cloudsig.data.io.obj import _read_obj
 from cloudsig.data.io.off import _read_off
@@ -51,9 +51,7 @@ def _check_size(path: Path, max_bytes: int) -> None:
     """Refuse, before reading, a file that is missing, not a regular file or too large."""
     size = check_regular_file(path).st_size
     if size > max_bytes:
-        raise BadInputError(
-            str(path), f"file too large: {_size(size)}, above the limit of {_size(max_bytes)} (dataset.max_file_mb)"
-        )
+        raise file_too_large(str(path), size, max_bytes)
 
 
 def load_geometry(

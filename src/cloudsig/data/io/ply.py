@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cloudsig.atomic import atomic_write
-from cloudsig.data.io.common import _read_bytes, read_input_bytes
+from cloudsig.data.io.common import _read_bytes, open_input
 from cloudsig.data.io.polygons import fan_triangles
 from cloudsig.data.mesh import Mesh
 from cloudsig.errors import BadInputError
@@ -349,7 +349,13 @@ def read_ply_comments(path: str | os.PathLike[str]) -> list[str]:
 
     Reads only as far as ``end_header``; a file that is not PLY raises :class:`BadInputError`.
     """
-    head = read_input_bytes(path)
+    head = b""
+    with open_input(path) as (fd, _):
+        while b"end_header" not in head:
+            block = os.read(fd, 1 << 16)
+            if not block:
+                break
+            head += block
     lines, _ = _ply_header_lines(head, str(path))
     return [line[len("comment "):] for line in lines if line.startswith("comment ")]
 

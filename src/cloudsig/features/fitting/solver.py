@@ -182,10 +182,7 @@ class _VarPro:
         phi = self.basis(theta)
         active = self._active_columns(phi)
         u_, s, vt = np.linalg.svd(phi[:, active], full_matrices=False)
-        cut = INNER_RCOND if self.rcond is _MODULE_RCOND else self.rcond
-        rcond = max(phi.shape) * _EPS if cut is None else cut
-        tol = (s[0] if s.size else 0.0) * rcond
-        r = int(np.count_nonzero(s > tol)) if s.size and s[0] > 0.0 else 0
+        r = _rank(s, self._rcond(phi.shape))
         ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
         lin = np.zeros(phi.shape[1])
         lin[active] = vr @ ((ur.T @ self.v) / sr)
@@ -224,18 +221,20 @@ class _VarPro:
                 u_, s, vt = np.linalg.svd(phis, full_matrices=False)
             except np.linalg.LinAlgError:
                 return [self._cost_alone(theta) for theta in thetas]
-            cut = INNER_RCOND if self.rcond is _MODULE_RCOND else self.rcond
-            rcond = max(phis.shape[1:]) * _EPS if cut is None else cut
+            rcond = self._rcond(phis.shape[1:])
             out = []
             for phi, ui, si, vti in zip(phis, u_, s, vt):
-                tol = (si[0] if si.size else 0.0) * rcond
-                r = int(np.count_nonzero(si > tol)) if si.size and si[0] > 0.0 else 0
+                r = _rank(si, rcond)
                 ur, sr, vr = ui[:, :r], si[:r], vti[:r].T
-                lin = np.zeros(phi.shape[1])
-                lin[:] = vr @ ((ur.T @ self.v) / sr)
-                f = phi @ lin - self.v
+                f = phi @ (vr @ ((ur.T @ self.v) / sr)) - self.v
                 out.append(0.5 * float(f @ f))
         return out
+
+    def _rcond(self, shape: tuple[int, ...]) -> float:
+        """The relative singular-value cut-off of a basis of ``shape``: ``INNER_RCOND`` (read at
+        every solve) or this problem's own, numpy's ``eps * max(m, n)`` for ``None``."""
+        cut = INNER_RCOND if self.rcond is _MODULE_RCOND else self.rcond
+        return max(shape) * _EPS if cut is None else cut
 
     def _cost_alone(self, theta: NDArray[np.float64]) -> float:
         try:
@@ -248,6 +247,14 @@ class _VarPro:
         """Linear coefficients, cost 0.5*||f||^2 and rank of the basis at ``theta``."""
         self._solve(theta)
         return self.lin.copy(), 0.5 * float(self.f @ self.f), self.rank
+
+
+def _rank(s: NDArray[np.float64], rcond: float) -> int:
+    """How many singular values ``s`` (descending) the truncated SVD keeps: those above
+    ``rcond`` times the largest (none when the largest is zero)."""
+    if not (s.size and s[0] > 0.0):
+        return 0
+    return int(np.count_nonzero(s > s[0] * rcond))
 
 
 @dataclass
