@@ -382,6 +382,9 @@ def ablation_markdown(compared: pd.DataFrame, alpha: float = ALPHA) -> str:  # n
             "not corrected for the number of settings. 1-SE choice: the simplest setting (fewest "
             "tuples, then fewest bins) whose accuracy is within one SE of the best's. "
             "feature_seconds_per_object: the ten distributions and their curve fits of one object, "
-            "one core, measured at the load average shown (the 1-minute load when the job ended).")
+            "one core (the population's sampling, shared by its bin counts, plus that count's fits), "
+            "measured at the load average shown (the 1-minute load when the population's job ended); "
+            "for the run's own setting, whose features are reused, the timings its feature documents "
+            "recorded.")
     verdict = "\n\n".join(verdicts(compared, alpha))
     return to_markdown(shown, title="Population x bins ablation", note=note + "\n\n" + verdict)
