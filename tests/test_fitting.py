@@ -86,28 +86,47 @@ def _grid(x: np.ndarray, order: int) -> np.ndarray:
     return fitting.gaussian.slice_centres(x[0] - spacing / 2, x[-1] + spacing / 2, order)
 
 
+def _grid_width(x: np.ndarray, order: int, k: int) -> float:
+    """Width ``k`` of the gauss width grid on ``x`` (descriptor units)."""
+    spacing = (x[-1] - x[0]) / (x.size - 1)
+    return float(fitting.gaussian.width_grid(spacing, spacing * x.size / order)[k])
+
+
 def test_gauss_recovers_three_components_on_the_grid_and_gauss8_fits():
-    a, b, c = (0.10, 0.05, 0.08), _grid(X01, 3), (0.05, 0.10, 0.07)
+    """A mixture on the slice grid with a width of the width grid is recovered exactly."""
+    width = _grid_width(X01, 3, 20)
+    a, b, c = (0.10, 0.05, 0.08), _grid(X01, 3), (width,) * 3
     y = _gauss_mixture(a, b, c)
     res = fit_gauss(X01, y, order=3)
     assert res.status == "ok" and res.model == "gauss" and res.order == 3
     got = res.coefficients.reshape(3, 3)
-    np.testing.assert_allclose(got[:, 0], a, rtol=1e-4)
+    np.testing.assert_allclose(got[:, 0], a, rtol=1e-9)
     np.testing.assert_allclose(got[:, 1], b, atol=1e-12)
-    np.testing.assert_allclose(got[:, 2], c, rtol=1e-4)
-    assert res.r2 > 1 - 1e-9
-    a8, b8, c8 = np.linspace(0.02, 0.09, 8), _grid(X01, 8), np.linspace(0.03, 0.07, 8)
+    np.testing.assert_allclose(got[:, 2], c, rtol=1e-12)
+    assert res.r2 > 1 - 1e-12
+    width8 = _grid_width(X01, 8, 30)
+    a8, b8, c8 = np.linspace(0.02, 0.09, 8), _grid(X01, 8), np.full(8, width8)
     res8 = fit_gauss(X01, _gauss_mixture(a8, b8, c8))
-    np.testing.assert_allclose(res8.coefficients.reshape(8, 3), np.array([a8, b8, c8]).T, rtol=1e-4, atol=1e-9)
+    np.testing.assert_allclose(res8.coefficients.reshape(8, 3), np.array([a8, b8, c8]).T, rtol=1e-9, atol=1e-12)
 
 
 def test_gauss_recovers_overlapping_pair_in_descriptor_units():
     x = np.linspace(0.0, math.sqrt(3), 64)
-    a, b, c = (0.04, 0.025), _grid(x, 2), (0.45, 0.6)
+    width = _grid_width(x, 2, 40)
+    a, b, c = (0.04, 0.025), _grid(x, 2), (width, width)
     y = _gauss_mixture(a, b, c, x)
     res = fit_gauss(x, y, order=2)
     got = res.coefficients.reshape(2, 3)
-    np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-3, atol=1e-5)
+    np.testing.assert_allclose(got, np.array([a, b, c]).T, rtol=1e-9, atol=1e-12)
+
+
+def test_gauss_width_between_two_grid_widths_goes_to_a_neighbour():
+    """The shared width is a grid value: a mixture whose width lies between two grid widths
+    is fitted with one of them, and fits well."""
+    low, high = _grid_width(X01, 4, 24), _grid_width(X01, 4, 25)
+    res = fit_gauss(X01, _gauss_mixture((0.1, 0.05, 0.02, 0.07), _grid(X01, 4), (np.sqrt(low * high),) * 4), order=4)
+    assert res.coefficients[2::3][0] in (pytest.approx(low, rel=1e-12), pytest.approx(high, rel=1e-12))
+    assert res.r2 > 0.99  # the price of a width on the grid (measured: 0.997)
 
 
 def test_gauss_centres_do_not_follow_an_off_grid_peak():
@@ -278,12 +297,12 @@ def test_failed_fit_has_nan_coefficients_and_none_in_dict(monkeypatch):
         raise np.linalg.LinAlgError("synthetic failure")
 
     monkeypatch.setattr(scipy.optimize, "least_squares", boom)
-    res = fit_gauss(X01, _gauss_mixture((0.1,), (0.5,), (0.1,)))
-    assert res.status == "failed" and res.n_starts == 3
+    res = fit_fourier(X01, _gauss_mixture((0.1,), (0.5,), (0.1,)))
+    assert res.status == "failed" and res.n_starts == 8
     assert np.isnan(res.coefficients).all() and math.isnan(res.r2)
     assert "synthetic failure" in res.message
     d = res.to_dict()
-    assert d["coefficients"] == [None] * 24 and d["r2"] is None and d["rmse"] is None
+    assert d["coefficients"] == [None] * 18 and d["r2"] is None and d["rmse"] is None
     json.dumps(d)
     back = FitResult.from_dict(json.loads(json.dumps(d)))
     assert back == res and np.isnan(back.coefficients).all()
@@ -294,8 +313,8 @@ def test_not_converged_keeps_best_coefficients(monkeypatch):
     monkeypatch.setattr(fitting.solver, "MAX_NFEV", 2)
     monkeypatch.setattr(fitting.solver, "STALL_WINDOW", 0)
     x, y = _box_d1_histogram()
-    res = fit_gauss(x, y)
-    assert res.status == "not_converged" and res.n_starts == 3
+    res = fit_fourier(x, y)
+    assert res.status == "not_converged" and res.n_starts == 8
     assert np.isfinite(res.coefficients).all() and np.isfinite(res.r2)
 
 
@@ -336,9 +355,11 @@ def test_input_validation():
 
 
 #: The R² each model reaches on the box's D1 histogram. gauss8 on its fixed grid of eight
-#: centres, each at most two slices wide, cannot follow the histogram's sharp rise at the
-#: box's half-height (docs/deviations.md, "Well-posed Gaussian and sinusoid fits").
-BOX_D1_R2 = {"gauss": 0.75, "sin": 0.95, "fourier": 0.95}
+#: centres, with one width of the width grid for all eight, cannot follow the histogram's
+#: sharp rise at the box's half-height (docs/deviations.md, "Well-posed Gaussian and sinusoid
+#: fits", "gauss8: one width per distribution, on a grid"). Measured: 0.768 on the clean
+#: histogram and 0.745-0.813 on the noisy ones (a free width per component gave 0.764-0.829).
+BOX_D1_R2 = {"gauss": 0.7, "sin": 0.95, "fourier": 0.95}
 
 
 @pytest.mark.parametrize("model", ["gauss", "sin", "fourier"])
@@ -355,7 +376,6 @@ def test_realistic_d1_histogram_fits_well(model):
 @pytest.mark.parametrize(
     "make, theta",
     [
-        (lambda u: fitting.gaussian._gauss_basis(u, np.array([0.2, 0.4, 0.6, 0.9])), np.array([0.1, 0.2, 0.15, 0.3])),
         (lambda u: fitting.fourier._fourier_basis(u, 4), np.array([3.3])),
     ],
 )
@@ -392,32 +412,15 @@ def test_chunked_poly_fit_equals_the_one_shot_solve(monkeypatch):
 
 
 # ---------------------------------------------------------------------------- well-posed fits
-def _finite_difference_jacobian(problem, theta, h=1e-6):
-    num = np.empty((problem.fun(theta).size, theta.size))
-    for k in range(theta.size):
-        e = np.zeros_like(theta)
-        e[k] = h
-        num[:, k] = (problem.fun(theta + e) - problem.fun(theta - e)) / (2 * h)
-    return num
-
-
-def test_nonnegative_projection_has_an_exact_jacobian():
-    u = np.linspace(0.0, 1.0, 40)
-    v = np.exp(-(((u - 0.4) / 0.15) ** 2)) + 0.3 * u
-    gauss = fitting.solver._VarPro(v, *fitting.gaussian._gauss_basis(u, np.array([0.1, 0.4, 0.6, 0.9])), nonnegative=True)
-    theta = np.array([0.1, 0.2, 0.15, 0.3])
-    np.testing.assert_allclose(gauss.jac(theta), _finite_difference_jacobian(gauss, theta), rtol=1e-5, atol=1e-7)
-    assert (gauss.lin >= 0).all() and (gauss.lin == 0).any()  # the far-right component is off
-
-
 def test_gauss_switches_off_a_component_with_no_mass_and_keeps_it_in_its_slice():
     # order 4: slices of width ~0.25; mass only on the centres of slices 1 and 3
     grid = _grid(X01, 4)
-    a, b, c = (0.08, 0.05), grid[[0, 2]], (0.05, 0.06)
+    width = _grid_width(X01, 4, 10)
+    a, b, c = (0.08, 0.05), grid[[0, 2]], (width, width)
     res = fit_gauss(X01, _gauss_mixture(a, b, c), order=4)
     got = res.coefficients.reshape(4, 3)
-    assert res.r2 > 1 - 1e-8
-    np.testing.assert_allclose(got[[0, 2]], np.array([a, b, c]).T, rtol=1e-3, atol=1e-6)
+    assert res.r2 > 1 - 1e-12
+    np.testing.assert_allclose(got[[0, 2]], np.array([a, b, c]).T, rtol=1e-9, atol=1e-12)
     spacing = X01[1] - X01[0]
     for i in (1, 3):  # off: a = 0, at its slice's centre, narrowest width
         assert got[i, 0] == 0.0

@@ -145,6 +145,30 @@ def _features(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_determinism(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from cloudsig import determinism
+    from cloudsig.errors import CloudsigError
+
+    try:
+        config = read_config(args.config)
+        ids = args.objects or determinism.every_kth_object(determinism.embedded_object_ids(config), args.every)
+        settings = args.settings or [s for s in determinism.SETTINGS if s != "native"]
+        reports = determinism.check_determinism(config, ids, settings, jobs=args.jobs)
+    except (CloudsigError, ValueError, KeyError) as error:
+        print(_printable(f"cloudsig check-determinism: {error}"), file=sys.stderr)
+        return 1
+    print(f"{len(ids)} objects: {', '.join(ids)}")
+    print(determinism.format_reports(reports))
+    if args.json:
+        from cloudsig.atomic import atomic_write_text
+
+        atomic_write_text(args.json, json.dumps({"objects": ids, "reports": [asdict(r) for r in reports]}, indent=1))
+    ran = [r for r in reports if r.error is None]
+    return 0 if ran and all(not r.differing for r in ran) else 2
+
+
 def read_feature_file(path: str) -> tuple[dict, str]:
     """The features and a title from a workflow feature JSON or ``cloudsig features`` output;
     a :class:`CloudsigError` naming the file when it is missing, not JSON or not features."""
@@ -371,6 +395,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--memory-mb", type=int, default=2048, help="address-space limit of a worker (default: %(default)s)")
     p.add_argument("--output", default="results/benchmarks/fuzz.json", help="report (default: %(default)s)")
     p.set_defaults(func=_fuzz)
+
+    p = sub.add_parser("check-determinism", help="re-compute embedded objects under other machines' kernels "
+                                                 "and report every stored value that differs",
+                       description="Re-compute objects of the embedded dataset (cloud and every stored feature) "
+                                   "under other OpenBLAS kernels and numpy SIMD levels, each in a fresh process, "
+                                   "and name the parts that differ from this machine's own setting.")
+    p.add_argument("--config", default="config.yaml", help="the workflow configuration (default: %(default)s)")
+    p.add_argument("--every", type=_positive, default=15, metavar="K",
+                   help="every K-th object of the sorted object ids (default: %(default)s)")
+    p.add_argument("--objects", nargs="+", default=None, help="these object ids instead")
+    p.add_argument("--settings", nargs="+", default=None,
+                   help="settings to emulate (default: all of cloudsig.determinism.SETTINGS)")
+    p.add_argument("-j", "--jobs", type=_positive, default=2, help="settings computed at once (default: %(default)s)")
+    p.add_argument("--json", default=None, help="also write the report here as JSON")
+    p.set_defaults(func=_check_determinism)
 
     p = sub.add_parser("weka-parity", help="the models run by real Weka (3.6) beside cloudsig's, same data")
     p.add_argument("--jar", default="/usr/share/java/weka.jar", help="Weka's jar (default: Debian's, %(default)s)")

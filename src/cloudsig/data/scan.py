@@ -17,6 +17,7 @@ steps used (hidden-point removal, voxel down-sampling, point-to-point ICP) are d
 from __future__ import annotations
 
 import inspect
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -242,6 +243,22 @@ def _estimate_normals(points: NDArray[np.float64], tree: Any) -> NDArray[np.floa
     return vectors[:, :, 0]
 
 
+#: Bits of the grid the registered pose is rounded to after every ICP step: rotation entries
+#: to ``2**-POSE_GRID_BITS``, translations to that fraction of the model's RMS radius.
+POSE_GRID_BITS = 32
+
+
+def _on_pose_grid(values: NDArray[np.float64], scale: float) -> NDArray[np.float64]:
+    """``values`` rounded to the pose grid (a power of two times ``2**-POSE_GRID_BITS``, so the
+    rounding is exact arithmetic). The step that an ICP iteration computes differs in its last
+    bits from one processor's kernels to another's; rounded, the pose that the next iteration
+    starts from is the same everywhere, and so are its correspondences and its result
+    (docs/deviations.md, "The same numbers on every machine")."""
+    exponent = math.floor(math.log2(scale)) if scale > 0.0 else 0
+    step = math.ldexp(1.0, exponent - POSE_GRID_BITS)
+    return np.rint(values / step) * step
+
+
 def _icp_point_to_plane(
     source: NDArray[np.float64],
     target: NDArray[np.float64],
@@ -288,8 +305,8 @@ def _icp_point_to_plane(
         step = np.linalg.lstsq(ata, atb, rcond=1e-4)[0]
         delta = rotation_vector_matrix(step[:3] / scale)
         # p' = centre + delta (p - centre) + t, composed onto the current transform.
-        rotation = delta @ rotation
-        translation = delta @ (translation - centre) + centre + step[3:]
+        rotation = _on_pose_grid(delta @ rotation, 1.0)
+        translation = _on_pose_grid(delta @ (translation - centre) + centre + step[3:], scale)
         if np.linalg.norm(step) < 1e-6 * max_distance:
             break
     result = np.eye(4)
@@ -376,7 +393,9 @@ def register_views(
                     result = reg.registration_icp(
                         pcd_source, pcd_target, distance, transform, estimation, criteria
                     )
-                    transform = np.asarray(result.transformation)
+                    transform = np.asarray(result.transformation).copy()
+                    transform[:3, :3] = _on_pose_grid(transform[:3, :3], 1.0)
+                    transform[:3, 3] = _on_pose_grid(transform[:3, 3], diagonal)
         moved = cloud @ transform[:3, :3].T + transform[:3, 3]
         merged.append(moved)
         view_points, view_normals = patch(moved)

@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES
+from cloudsig.features.binning import bin_counts
 from cloudsig.catalog.descriptors import DESCRIPTORS as _CATALOG
 from cloudsig.errors import BadInputError, ConfigError
 from cloudsig.features.geometry import as_points
@@ -348,7 +349,7 @@ def shape_distributions(
         v = np.clip(values[~np.isnan(values)], lo, hi)
         n_valid += v.size
         for b, c in zip(counts_of, counts):
-            c += np.histogram(v, bins=b, range=(lo, hi))[0]
+            c += bin_counts(v, lo, hi, b)
     n_dropped = int(population) - n_valid
     if n_valid == 0:
         raise BadInputError(

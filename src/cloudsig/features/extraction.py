@@ -132,7 +132,6 @@ def compute_descriptor_bins(
     ``timings_s.distribution`` is the shared sampling's time (what that setting alone costs)."""
     from cloudsig.features import fitting
 
-    fitters = fitting.curve_fitters(style)
     start = time.perf_counter()
     population = population_size(len(normalized), float(sampling_rate))
     hists = shape_distributions(
@@ -146,7 +145,8 @@ def compute_descriptor_bins(
         fit_times: dict[str, float] = {}
         for model in CURVE_MODELS[descriptor]:
             t0 = time.perf_counter()
-            fits[model] = fitters[model](hist.centers, hist.probabilities, order=fit_order).rounded(digits).to_dict()
+            fit = fitting.fit_curve_batch(model, hist.centers, hist.probabilities[None, :], fit_order, style)[0]
+            fits[model] = fit.rounded(digits).to_dict()
             fit_times[model] = time.perf_counter() - t0
         entries[int(hist.probabilities.size)] = {
             "histogram": {

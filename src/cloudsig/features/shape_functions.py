@@ -32,6 +32,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from cloudsig.features.binning import bin_counts
+
 __all__ = [
     "LINE_CLASSES",
     "SHAPE_FUNCTION_NAMES",
@@ -134,9 +136,8 @@ def _split_histogram(values: NDArray[np.float64], classes: NDArray[np.int64], bi
                      upper: float) -> list[NDArray[np.float64]]:
     """Three histograms of ``values`` on ``[0, upper]``, one per class, normalized together so
     that all three sum to 1 (each part's mass is the share of its class)."""
-    edges = np.linspace(0.0, upper, bins + 1)
     clipped = np.clip(values, 0.0, upper)
-    parts = [np.histogram(clipped[classes == c], bins=edges)[0].astype(np.float64) for c in range(3)]
+    parts = [bin_counts(clipped[classes == c], 0.0, upper, bins).astype(np.float64) for c in range(3)]
     total = max(len(values), 1)
     return [part / total for part in parts]
 
@@ -176,7 +177,7 @@ def shape_function_histograms(
         *_split_histogram(lengths, classes, bins, 1.0),
         *_split_histogram(angle, bc, bins, float(np.pi)),
         *_split_histogram(sqrt_area, triangle, bins, _SQRT_AREA_MAX),
-        np.histogram(ratio, bins=np.linspace(0.0, 1.0, bins + 1))[0] / max(len(ratio), 1),
+        bin_counts(np.clip(ratio, 0.0, 1.0), 0.0, 1.0, bins) / max(len(ratio), 1),
     ]
     return dict(zip(SHAPE_FUNCTION_NAMES, histograms, strict=True))
 

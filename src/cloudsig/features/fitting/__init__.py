@@ -55,8 +55,11 @@ Departures from the text and from MATLAB are listed in ``docs/deviations.d/fitti
 
 from __future__ import annotations
 
-from .fourier import fit_fourier
-from .gaussian import fit_gauss
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .fourier import fit_fourier, fit_fourier_batch
+from .gaussian import fit_gauss, fit_gauss_batch
 from .polynomial import fit_poly_surface
 from .results import (
     CURVE_MODELS,
@@ -69,7 +72,7 @@ from .results import (
     goodness_of_fit,
 )
 from .matlab import fit_gauss_matlab, fit_sin_matlab
-from .sinusoid import fit_sin
+from .sinusoid import fit_sin, fit_sin_batch
 
 __all__ = [
     "CURVE_MODELS",
@@ -78,13 +81,17 @@ __all__ = [
     "FitResult",
     "coefficient_names",
     "curve_fitters",
+    "fit_curve_batch",
     "evaluate",
     "evaluate_poly",
     "fit_fourier",
+    "fit_fourier_batch",
     "fit_gauss",
+    "fit_gauss_batch",
     "fit_gauss_matlab",
     "fit_poly_surface",
     "fit_sin",
+    "fit_sin_batch",
     "fit_sin_matlab",
     "goodness_of_fit",
 ]
@@ -112,3 +119,32 @@ def curve_fitters(style: str = "well_posed") -> dict:
     if style == "matlab":
         return {"gauss": fit_gauss_matlab, "sin": fit_sin_matlab, "fourier": fit_fourier}
     raise ValueError(f"unknown fit style {style!r}; expected one of {FIT_STYLES}")
+
+
+def fit_curve_batch(model: str, x: ArrayLike, ys: ArrayLike, order: int = 8, style: str = "well_posed") -> list[FitResult]:
+    """The fitting engine: curve model ``model`` (gauss, sin, fourier) in fit style ``style``
+    fitted to every row of ``ys`` (B, m) on the shared bin centres ``x`` (m,), one
+    :class:`FitResult` per row. Every caller that fits a curve comes through here (the feature
+    stage, the ablation, the stability and invariance reports, ``cloudsig features`` and
+    ``predict``).
+
+    ``well_posed``: gauss8 and sin8 are solved for the whole batch at once (their bases, and
+    everything that depends on the bases alone, are shared by the rows and cached per grid);
+    fourier8 shares its start grid's factors and polishes each row (:func:`fit_fourier_batch`).
+    ``matlab``: the text's free gauss8 and sin8, one row at a time (:mod:`.matlab`). A row's
+    result is the same in a batch of one and in any batch.
+
+    Raises
+    ------
+    ValueError
+        An unknown model or style, wrong shapes or bad data (as the per-model functions).
+    """
+    if model not in CURVE_MODELS:
+        raise ValueError(f"unknown curve model {model!r}; expected one of {CURVE_MODELS}")
+    if style == "matlab" and model in ("gauss", "sin"):
+        single = curve_fitters(style)[model]
+        return [single(x, row, order=order) for row in np.asarray(ys, dtype=np.float64)]
+    if style not in FIT_STYLES:
+        raise ValueError(f"unknown fit style {style!r}; expected one of {FIT_STYLES}")
+    batch = {"gauss": fit_gauss_batch, "sin": fit_sin_batch, "fourier": fit_fourier_batch}[model]
+    return batch(x, ys, order=order)

@@ -8,13 +8,15 @@ module at call time; set them here, not on the package. The solver is :mod:`.sol
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
-from .solver import BasisFn, DBasisFn, _Attempt, _finish, _prepare, _run_starts, _VarPro
+from . import solver
+from .solver import BasisFn, DBasisFn, _Attempt, _finish, _prepare, _prepare_batch, _run_starts, _Scaled, _VarPro
 
 #: Lower bound of the Fourier fundamental w, in full periods over the x range: 1 means the
 #: fundamental period is at most the support. Lower frequencies make the harmonics nearly
@@ -49,6 +51,25 @@ def _fourier_basis(u: NDArray[np.float64], n: int) -> tuple[BasisFn, DBasisFn]:
     return basis, dbasis
 
 
+@functools.lru_cache(maxsize=64)
+def _grid_factors(u_bytes: bytes, n: int, grid: tuple[float, ...], rcond: float | None) -> list | None:
+    """The basis factors (:meth:`~.solver._VarPro.factors`) of the log grid of start
+    frequencies on the scaled abscissae ``u``: the same for every histogram on that grid, so
+    they are computed once (``rcond``, the module's ``INNER_RCOND``, is part of the key)."""
+    u = np.frombuffer(u_bytes, dtype=np.float64)
+    basis, _ = _fourier_basis(u, n)
+    return _VarPro(np.zeros(u.size), basis).factors([np.array([w]) for w in grid])
+
+
+def fit_fourier_batch(x: ArrayLike, ys: ArrayLike, order: int = 8) -> list[FitResult]:
+    """:func:`fit_fourier` of every row of ``ys`` (B, m) on the shared bin centres ``x`` (m,).
+
+    The start ranking shares the log grid's bases and SVDs between the rows; each row's search
+    and trust-region polish is its own, bit for bit what :func:`fit_fourier` does alone (the
+    fourier8 coefficients of the study are unchanged by batching)."""
+    return [_fit_fourier_scaled(row, order) for row in _prepare_batch(x, ys)]
+
+
 def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """Fit MATLAB's ``fourier<order>``: ``a0 + sum_i a_i cos(i w x) + b_i sin(i w x)`` (A.3).
 
@@ -62,8 +83,15 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     order``; the ``order`` candidates of smallest linear residual are the start and the
     alternatives on failure, in that order.  See :func:`fit_gauss` for parameters and errors.
     """
+    yv = np.asarray(y, dtype=np.float64)
+    if yv.ndim != 1:
+        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
+    return _fit_fourier_scaled(_prepare(x, yv), order)
+
+
+def _fit_fourier_scaled(data: _Scaled, order: int) -> FitResult:
+    """fourier8 of one prepared histogram (:func:`fit_fourier`)."""
     n = _check_order(order)
-    data = _prepare(x, y)
     span = float(data.u[-1] - data.u[0])
     lb = np.array([FOURIER_MIN_PERIODS * 2.0 * math.pi / span])
     ub = np.array([math.pi / data.spacing])
@@ -80,7 +108,12 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     grid = np.geomspace(lb[0], max(lb[0], ub[0] / n), FOURIER_GRID_POINTS).tolist()
     candidates = peak_starts + grid
     labels = [f"w_peak/{k}" for k in range(1, n + 1)] + [f"grid {i}" for i in range(len(grid))]
-    costs = problem.costs([np.array([w]) for w in candidates])
+    peak_factors = problem.factors([np.array([w]) for w in peak_starts])
+    grid_factors = _grid_factors(np.ascontiguousarray(data.u).tobytes(), n, tuple(grid), solver.INNER_RCOND)
+    if peak_factors is None or grid_factors is None:
+        costs = [problem._cost_alone(np.array([w])) for w in candidates]
+    else:
+        costs = problem.costs_of(peak_factors + grid_factors)
     ranked = sorted(range(len(candidates)), key=lambda i: (not math.isfinite(costs[i]), costs[i], i))
     starts = [(labels[i], np.array([candidates[i]])) for i in ranked[:n]]
     attempt, tried, log = _run_starts(problem, starts, lb, ub)

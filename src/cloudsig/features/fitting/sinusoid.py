@@ -6,13 +6,15 @@ The sin/cos basis, the fixed grid of frequencies, the phase wrap to
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
-from .solver import SWITCHED_OFF, BasisFn, _Attempt, _finish, _prepare, _VarPro
+from . import solver
+from .solver import SWITCHED_OFF, BasisFn, _Attempt, _finish, _prepare_batch, _rank, _Scaled
 
 
 def _sin_basis(u: NDArray[np.float64], n: int) -> BasisFn:
@@ -49,29 +51,65 @@ def cycle_grid(n: int) -> NDArray[np.float64]:
 
 
 def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
-    """Fit MATLAB's ``sin<order>``: ``sum_i a_i sin(b_i x + c_i)``, no constant (Appendix A.2).
+    """Fit MATLAB's ``sin<order>`` to one histogram: :func:`fit_sin_batch` of one row (the
+    same values as the same row in any batch). See it for the model, parameters and errors."""
+    yv = np.asarray(y, dtype=np.float64)
+    if yv.ndim != 1:
+        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
+    return fit_sin_batch(x, yv[None, :], order)[0]
+
+
+@functools.lru_cache(maxsize=32)
+def _sin_solver(u_bytes: bytes, n: int, rcond: float | None) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int]:
+    """The cycle-grid frequencies, the basis and its truncated-SVD pseudo-inverse (2n, m) on
+    the scaled abscissae ``u``, and the rank kept: shared by every histogram on that grid."""
+    u = np.frombuffer(u_bytes, dtype=np.float64)
+    spacing = float(u[-1] - u[0]) / (u.size - 1)
+    frequencies = 2.0 * math.pi * cycle_grid(n) / (float(u[-1] - u[0]) + spacing)
+    phi = _sin_basis(u, n)(frequencies)
+    left, singular, right = np.linalg.svd(phi, full_matrices=False)
+    cut = max(phi.shape) * solver._EPS if rcond is None else rcond
+    r = _rank(singular, cut)
+    pinv = right[:r].T @ (left[:, :r] / singular[:r]).T
+    return frequencies, phi, pinv, r
+
+
+def fit_sin_batch(x: ArrayLike, ys: ArrayLike, order: int = 8) -> list[FitResult]:
+    """Fit MATLAB's ``sin<order>``: ``sum_i a_i sin(b_i x + c_i)``, no constant (Appendix A.2),
+    to every row of ``ys`` (B, m) on the shared bin centres ``x`` (m,).
 
     The fit is posed so that every coefficient means the same thing for every histogram
     (docs/deviations.md, "Fixed frequencies: sin8 on the cycle grid"): the frequencies are
     fixed on :func:`cycle_grid`, ``b_i`` = ``cycle_grid(order)[i - 1]`` cycles over the support
-    (the x range widened by half a bin on each side, as for :func:`fit_gauss`), so component i
+    (the x range widened by half a bin on each side, as for gauss8), so component i
     always describes the same scale of the distribution.  With free frequencies the
     components swap scales from one sample of an object to the next, and amplitude i and
     phase i of two objects describe different things.  The whole-cycle components are
     orthogonal on the support; the half-cycle one is the hump that carries the mean.
 
     With the frequencies fixed, the fit is linear least squares in
-    ``alpha_i sin(b_i x) + beta_i cos(b_i x)`` (minimum-norm truncated SVD, as the inner solve
-    of the other fits), converted to amplitude ``a_i = hypot(alpha, beta) >= 0`` and phase
-    ``c_i = atan2(beta, alpha)`` wrapped to ``(-pi, pi]``.  A component at most ``SWITCHED_OFF``
-    of the largest amplitude is round-off, and is reported as ``a_i = 0``, ``c_i = 0``.
-    Output sorted by frequency.  See :func:`fit_gauss` for parameters and errors.
+    ``alpha_i sin(b_i x) + beta_i cos(b_i x)``: the minimum-norm truncated-SVD solution
+    (singular values at most ``solver.INNER_RCOND`` of the largest dropped), one product of
+    the batch with the grid's pseudo-inverse, converted to amplitude ``a_i = hypot(alpha,
+    beta) >= 0`` and phase ``c_i = atan2(beta, alpha)`` wrapped to ``(-pi, pi]``.  A component
+    at most ``SWITCHED_OFF`` of the largest amplitude is round-off, and is reported as
+    ``a_i = 0``, ``c_i = 0``.  Output sorted by frequency.  A row's result does not depend on
+    the other rows. See :func:`~.gaussian.fit_gauss_batch` for parameters and errors.
     """
     n = _check_order(order)
-    data = _prepare(x, y)
-    support = float(data.u[-1] - data.u[0]) + data.spacing
-    frequencies = 2.0 * math.pi * cycle_grid(n) / support
-    lin, cost, rank = _VarPro(data.v, _sin_basis(data.u, n)).linear(frequencies)
+    rows = _prepare_batch(x, ys)
+    if not rows:
+        return []
+    frequencies, phi, pinv, rank = _sin_solver(np.ascontiguousarray(rows[0].u).tobytes(), n, solver.INNER_RCOND)
+    return [_sin_result(row, n, frequencies, phi, pinv @ row.v, rank) for row in rows]
+
+
+def _sin_result(
+    data: _Scaled, n: int, frequencies: NDArray[np.float64], phi: NDArray[np.float64],
+    lin: NDArray[np.float64], rank: int,
+) -> FitResult:
+    residual = phi @ lin - data.v
+    cost = 0.5 * float(residual @ residual)
     finite = bool(np.isfinite(lin).all() and math.isfinite(cost))
     attempt = _Attempt(frequencies, lin, cost, True, rank, 2 * n, "the cycle grid (linear least squares)")
     log = [] if finite else ["non-finite linear solve on the cycle grid"]

@@ -98,14 +98,32 @@ class _Scaled:
 
 
 def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
-    xv, yv = _check_xy(x, y)
+    return _prepare_batch(x, np.asarray(y, dtype=np.float64)[None, :] if np.ndim(y) == 1 else y)[0]
+
+
+def _prepare_batch(x: ArrayLike, ys: ArrayLike) -> list[_Scaled]:
+    """:class:`_Scaled` data of every row of ``ys`` (shape (B, m)) on the shared abscissae ``x``
+    (m,): the batch form of the input checks and the scaling, row by row the same values as
+    one histogram alone (the scaling is elementwise)."""
+    xv = np.asarray(x, dtype=np.float64)
+    yv = np.asarray(ys, dtype=np.float64)
+    if yv.ndim != 2:
+        raise ValueError(f"a batch of histograms must be 2-D (B, m), got shape {yv.shape}")
+    for row in yv:
+        _check_xy(xv, row)
+    if yv.shape[0] == 0:
+        _check_xy(xv, xv)
     order = np.argsort(xv, kind="stable")
-    xs, ys = xv[order], yv[order]
+    xs = xv[order]
     xrange = float(xs[-1] - xs[0])
-    yscale = float(np.abs(ys).max())
-    if yscale == 0.0:
-        yscale = 1.0
-    return _Scaled(x=xs, y=ys, u=xs / xrange, v=ys / yscale, xrange=xrange, yscale=yscale)
+    u = xs / xrange
+    out = []
+    for row in yv[:, order]:
+        yscale = float(np.abs(row).max())
+        if yscale == 0.0:
+            yscale = 1.0
+        out.append(_Scaled(x=xs, y=row, u=u, v=row / yscale, xrange=xrange, yscale=yscale))
+    return out
 
 
 #: An amplitude at most this fraction of the largest is the round-off of a component that the
@@ -138,11 +156,6 @@ class _VarPro:
     ``J_k = P_perp D_k lin - (Phi^+)^T D_k^T f`` with ``D_k = dPhi/dtheta_k``, evaluated with
     the sparsity of ``D_k`` (each nonlinear parameter moves only a few columns).
 
-    ``nonnegative=True`` constrains the linear coefficients to ``>= 0`` (a mixture of
-    non-negative components, as a histogram is): the active columns are the passive set of the
-    non-negative least-squares solution, and the projection and its Jacobian are those of the
-    active columns (locally the same problem; a column at zero has a zero Jacobian).
-
     ``rcond`` overrides ``INNER_RCOND`` for this problem (``None``: numpy's cut-off, no
     regularization, as MATLAB's own fits in :mod:`.matlab`); left out, ``INNER_RCOND`` is read
     at every solve.
@@ -153,26 +166,14 @@ class _VarPro:
         v: NDArray[np.float64],
         basis: BasisFn,
         dbasis: DBasisFn | None = None,
-        nonnegative: bool = False,
         rcond: float | None | object = _MODULE_RCOND,
     ) -> None:
         self.v = v
         self.basis = basis
         self.dbasis = dbasis
-        self.nonnegative = nonnegative
         self.rcond = rcond
         self.n_solves = 0
         self._key: bytes | None = None
-
-    def _active_columns(self, phi: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """The columns whose linear coefficient is free: all, or the passive set of the
-        non-negative least-squares solution (the columns with a positive coefficient)."""
-        if not self.nonnegative:
-            return np.ones(phi.shape[1], dtype=bool)
-        from scipy.optimize import nnls
-
-        coefficients = nnls(phi, self.v, maxiter=50 * phi.shape[1])[0]
-        return coefficients > 0.0
 
     def _solve(self, theta: NDArray[np.float64]) -> None:
         key = theta.tobytes()
@@ -180,17 +181,14 @@ class _VarPro:
             return
         self.n_solves += 1
         phi = self.basis(theta)
-        active = self._active_columns(phi)
-        u_, s, vt = np.linalg.svd(phi[:, active], full_matrices=False)
+        u_, s, vt = np.linalg.svd(phi, full_matrices=False)
         r = _rank(s, self._rcond(phi.shape))
         ur, sr, vr = u_[:, :r], s[:r], vt[:r].T
-        lin = np.zeros(phi.shape[1])
-        lin[active] = vr @ ((ur.T @ self.v) / sr)
-        pinv_t = np.zeros(phi.shape)
-        pinv_t[:, active] = (ur / sr) @ vr.T  # (Phi^+)^T; zero for the inactive columns
+        lin = vr @ ((ur.T @ self.v) / sr)
+        pinv_t = (ur / sr) @ vr.T  # (Phi^+)^T
         self.f = phi @ lin - self.v
         self.lin, self.ur, self.pinv_t, self.rank = lin, ur, pinv_t, r
-        self.n_lin = int(np.count_nonzero(active))
+        self.n_lin = int(phi.shape[1])
         self._key = key
 
     def fun(self, theta: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -213,19 +211,33 @@ class _VarPro:
         bits: the same basis, SVD, cut-off and products), with one stacked SVD for all of them
         instead of one call each; ``inf`` where a solve fails. For ranking start points (the
         Fourier fit ranks 40 start frequencies); it leaves the problem's state alone."""
-        if self.nonnegative or not thetas:
+        factors = self.factors(thetas) if thetas else None
+        if factors is None:
             return [self._cost_alone(theta) for theta in thetas]
+        return self.costs_of(factors)
+
+    def factors(self, thetas: Sequence[NDArray[np.float64]]) -> list[tuple[NDArray[np.float64], ...]] | None:
+        """The basis and its truncated SVD ``(phi, U_r, s_r, V_r)`` at each of ``thetas``, from one
+        stacked SVD; ``None`` when that SVD fails. They depend on the abscissae alone, so a
+        fit can reuse them for every histogram on the same grid (:meth:`costs_of`)."""
         with np.errstate(all="ignore"):
             phis = np.stack([self.basis(theta) for theta in thetas])
             try:
                 u_, s, vt = np.linalg.svd(phis, full_matrices=False)
             except np.linalg.LinAlgError:
-                return [self._cost_alone(theta) for theta in thetas]
+                return None
             rcond = self._rcond(phis.shape[1:])
             out = []
             for phi, ui, si, vti in zip(phis, u_, s, vt):
                 r = _rank(si, rcond)
-                ur, sr, vr = ui[:, :r], si[:r], vti[:r].T
+                out.append((phi, ui[:, :r], si[:r], vti[:r].T))
+        return out
+
+    def costs_of(self, factors: Sequence[tuple[NDArray[np.float64], ...]]) -> list[float]:
+        """The cost ``0.5 ||f||^2`` of this problem's data for each of :meth:`factors`."""
+        out = []
+        with np.errstate(all="ignore"):
+            for phi, ur, sr, vr in factors:
                 f = phi @ (vr @ ((ur.T @ self.v) / sr)) - self.v
                 out.append(0.5 * float(f @ f))
         return out
