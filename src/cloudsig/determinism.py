@@ -72,8 +72,9 @@ def embedded_object_ids(config: Mapping[str, Any]) -> list[str]:
     from cloudsig.data.generator import dataset_plan
 
     dataset = config["dataset"]
-    if dataset.get("kind", "embedded") != "embedded":
-        raise ValueError("check-determinism re-makes objects of the embedded dataset (dataset.kind: embedded)")
+    if dataset.get("kind", "synthetic") != "synthetic":
+        raise ValueError("check-determinism re-makes objects of the embedded dataset (dataset.kind: synthetic), "
+                         f"not of dataset.kind: {dataset.get('kind')}")
     plan = dataset_plan(int(config["seed"]), scan_fraction=float(dataset.get("scan_fraction", 0.3)),
                         classes=dataset.get("classes"), instances_per_class=dataset.get("max_per_class"))
     return [spec.object_id for spec in plan]

@@ -95,17 +95,20 @@ def _choose(
     """Per row of ``v`` (B, m): the width index and subset index of the NNLS optimum over the
     grid, ties (``GAUSS_TIE_RTOL``) going to the narrowest width, then the fewest components.
     Subset index ``-1`` is the empty fit (every amplitude zero)."""
-    moments = np.einsum("bm,gmk->gkb", v, bases)  # Phi_g^T v, (G, n, B)
     g_count, s_count, n, _ = inverses.shape
-    solutions = (inverses.reshape(g_count, s_count * n, n) @ moments).reshape(g_count, s_count, n, -1)
-    feasible = np.all((solutions > 0.0) | ~masks[None, :, :, None], axis=2)  # (G, S, B)
-    explained = np.einsum("gsnb,gnb->gsb", solutions, moments)
+    moments = np.einsum("bm,gmk->gbk", v, bases)  # Phi_g^T v, (G, B, n)
+    # (G, B, S*n): every subset's solution, the inactive components exactly zero
+    solutions = moments @ inverses.reshape(g_count, s_count * n, n).transpose(0, 2, 1)
+    solutions = solutions.reshape(g_count, -1, s_count, n)
+    inactive = np.where(masks, 0.0, np.inf)  # (S, n): an inactive component is never negative
+    feasible = (solutions + inactive).min(axis=3) > 0.0  # (G, B, S)
+    explained = np.einsum("gbsn,gbn->gbs", solutions, moments)
     norm2 = np.einsum("bm,bm->b", v, v)
-    cost = np.where(feasible, norm2 - explained, np.inf)  # (G, S, B)
-    flat = cost.reshape(g_count * s_count, -1)
-    margin = flat.min(axis=0) + GAUSS_TIE_RTOL * norm2
+    cost = np.where(feasible, norm2[None, :, None] - explained, np.inf)
+    flat = cost.transpose(1, 0, 2).reshape(len(v), g_count * s_count)  # (B, G*S), width-major
+    margin = flat.min(axis=1) + GAUSS_TIE_RTOL * norm2
     empty = norm2 <= margin  # the empty fit has the fewest components of all
-    g_index, s_index = np.divmod(np.argmax(flat <= margin, axis=0), s_count)
+    g_index, s_index = np.divmod(np.argmax(flat <= margin[:, None], axis=1), s_count)
     return g_index, np.where(empty, -1, s_index)
 
 
