@@ -83,9 +83,7 @@ def local_to_global(
 ) -> NDArray[np.float64]:
     """Device-frame points to the global frame: ``p_g = R(Q) p + P`` (Section 3.4, corrected)."""
     pts = np.asarray(points_local, dtype=np.float64).reshape(-1, 3)
-    return pts @ quaternion_to_rotation(quaternion).T + np.asarray(
-        position, dtype=np.float64
-    ).reshape(3)
+    return rigid_transform(pts, quaternion_to_rotation(quaternion), np.asarray(position, dtype=np.float64).reshape(3))
 
 
 def global_to_local(
@@ -93,9 +91,7 @@ def global_to_local(
 ) -> NDArray[np.float64]:
     """Inverse of :func:`local_to_global`: ``p = R(Q)^T (p_g - P)``."""
     pts = np.asarray(points_global, dtype=np.float64).reshape(-1, 3)
-    return (pts - np.asarray(position, dtype=np.float64).reshape(3)) @ quaternion_to_rotation(
-        quaternion
-    )
+    return rigid_transform(pts - np.asarray(position, dtype=np.float64).reshape(3), quaternion_to_rotation(quaternion).T)
 
 
 def look_at_rotation(
@@ -107,14 +103,14 @@ def look_at_rotation(
     ``up`` and the gaze); when gazing along ``up`` the global x-axis is used instead.
     """
     gaze = np.asarray(target, dtype=np.float64) - np.asarray(eye, dtype=np.float64)
-    z_axis = gaze / np.linalg.norm(gaze)
+    z_axis = gaze / _length(gaze)
     up_vec = np.asarray(up, dtype=np.float64)
     x_axis = np.cross(up_vec, z_axis)
-    if np.linalg.norm(x_axis) < 1e-9:
+    if _length(x_axis) < 1e-9:
         x_axis = np.cross(np.array([1.0, 0.0, 0.0]), z_axis)
-        if np.linalg.norm(x_axis) < 1e-9:
+        if _length(x_axis) < 1e-9:
             x_axis = np.cross(np.array([0.0, 1.0, 0.0]), z_axis)
-    x_axis /= np.linalg.norm(x_axis)
+    x_axis /= _length(x_axis)
     y_axis = np.cross(z_axis, x_axis)
     return np.column_stack([x_axis, y_axis, z_axis])
 
@@ -150,7 +146,7 @@ def _small_rotation(rng: np.random.Generator, sigma_rad: float) -> NDArray[np.fl
     """Rotation about a uniformly random axis by an angle drawn from N(0, sigma)."""
     axis = rng.normal(size=3)
     angle = rng.normal(0.0, sigma_rad)
-    return rotation_vector_matrix(angle * axis / np.linalg.norm(axis))
+    return rotation_vector_matrix(angle * axis / _length(axis))
 
 
 # --------------------------------------------------------------------------------------------
@@ -192,7 +188,7 @@ def simulate_scan(
         raise ValueError("a scan needs at least one view")
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     center = (lo + hi) / 2.0
-    diagonal = float(np.linalg.norm(hi - lo))
+    diagonal = _length(hi - lo)
     poses = scan_poses(center, distance_factor * diagonal / 2.0, n_horizontal, n_vertical)
     per_view = max(4, int(np.ceil(visibility_oversampling * n_points / len(poses))))
     views: list[ScanView] = []
@@ -201,12 +197,12 @@ def simulate_scan(
         cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(surface))
         reach = float(np.linalg.norm(surface - eye, axis=1).max())
         _, visible = cloud.hidden_point_removal(eye, hpr_radius_factor * reach)
-        local = (surface[np.asarray(visible, dtype=np.int64)] - eye) @ rotation
+        local = rigid_transform(surface[np.asarray(visible, dtype=np.int64)] - eye, rotation.T)
         local[:, 2] += rng.normal(0.0, depth_noise * diagonal, size=len(local))
         if k == 0:
             recorded_rotation, recorded_eye = rotation, eye
         else:
-            recorded_rotation = _small_rotation(rng, np.deg2rad(pose_drift_deg)) @ rotation
+            recorded_rotation = rigid_transform(rotation.T, _small_rotation(rng, np.deg2rad(pose_drift_deg))).T
             recorded_eye = eye + rng.normal(0.0, pose_drift_m * diagonal, size=3)
         views.append(ScanView(local, recorded_eye, rotation_to_quaternion(recorded_rotation)))
     return views
@@ -244,8 +240,31 @@ def _estimate_normals(points: NDArray[np.float64], tree: Any) -> NDArray[np.floa
 
 
 #: Bits of the grid the registered pose is rounded to after every ICP step: rotation entries
-#: to ``2**-POSE_GRID_BITS``, translations to that fraction of the model's RMS radius.
-POSE_GRID_BITS = 32
+#: to ``2**-POSE_GRID_BITS`` (about 1e-6 rad), translations to that fraction of the model's
+#: RMS radius (a third of a micrometre for a 30 cm object, against 2 mm of depth noise). The
+#: grid must be coarse against the last-bit noise of an ICP step (about 1e-15, amplified by
+#: the normal equations) so that no entry lies near a rounding boundary: with 2**-32 four of
+#: the 90 embedded scans still registered differently under other kernels.
+POSE_GRID_BITS = 20
+
+
+def _length(vector: ArrayLike) -> float:
+    """Euclidean length of a 3-vector in plain arithmetic (``numpy.linalg.norm`` goes through
+    BLAS, whose last bits depend on the kernel)."""
+    x, y, z = (float(c) for c in np.asarray(vector, dtype=np.float64).reshape(3))
+    return math.sqrt((x * x + y * y) + z * z)
+
+
+def rigid_transform(
+    points: NDArray[np.float64], rotation: NDArray[np.float64], translation: ArrayLike = (0.0, 0.0, 0.0)
+) -> NDArray[np.float64]:
+    """``points @ rotation.T + translation`` for (n, 3) points, in elementwise arithmetic with a
+    fixed order of the sums, so every processor gives the same bits (a BLAS product's last
+    bits depend on the kernel, and a scan's points feed the registration's decisions)."""
+    p = np.asarray(points, dtype=np.float64)
+    r = np.asarray(rotation, dtype=np.float64)
+    t = np.asarray(translation, dtype=np.float64).reshape(3)
+    return ((p[:, 0:1] * r[:, 0] + p[:, 1:2] * r[:, 1]) + p[:, 2:3] * r[:, 2]) + t
 
 
 def _on_pose_grid(values: NDArray[np.float64], scale: float) -> NDArray[np.float64]:
@@ -287,7 +306,7 @@ def _icp_point_to_plane(
     rotation, translation = transform[:3, :3].copy(), transform[:3, 3].copy()
     previous: list[NDArray[np.int64]] = []
     for _ in range(iterations):
-        moved = source @ rotation.T + translation
+        moved = rigid_transform(source, rotation, translation)
         distance, idx = tree.query(moved, distance_upper_bound=max_distance)
         ok = np.isfinite(distance)
         if ok.sum() < 6:
@@ -350,7 +369,7 @@ def register_views(
         raise ValueError(f"unknown icp_method {icp_method!r}; allowed: {', '.join(ICP_METHODS)}")
     clouds = [local_to_global(v.points_local, v.position, v.quaternion) for v in views]
     everything = np.concatenate(clouds)
-    diagonal = float(np.linalg.norm(everything.max(axis=0) - everything.min(axis=0)))
+    diagonal = _length(everything.max(axis=0) - everything.min(axis=0))
     voxel = voxel_size if voxel_size is not None else diagonal / 100.0
     max_distance = icp_max_distance if icp_max_distance is not None else 0.05 * diagonal
     schedule = (max_distance, max_distance / 3.0)
@@ -396,7 +415,7 @@ def register_views(
                     transform = np.asarray(result.transformation).copy()
                     transform[:3, :3] = _on_pose_grid(transform[:3, :3], 1.0)
                     transform[:3, 3] = _on_pose_grid(transform[:3, 3], diagonal)
-        moved = cloud @ transform[:3, :3].T + transform[:3, 3]
+        moved = rigid_transform(cloud, transform[:3, :3], transform[:3, 3])
         merged.append(moved)
         view_points, view_normals = patch(moved)
         model_points.append(view_points)
