@@ -74,6 +74,8 @@ _CHUNK = 1 << 16
 _ZERO_LENGTH = 1e-12
 #: Two directions whose sine is below this count as collinear (dihedral undefined).
 _COLLINEAR_SINE = 1e-10
+#: A dihedral whose sine is below this fraction of its cosine is planar: exactly 0 or pi.
+_PLANAR_TANGENT = 1e-12
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,6 +169,10 @@ def _dihedral(
     l1, l2, l3 = (np.sqrt(_dot(v, v)) for v in (b1, b2, b3))
     y = l2 * _dot(b1, n2)
     x = _dot(n1, n2)
+    # A planar quadruple (a face of a box) has a dihedral of exactly 0 or pi, but its sine
+    # comes out as +-1e-17, and the sign of that noise, which depends on the processor's
+    # kernels, would put pi at -pi, in the first bin instead of the last. Planar is +0.
+    y = np.where(np.abs(y) <= _PLANAR_TANGENT * np.abs(x), 0.0, y)
     phi = np.arctan2(y, x)
     s1 = np.sqrt(_dot(n1, n1))
     s2 = np.sqrt(_dot(n2, n2))

@@ -4,20 +4,22 @@ The dissertation names its models after MATLAB's Curve Fitting Toolbox library m
 (``gauss8``, ``sin8``, ``fourier8``, ``poly55``; Appendix A.1-A.4).  This package reproduces what
 MATLAB's ``fit`` does with them (see ``REFERENCE-NOTES.md``, "Curve fitting"):
 
-* **Separable least squares (variable projection).**  Only the nonlinear coefficients are
-  optimized (gauss: widths ``c``, the centres being fixed on the slice grid; fourier: ``w``;
-  sin has none, its frequencies being fixed on the cycle grid); the linear ones (amplitudes,
-  Fourier ``a_i``/``b_i``) are the linear least-squares solution for the current nonlinear
-  ones (truncated SVD: singular values at most ``solver.INNER_RCOND`` = 1e-6 times the
-  largest are dropped).  The nonlinear problem is solved with
-  :func:`scipy.optimize.least_squares` (trust-region reflective, MATLAB's default family) with
-  the analytic Golub-Pereyra Jacobian of the projected residual.
-* **MATLAB's start-point heuristics** where they apply (gauss: widths of one slice, its
-  centres being fixed, see ``docs/deviations.md``; sin: MATLAB's FFT start frequencies of the
-  first FFT bins, ``2 pi max(0.5, k) / range``, kept fixed; fourier: FFT peak ``w_peak`` and
-  the best of ``w_peak / k``, ranked together with a log grid of ``w``), followed by
-  alternative start points when an attempt fails (raises, goes non-finite, or exhausts its
-  evaluation budget).
+* **One engine for batches** (:func:`fit_curve_batch`): every caller hands a batch of
+  histograms on shared bin centres to one function per family. Everything that depends on the
+  bin centres alone (bases, pseudo-inverses, the Fourier start grid's factors) is computed
+  once per grid and cached, and a row's result never depends on the other rows.
+* **gauss8** (:mod:`.gaussian`): centres fixed on the slice grid, one width per distribution
+  chosen from a fixed grid of widths, non-negative amplitudes; solved exactly (every subset
+  of components at every width), so it has one answer on every machine.
+* **sin8** (:mod:`.sinusoid`): frequencies fixed on MATLAB's FFT start grid; one linear
+  least-squares product (truncated SVD, singular values at most ``solver.INNER_RCOND`` =
+  1e-6 times the largest dropped).
+* **fourier8** (:mod:`.fourier`): separable least squares (variable projection) in ``w``:
+  the linear coefficients are the truncated-SVD solution for the current ``w``, and ``w`` is
+  polished by :func:`scipy.optimize.least_squares` (trust-region reflective, MATLAB's default
+  family) with the analytic Golub-Pereyra Jacobian, from MATLAB's FFT-peak start ranked with a
+  log grid of starts; alternatives when an attempt fails (raises, goes non-finite, or exhausts
+  its evaluation budget).
 * **Canonical coefficient order** (MATLAB's is whatever its heuristic found): Gaussian i on
   the centre of slice i of the support with ``c > 0``; sinusoid i at ``max(0.5, i - 1)``
   cycles over the support with ``a >= 0`` and the phase wrapped to ``(-pi, pi]``; Fourier
@@ -39,7 +41,8 @@ the same in both.
 Modules, by model family:
 
 * :mod:`.results`: :class:`FitResult`, coefficient names, evaluation, goodness of fit;
-* :mod:`.solver`: scaling, variable projection, the multi-start driver, tolerances and budgets;
+* :mod:`.solver`: input checks and scaling (one histogram or a batch), variable projection,
+  the multi-start driver, tolerances and budgets;
 * :mod:`.gaussian` (A.1), :mod:`.sinusoid` (A.2), :mod:`.fourier` (A.3), :mod:`.polynomial`
   (A.4): each family's basis, start points and fit function;
 * :mod:`.matlab`: gauss8 and sin8 of the ``matlab`` style.
