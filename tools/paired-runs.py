@@ -49,7 +49,7 @@ def compare(before: Path, after: Path, vector: str, model: str) -> dict:
         fb = np.concatenate([np.asarray(r, dtype=float) for r in b["fold_accuracies"]])
         test = corrected_resampled_ttest(fb, fa, float(a["test_train_ratio"]))
         row["test"] = "corrected t"
-    row.update(difference=test.difference, ci_low=test.ci_low, ci_high=test.ci_high, p=test.p_value)
+    row.update(difference=test.mean_difference, ci_low=test.ci_low, ci_high=test.ci_high, p=test.p_value)
     return row
 
 
