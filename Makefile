@@ -7,7 +7,7 @@ JOBS ?= 2
 # so a module's fixtures run once. TEST_JOBS=0 runs the suite in one process.
 TEST_JOBS ?= $(JOBS)
 
-.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz weka-parity lint clean dry-run
+.PHONY: setup reproduce test test-all test-cluster figures report bench bench-features bench-workflow fuzz weka-parity check-determinism lint clean dry-run
 
 setup: $(STAMP)
 
@@ -46,6 +46,9 @@ fuzz: $(STAMP)  ## 10 000 mutated files of every format through the readers -> r
 weka-parity: $(STAMP)  ## real Weka 3.6 beside cloudsig on the matrices, repeated CV -> results/reports/weka_parity.md
 	snakemake -j$(JOBS) matrices
 	python -m cloudsig.cli weka-parity
+
+check-determinism: $(STAMP)  ## every 15th embedded object under other CPUs' kernels: does any stored value differ?
+	cloudsig check-determinism --config config.yaml --every 15 -j $(JOBS)
 
 bench-workflow: $(STAMP)  ## per-stage table of the last `snakemake` run here (results/benchmarks/rules)
 	python tools/bench-workflow.py --cores $(JOBS)
