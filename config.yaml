@@ -32,6 +32,7 @@ cloud:
     pose_drift_m: 0.005   # sigma of the translational drift, relative to the object radius
     icp_max_distance: 0.05  # ICP correspondence distance, relative to the object radius
     icp_iterations: 30
+    pose_grid_bits: 20    # [cloudsig choice] the registered pose rounded to 2^-20 after every ICP step: the same pose on every CPU ("Stored precision")
 
 normalization:
   cube_side: 1.0          # side l of the fixed cube (4.3.4)

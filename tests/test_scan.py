@@ -213,3 +213,20 @@ def test_scan_object_exact_size_and_reproducible() -> None:
     assert np.allclose(a, b, atol=1e-9)
     with pytest.raises(TypeError, match="unknown scan parameters"):
         scan_object(mesh, np.random.default_rng(9), 100, n_horizontals=3)
+
+
+def test_the_pose_grid_rounds_exactly_and_can_be_turned_off():
+    """The registered pose is rounded to a power-of-two grid between ICP steps (the same pose
+    on every processor); ``pose_grid_bits=None`` leaves it as it is."""
+    from cloudsig.data.scan import _on_pose_grid, rigid_transform
+
+    values = np.array([0.123456789, -0.987654321, 1e-9])
+    rounded = _on_pose_grid(values, 0.3, 20)
+    step = 2.0 ** (-2 - 20)  # floor(log2 0.3) = -2
+    np.testing.assert_array_equal(rounded / step, np.rint(values / step))
+    assert np.all(np.abs(rounded - values) <= step / 2)
+    assert _on_pose_grid(values, 0.3, None) is values
+    rng = np.random.default_rng(0)
+    points, rotation = rng.normal(size=(50, 3)), np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    np.testing.assert_allclose(rigid_transform(points, rotation, [1.0, 2.0, 3.0]), points @ rotation.T + [1.0, 2.0, 3.0],
+                               rtol=0, atol=1e-14)

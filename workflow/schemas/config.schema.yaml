@@ -98,6 +98,7 @@ properties:
           pose_drift_m: {type: number, minimum: 0, description: Translational drift sigma relative to the object radius.}
           icp_max_distance: {type: number, exclusiveMinimum: 0, description: ICP correspondence distance relative to the object radius.}
           icp_iterations: {type: integer, minimum: 1, description: ICP iterations per view.}
+          pose_grid_bits: {type: [integer, "null"], minimum: 1, description: "Bits of the grid the registered pose is rounded to after every ICP step (null: not rounded)."}
     required: [n_points, method]
   normalization:
     type: object

@@ -24,5 +24,6 @@ cloud:
   resample_point_clouds: false
   grid_bits: 30
   scan: {n_horizontal: 8, n_vertical: 4, distance_factor: 3.0, depth_noise: 0.002,
-    pose_drift_deg: 1.0, pose_drift_m: 0.005, icp_max_distance: 0.05, icp_iterations: 30}
+    pose_drift_deg: 1.0, pose_drift_m: 0.005, icp_max_distance: 0.05, icp_iterations: 30,
+    pose_grid_bits: 20}
 dataset: {units: m, max_file_mb: 256}

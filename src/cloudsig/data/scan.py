@@ -239,12 +239,13 @@ def _estimate_normals(points: NDArray[np.float64], tree: Any) -> NDArray[np.floa
     return vectors[:, :, 0]
 
 
-#: Bits of the grid the registered pose is rounded to after every ICP step: rotation entries
-#: to ``2**-POSE_GRID_BITS`` (about 1e-6 rad), translations to that fraction of the model's
-#: RMS radius (a third of a micrometre for a 30 cm object, against 2 mm of depth noise). The
-#: grid must be coarse against the last-bit noise of an ICP step (about 1e-15, amplified by
-#: the normal equations) so that no entry lies near a rounding boundary: with 2**-32 four of
-#: the 90 embedded scans still registered differently under other kernels.
+#: Default bits of the grid the registered pose is rounded to after every ICP step
+#: (``register_views(pose_grid_bits=...)``, the workflow's ``cloud.scan.pose_grid_bits``):
+#: rotation entries to ``2**-bits`` (about 1e-6 rad for 20), translations to that fraction of
+#: the model's RMS radius (a third of a micrometre for a 30 cm object, against 2 mm of depth
+#: noise). The grid must be coarse against the last-bit noise of an ICP step (about 1e-15,
+#: amplified by the normal equations) so that no entry lies near a rounding boundary: with 32
+#: bits four of the 90 embedded scans still registered differently under other kernels.
 POSE_GRID_BITS = 20
 
 
@@ -267,14 +268,16 @@ def rigid_transform(
     return ((p[:, 0:1] * r[:, 0] + p[:, 1:2] * r[:, 1]) + p[:, 2:3] * r[:, 2]) + t
 
 
-def _on_pose_grid(values: NDArray[np.float64], scale: float) -> NDArray[np.float64]:
-    """``values`` rounded to the pose grid (a power of two times ``2**-POSE_GRID_BITS``, so the
-    rounding is exact arithmetic). The step that an ICP iteration computes differs in its last
+def _on_pose_grid(values: NDArray[np.float64], scale: float, bits: int | None) -> NDArray[np.float64]:
+    """``values`` rounded to the pose grid (a power of two times ``2**-bits``, so the rounding
+    is exact arithmetic; ``bits=None`` leaves them as they are). The step that an ICP iteration computes differs in its last
     bits from one processor's kernels to another's; rounded, the pose that the next iteration
     starts from is the same everywhere, and so are its correspondences and its result
     (docs/deviations.md, "The same numbers on every machine")."""
+    if bits is None:
+        return values
     exponent = math.floor(math.log2(scale)) if scale > 0.0 else 0
-    step = math.ldexp(1.0, exponent - POSE_GRID_BITS)
+    step = math.ldexp(1.0, exponent - int(bits))
     return np.rint(values / step) * step
 
 
@@ -286,6 +289,7 @@ def _icp_point_to_plane(
     max_distance: float,
     iterations: int,
     transform: NDArray[np.float64],
+    pose_grid_bits: int | None = POSE_GRID_BITS,
 ) -> NDArray[np.float64]:
     """Point-to-plane ICP (Chen and Medioni 1992), linearized; numpy only, bitwise reproducible.
 
@@ -324,8 +328,8 @@ def _icp_point_to_plane(
         step = np.linalg.lstsq(ata, atb, rcond=1e-4)[0]
         delta = rotation_vector_matrix(step[:3] / scale)
         # p' = centre + delta (p - centre) + t, composed onto the current transform.
-        rotation = _on_pose_grid(delta @ rotation, 1.0)
-        translation = _on_pose_grid(delta @ (translation - centre) + centre + step[3:], scale)
+        rotation = _on_pose_grid(delta @ rotation, 1.0, pose_grid_bits)
+        translation = _on_pose_grid(delta @ (translation - centre) + centre + step[3:], scale, pose_grid_bits)
         if np.linalg.norm(step) < 1e-6 * max_distance:
             break
     result = np.eye(4)
@@ -341,6 +345,7 @@ def register_views(
     icp_method: str = "point_to_plane",
     n_points: int | None = None,
     rng: np.random.Generator | None = None,
+    pose_grid_bits: int | None = POSE_GRID_BITS,
 ) -> NDArray[np.float64]:
     """Pose registration of Section 3.3: merge views into one global cloud (metres, (n, 3)).
 
@@ -359,7 +364,9 @@ def register_views(
     point-to-point ICP drags the view sideways on partial overlaps; "point_to_point" uses open3d's
     ``registration_icp``. Both are bitwise reproducible (open3d's point-to-plane is not: its
     threaded sums vary in the last bit). With ``n_points`` the merged cloud is brought to that size
-    by :func:`resample_points` with ``rng``.
+    by :func:`resample_points` with ``rng``. After every ICP step the pose is rounded to a grid
+    of ``2**-pose_grid_bits`` (:data:`POSE_GRID_BITS`; ``None``: not rounded), so the
+    registration reaches the same pose on every processor.
     """
     from scipy.spatial import cKDTree
 
@@ -398,7 +405,7 @@ def register_views(
                 normals = np.concatenate(model_normals)  # type: ignore[arg-type]
                 for distance in schedule:
                     transform = _icp_point_to_plane(
-                        source, target, normals, tree, distance, icp_iterations, transform
+                        source, target, normals, tree, distance, icp_iterations, transform, pose_grid_bits
                     )
             else:
                 import open3d as o3d
@@ -413,8 +420,8 @@ def register_views(
                         pcd_source, pcd_target, distance, transform, estimation, criteria
                     )
                     transform = np.asarray(result.transformation).copy()
-                    transform[:3, :3] = _on_pose_grid(transform[:3, :3], 1.0)
-                    transform[:3, 3] = _on_pose_grid(transform[:3, 3], diagonal)
+                    transform[:3, :3] = _on_pose_grid(transform[:3, :3], 1.0, pose_grid_bits)
+                    transform[:3, 3] = _on_pose_grid(transform[:3, 3], diagonal, pose_grid_bits)
         moved = rigid_transform(cloud, transform[:3, :3], transform[:3, 3])
         merged.append(moved)
         view_points, view_normals = patch(moved)
