@@ -134,6 +134,8 @@ def test_the_engine_names_a_bad_model_style_or_shape():
         fit_curve_batch("gauss", X, ys, style="free")
     with pytest.raises(ValueError, match="2-D"):
         fit_curve_batch("gauss", X, ys[0])
+    with pytest.raises(ValueError, match="2-D"):
+        fit_curve_batch("sin", X, ys[0], style="matlab")
     with pytest.raises(ValueError, match="differ in length"):
         fit_curve_batch("sin", X[:-1], ys)
     with pytest.raises(ValueError, match="finite"):

@@ -145,8 +145,11 @@ def fit_curve_batch(model: str, x: ArrayLike, ys: ArrayLike, order: int = 8, sty
     if model not in CURVE_MODELS:
         raise ValueError(f"unknown curve model {model!r}; expected one of {CURVE_MODELS}")
     if style == "matlab" and model in ("gauss", "sin"):
+        rows = np.asarray(ys, dtype=np.float64)
+        if rows.ndim != 2:
+            raise ValueError(f"a batch of histograms must be 2-D (B, m), got shape {rows.shape}")
         single = curve_fitters(style)[model]
-        return [single(x, row, order=order) for row in np.asarray(ys, dtype=np.float64)]
+        return [single(x, row, order=order) for row in rows]
     if style not in FIT_STYLES:
         raise ValueError(f"unknown fit style {style!r}; expected one of {FIT_STYLES}")
     batch = {"gauss": fit_gauss_batch, "sin": fit_sin_batch, "fourier": fit_fourier_batch}[model]
