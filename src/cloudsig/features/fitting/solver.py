@@ -98,7 +98,9 @@ class _Scaled:
 
 
 def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
-    return _prepare_batch(x, np.asarray(y, dtype=np.float64)[None, :] if np.ndim(y) == 1 else y)[0]
+    """:class:`_Scaled` data of one histogram (1-D ``x`` and ``y``, checked)."""
+    xv, yv = _check_xy(x, y)
+    return _prepare_batch(xv, yv[None, :])[0]
 
 
 def _prepare_batch(x: ArrayLike, ys: ArrayLike) -> list[_Scaled]:
@@ -109,10 +111,8 @@ def _prepare_batch(x: ArrayLike, ys: ArrayLike) -> list[_Scaled]:
     yv = np.asarray(ys, dtype=np.float64)
     if yv.ndim != 2:
         raise ValueError(f"a batch of histograms must be 2-D (B, m), got shape {yv.shape}")
-    for row in yv:
+    for row in yv if len(yv) else np.zeros((1, xv.size)):  # an empty batch: check x alone
         _check_xy(xv, row)
-    if yv.shape[0] == 0:
-        _check_xy(xv, xv)
     order = np.argsort(xv, kind="stable")
     xs = xv[order]
     xrange = float(xs[-1] - xs[0])
