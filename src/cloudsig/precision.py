@@ -28,15 +28,32 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["grid_step", "snap_to_grid", "stored_value", "stored_values"]
+__all__ = ["grid_step", "power_of_two_step", "round_to_grid", "snap_to_grid", "stored_value", "stored_values"]
+
+
+def power_of_two_step(scale: float, bits: int) -> float:
+    """``2**(floor(log2 scale) - bits)`` (``2**-bits`` for a scale that is not positive): a grid
+    ``bits`` binary digits below ``scale``, on which rounding is exact arithmetic."""
+    exponent = math.floor(math.log2(scale)) if scale > 0.0 else 0
+    return math.ldexp(1.0, exponent - int(bits))
+
+
+def round_to_grid(values: ArrayLike, scale: float, bits: int) -> NDArray[np.float64]:
+    """``values`` rounded to the nearest node of the grid of :func:`power_of_two_step`
+    (round half to even)."""
+    step = power_of_two_step(scale, bits)
+    return np.rint(np.asarray(values, dtype=np.float64) / step) * step
 
 
 def grid_step(points: NDArray[np.float64], bits: int) -> float:
     """The grid spacing for ``points``: ``2**(floor(log2 extent) - bits)``, the extent being the
     largest side of the points' bounding box (1 for a single point)."""
-    extent = float(np.max(points.max(axis=0) - points.min(axis=0))) if len(points) else 0.0
-    exponent = math.floor(math.log2(extent)) if extent > 0.0 else 0
-    return math.ldexp(1.0, exponent - int(bits))
+    return power_of_two_step(_extent(points), bits)
+
+
+def _extent(points: NDArray[np.float64]) -> float:
+    """The largest side of the points' bounding box (0 for no points)."""
+    return float(np.max(points.max(axis=0) - points.min(axis=0))) if len(points) else 0.0
 
 
 def snap_to_grid(points: ArrayLike, bits: int | None) -> NDArray[np.float64]:
@@ -47,8 +64,7 @@ def snap_to_grid(points: ArrayLike, bits: int | None) -> NDArray[np.float64]:
         return p
     if int(bits) < 1:
         raise ValueError(f"grid bits must be a positive integer, got {bits!r}")
-    step = grid_step(p, int(bits))
-    return np.rint(p / step) * step
+    return round_to_grid(p, _extent(p), int(bits))
 
 
 def stored_value(value: float, digits: int | None) -> float:

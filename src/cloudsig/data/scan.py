@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from cloudsig.data.mesh import Mesh
 from cloudsig.data.sampling import resample_points, sample_surface
+from cloudsig.precision import round_to_grid
 from cloudsig.rotations import matrix_quaternion, quaternion_matrix, rotation_vector_matrix
 
 __all__ = [
@@ -274,11 +275,7 @@ def _on_pose_grid(values: NDArray[np.float64], scale: float, bits: int | None) -
     bits from one processor's kernels to another's; rounded, the pose that the next iteration
     starts from is the same everywhere, and so are its correspondences and its result
     (docs/deviations.md, "The same numbers on every machine")."""
-    if bits is None:
-        return values
-    exponent = math.floor(math.log2(scale)) if scale > 0.0 else 0
-    step = math.ldexp(1.0, exponent - int(bits))
-    return np.rint(values / step) * step
+    return values if bits is None else round_to_grid(values, scale, int(bits))
 
 
 def _icp_point_to_plane(

@@ -83,10 +83,7 @@ def fit_fourier(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     order``; the ``order`` candidates of smallest linear residual are the start and the
     alternatives on failure, in that order.  See :func:`fit_gauss` for parameters and errors.
     """
-    yv = np.asarray(y, dtype=np.float64)
-    if yv.ndim != 1:
-        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
-    return _fit_fourier_scaled(_prepare(x, yv), order)
+    return _fit_fourier_scaled(_prepare(x, y), order)
 
 
 def _fit_fourier_scaled(data: _Scaled, order: int) -> FitResult:

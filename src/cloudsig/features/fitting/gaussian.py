@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order, _failed
-from .solver import SWITCHED_OFF, _Attempt, _finish, _prepare_batch, _Scaled
+from .solver import SWITCHED_OFF, _Attempt, _finish, _one_histogram, _prepare_batch, _Scaled
 
 #: Narrowest Gaussian, in bin spacings: a component narrower than one bin fits the sampling
 #: noise of single bins, not the shape of the distribution (c is the 1/e half width).
@@ -185,7 +185,4 @@ def _gauss_result(
 def fit_gauss(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """Fit MATLAB's ``gauss<order>`` to one histogram: :func:`fit_gauss_batch` of one row
     (the same values as the same row in any batch). See it for parameters and errors."""
-    yv = np.asarray(y, dtype=np.float64)
-    if yv.ndim != 1:
-        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
-    return fit_gauss_batch(x, yv[None, :], order)[0]
+    return fit_gauss_batch(x, _one_histogram(x, y), order)[0]

@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .results import FitResult, _check_order
 from . import solver
-from .solver import SWITCHED_OFF, BasisFn, _Attempt, _finish, _prepare_batch, _rank, _Scaled
+from .solver import SWITCHED_OFF, BasisFn, _Attempt, _finish, _one_histogram, _prepare_batch, _Scaled, _VarPro
 
 
 def _sin_basis(u: NDArray[np.float64], n: int) -> BasisFn:
@@ -53,10 +53,7 @@ def cycle_grid(n: int) -> NDArray[np.float64]:
 def fit_sin(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
     """Fit MATLAB's ``sin<order>`` to one histogram: :func:`fit_sin_batch` of one row (the
     same values as the same row in any batch). See it for the model, parameters and errors."""
-    yv = np.asarray(y, dtype=np.float64)
-    if yv.ndim != 1:
-        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
-    return fit_sin_batch(x, yv[None, :], order)[0]
+    return fit_sin_batch(x, _one_histogram(x, y), order)[0]
 
 
 @functools.lru_cache(maxsize=32)
@@ -66,12 +63,8 @@ def _sin_solver(u_bytes: bytes, n: int, rcond: float | None) -> tuple[NDArray[np
     u = np.frombuffer(u_bytes, dtype=np.float64)
     spacing = float(u[-1] - u[0]) / (u.size - 1)
     frequencies = 2.0 * math.pi * cycle_grid(n) / (float(u[-1] - u[0]) + spacing)
-    phi = _sin_basis(u, n)(frequencies)
-    left, singular, right = np.linalg.svd(phi, full_matrices=False)
-    cut = max(phi.shape) * solver._EPS if rcond is None else rcond
-    r = _rank(singular, cut)
-    pinv = right[:r].T @ (left[:, :r] / singular[:r]).T
-    return frequencies, phi, pinv, r
+    (phi, left, singular, right), = _VarPro(np.zeros(u.size), _sin_basis(u, n), rcond=rcond).factors([frequencies])
+    return frequencies, phi, right @ (left / singular).T, int(singular.size)
 
 
 def fit_sin_batch(x: ArrayLike, ys: ArrayLike, order: int = 8) -> list[FitResult]:

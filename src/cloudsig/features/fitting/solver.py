@@ -97,10 +97,18 @@ class _Scaled:
         return grid, np.interp(grid, self.u, self.v)
 
 
+def _one_histogram(x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
+    """One histogram ``y`` as a batch of one row, after checking that ``x`` and ``y`` are 1-D
+    (the single-histogram fits are batches of one; the rest is checked with the batch)."""
+    yv = np.asarray(y, dtype=np.float64)
+    if np.ndim(x) != 1 or yv.ndim != 1:
+        raise ValueError(f"x and y must be 1-D, got shapes {np.shape(x)} and {yv.shape}")
+    return yv[None, :]
+
+
 def _prepare(x: ArrayLike, y: ArrayLike) -> _Scaled:
     """:class:`_Scaled` data of one histogram (1-D ``x`` and ``y``, checked)."""
-    xv, yv = _check_xy(x, y)
-    return _prepare_batch(xv, yv[None, :])[0]
+    return _prepare_batch(x, _one_histogram(x, y))[0]
 
 
 def _prepare_batch(x: ArrayLike, ys: ArrayLike) -> list[_Scaled]:
