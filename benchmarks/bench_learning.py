@@ -2,7 +2,7 @@
 
 A synthetic matrix of 300 objects (50 classes x 6, like the dissertation's data set) with the
 Fourier-Polynomial layout (203 attributes) or the Gaussian-Sinusoid-Polynomial one (263) and a
-class-dependent signal. Each model is run with :func:`cloudsig.learning.evaluation.run_model`
+class-dependent signal. Each model is run with :func:`cloudsig.learning.model_selection.evaluation.run_model`
 (one thread, as the workflow runs it) and its fit-on-all-data time, CV time and wall time are
 printed; the projection at the end estimates the learning stage (24 runs + the 2 x 16 impact
 runs of the best models) on ``--cores`` cores.
@@ -63,7 +63,7 @@ def synthetic_matrix(vector: str, n_classes: int = 50, per_class: int = 6, seed:
 
 def one_run(args: tuple[str, str, dict, int, int]) -> dict[str, Any]:
     """Run one (vector, model) and return its timings."""
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
 
     vector, model, hyper, folds, threads = args
     df = synthetic_matrix(vector)

@@ -3,8 +3,8 @@ model family, on a run's own feature matrices.
 
 Each model (one of each family: ``tree``, ``mlp``, ``forest``, ``bagging_tree``,
 ``boosting_tree``, and ``stacking_tree`` with its base layer computed by
-:func:`cloudsig.learning.evaluation.compute_base_layers`, as rule ``stacking_base_layer`` does)
-is run with :func:`cloudsig.learning.evaluation.run_model` at each ``--repeats`` value, with the
+:func:`cloudsig.learning.model_selection.evaluation.compute_base_layers`, as rule ``stacking_base_layer`` does)
+is run with :func:`cloudsig.learning.model_selection.evaluation.run_model` at each ``--repeats`` value, with the
 hyperparameters of ``--config`` (one thread, as the workflow runs it). A run fits once on all
 objects and then ``k x r`` times, once per fold, so its cost is ``a + b r``: the table gives the
 wall and CPU seconds measured, and for ``r = 10`` either the measured time or the line through
@@ -43,7 +43,7 @@ def measure(frame: pd.DataFrame, model: str, hyperparameters: dict[str, Any], fo
             seed: int) -> dict[str, Any]:
     """One model's run at ``repeats`` x ``folds``-fold CV: seconds (stacking: its base layer
     and its meta classifier apart), the accuracy with its SE, and the load around it."""
-    from cloudsig.learning.evaluation import compute_base_layers, run_model
+    from cloudsig.learning.model_selection.evaluation import compute_base_layers, run_model
 
     evaluation = {"protocol": "cv", "folds": folds, "repeats": repeats, "seed": seed}
     load_before = os.getloadavg()[0]

@@ -43,10 +43,10 @@ def main() -> None:
     from cloudsig.catalog.models import STUDY_MODEL_NAMES
     from cloudsig.features.extraction import read_feature_document
     from cloudsig.features.matrices import build_matrix
-    from cloudsig.learning.ablation import cap_per_class, training_documents
-    from cloudsig.learning.evaluation import run_model
-    from cloudsig.learning.impact import select_best
-    from cloudsig.learning.study import evaluation_settings
+    from cloudsig.learning.analyses.ablation import cap_per_class, training_documents
+    from cloudsig.learning.model_selection.evaluation import run_model
+    from cloudsig.learning.analyses.impact import select_best
+    from cloudsig.learning.model_selection.settings import evaluation_settings
 
     config = yaml.safe_load(args.config.read_text(encoding="utf-8"))
     documents = [read_feature_document(p) for p in sorted(args.features.glob("*.json"))]

@@ -56,7 +56,7 @@ def documents(results: Path, per_class: int | None) -> list[dict]:
 
 
 def main() -> None:
-    from cloudsig.learning.recognizer import train_recognizer
+    from cloudsig.recognizer.training import train_recognizer
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (its features/)")
@@ -79,7 +79,7 @@ def main() -> None:
     if args.model:
         from cloudsig.data.dataset import max_file_bytes
         from cloudsig.features.extraction import feature_params
-        from cloudsig.learning.recognizer import save_recognizer
+        from cloudsig.recognizer.training import save_recognizer
 
         pipeline = {"features": feature_params(config), "cloud": config["cloud"], "units": config["dataset"]["units"],
                     "max_bytes": max_file_bytes(config["dataset"])}

@@ -2,7 +2,7 @@
 split only: never on the test split.
 
 Each candidate (a model and its hyperparameters) is cross-validated with
-:func:`cloudsig.learning.evaluation.run_model` on the ``split == "train"`` rows of a feature
+:func:`cloudsig.learning.model_selection.evaluation.run_model` on the ``split == "train"`` rows of a feature
 matrix, every candidate on the same folds. The table gives each candidate's mean accuracy with
 its corrected (Nadeau-Bengio) standard error and 95 % interval, the paired corrected resampled
 t-test against the dissertation's faithful setting (the best-scoring of the candidates with the
@@ -71,7 +71,7 @@ def simplicity_order(names: list[str]) -> list[int]:
 def cross_validate(frame: pd.DataFrame, name: str, folds: int, seed: int, repeats: int = 1) -> dict[str, Any]:
     """One candidate's CV accuracy (with its corrected SE, interval and per-fold accuracies) and
     weighted ROC area on the training rows; every candidate gets the same folds."""
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
 
     model, sections = CANDIDATES[name]  # merged key by key over the defaults by run_model
     start = time.perf_counter()
@@ -95,7 +95,7 @@ def choose(rows: list[dict[str, Any]], faithful: str | None = None, alpha: float
     the pick, the best mean, the faithful candidate, the candidates significantly better than
     it, and a plain verdict.
     """
-    from cloudsig.learning.significance import corrected_resampled_ttest, one_standard_error_choice
+    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
 
     names = [row["candidate"] for row in rows]
     means = [float(row["accuracy"]) for row in rows]
@@ -154,7 +154,7 @@ def table(rows: list[dict[str, Any]]) -> pd.DataFrame:
 
 def score_on_test_split(frame: pd.DataFrame, name: str, seed: int) -> dict[str, Any]:
     """One candidate fitted on the training rows and tested once on the test rows (the record)."""
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
 
     model, sections = CANDIDATES[name]
     metrics, _ = run_model(frame, model, sections, {"protocol": "holdout", "seed": seed})

@@ -23,10 +23,10 @@ def main() -> None:
     from recognizer_bench import documents, merged_config
 
     from cloudsig.catalog.descriptors import vector_label
-    from cloudsig.learning.folds import make_folds
+    from cloudsig.learning.model_selection.folds import make_folds
     from cloudsig.learning.models import build_model
-    from cloudsig.learning.recognizer import recognizer_matrices, training_mask
-    from cloudsig.learning.significance import corrected_resampled_ttest, holdout_paired_test, mean_estimate, test_train_ratio
+    from cloudsig.recognizer.training import recognizer_matrices, training_mask
+    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, holdout_paired_test, mean_estimate, test_train_ratio
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path)

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cloudsig.learning.ablation import (
+from cloudsig.learning.analyses.ablation import (
     FAITHFUL_SETTING,
     ablation_markdown,
     compare_settings,
@@ -19,7 +19,7 @@ from cloudsig.learning.ablation import (
     reference_setting,
     uniform_setting,
 )
-from cloudsig.learning.significance import corrected_resampled_ttest, one_standard_error_choice
+from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
 
 RATIO = 1 / 9
 

@@ -10,7 +10,7 @@ import pytest
 from cloudsig.features.distributions import shape_distribution, shape_distributions
 from cloudsig.features.extraction import compute_descriptor, extract_features
 from cloudsig.features.geometry import normalize
-from cloudsig.learning.ablation import (
+from cloudsig.learning.analyses.ablation import (
     own_feature_seconds,
     parse_population,
     population_name,

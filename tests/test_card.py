@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from cloudsig.learning.card import accuracy_uncertainty, card_metadata, format_card, model_card
+from cloudsig.recognizer.card import accuracy_uncertainty, card_metadata, format_card, model_card
 
 CV = {"protocol": "cv", "cv": {"folds": 10, "repeats": 1}}
 DATASET = {"kind": "synthetic", "root": None, "units": "m"}

@@ -49,7 +49,7 @@ def test_the_library_reads_its_vocabulary_from_the_catalog():
     from cloudsig.features.distributions import DESCRIPTORS, POINTS_PER_TUPLE
     from cloudsig.features.extraction import CURVE_MODELS, VECTORS
     from cloudsig.features.geometry import SIZE_CLASSES
-    from cloudsig.learning.impact import DESCRIPTOR_GROUP, GROUP_ORDER
+    from cloudsig.learning.analyses.impact import DESCRIPTOR_GROUP, GROUP_ORDER
     from cloudsig.learning.models import MODEL_NAMES, SIZE_CLASS_ORDER
 
     assert DESCRIPTORS == D.DESCRIPTOR_NAMES and GROUP_ORDER == D.GROUP_NAMES

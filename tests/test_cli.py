@@ -76,7 +76,7 @@ def test_predict_with_a_missing_model_or_an_empty_folder_says_so(tmp_path):
 
 def test_expand_inputs_takes_folders_in_name_order_and_recursively(tmp_path):
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.predict import expand_inputs
+    from cloudsig.recognizer.predict import expand_inputs
 
     (tmp_path / "b.off").write_text("x")
     (tmp_path / "a.PLY").write_text("x")
@@ -136,7 +136,7 @@ def test_features_on_a_fifo_or_a_device_returns_at_once_with_the_reason(tmp_path
 
 
 def test_a_folder_given_to_predict_lists_a_fifo_so_that_it_is_refused_by_name(tmp_path):
-    from cloudsig.learning.predict import expand_inputs
+    from cloudsig.recognizer.predict import expand_inputs
 
     os.mkfifo(tmp_path / "pipe.ply")
     assert [Path(p).name for p in expand_inputs([str(tmp_path)])] == ["pipe.ply"]
@@ -171,8 +171,8 @@ def test_plot_distributions_refuses_an_unknown_image_type(tmp_path):
 def _saved_model(path: Path, with_card: bool = True, best: dict | None = None) -> dict:
     from sklearn.tree import DecisionTreeClassifier
 
-    from cloudsig.learning.card import card_metadata
-    from cloudsig.learning.persistence import save_model
+    from cloudsig.recognizer.card import card_metadata
+    from cloudsig.recognizer.persistence import save_model
 
     rng = np.random.default_rng(0)
     labels = np.array(["cup"] * 3 + ["mug"] * 5)

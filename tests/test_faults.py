@@ -50,7 +50,7 @@ def test_a_full_disk_while_writing_a_matrix_or_a_model_leaves_nothing(tmp_path):
     from sklearn.ensemble import RandomForestClassifier
 
     from cloudsig.features.matrices import write_parquet
-    from cloudsig.learning.persistence import save_model
+    from cloudsig.recognizer.persistence import save_model
 
     with small_tmpfs(tmp_path / "results") as results:
         target = results / "matrices" / "fourier_polynomial.parquet"

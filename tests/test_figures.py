@@ -342,8 +342,8 @@ def test_tables(tmp_path, tiny_features):
         decision_tree_table,
         feature_vector_table,
         size_class_table,
-        write_table,
     )
+    from cloudsig.tabular import write_table
 
     classes = class_table(["b", "a", "a"], order=["a", "b"])
     assert classes["instances"].tolist() == [2, 1]
@@ -458,7 +458,7 @@ def crafted_results(tmp_path):
 
 
 def test_dissertation_numbers_and_rules_match():
-    from cloudsig.figures.summary import RULES, load_dissertation_numbers
+    from cloudsig.reproduction import RULES, load_dissertation_numbers
 
     claims = load_dissertation_numbers()
     ids = {c["id"] for c in claims}
@@ -469,7 +469,7 @@ def test_dissertation_numbers_and_rules_match():
 def test_summary_from_crafted_results(crafted_results, tmp_path):
     """Crafted results without per-fold values: the exact and descriptive claims are judged, the
     comparative ones are not tested (tests/test_summary_evidence.py covers those)."""
-    from cloudsig.figures.summary import (
+    from cloudsig.reproduction import (
         VERDICTS,
         build_summary,
         default_paths,
@@ -503,7 +503,7 @@ def test_summary_from_crafted_results(crafted_results, tmp_path):
 
 
 def test_summary_values_come_from_the_results(crafted_results):
-    from cloudsig.figures.summary import build_summary, default_paths
+    from cloudsig.reproduction import build_summary, default_paths
 
     summary = pd.read_csv(crafted_results / "learning/summary.csv")
     summary.loc[(summary.vector == FP) & (summary.model == "bagging_forest"), "accuracy"] = 0.6

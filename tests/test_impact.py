@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from cloudsig.errors import CloudsigError
-from cloudsig.learning.impact import (
+from cloudsig.learning.analyses.impact import (
     GROUP_ORDER,
     attribute_descriptor,
     descriptor_groups,
@@ -18,7 +18,7 @@ from cloudsig.learning.impact import (
     subtraction_sets,
     tree_top_attributes,
 )
-from cloudsig.learning.infogain import (
+from cloudsig.learning.analyses.infogain import (
     entropy_bits,
     group_info_gain,
     info_gain,

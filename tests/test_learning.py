@@ -21,8 +21,8 @@ from sklearn.tree import DecisionTreeClassifier
 
 from cloudsig.caveats import CloudsigWarning
 from cloudsig.errors import CloudsigError, ConfigError
-from cloudsig.learning.boosting import AdaBoostM1
-from cloudsig.learning.evaluation import (
+from cloudsig.learning.estimators.boosting import AdaBoostM1
+from cloudsig.learning.model_selection.evaluation import (
     j48_tree_size,
     make_folds,
     per_class_roc_auc,
@@ -41,7 +41,7 @@ from cloudsig.learning.models import (
     mlp_hidden_units,
     weka_cv_fold_ids,
 )
-from cloudsig.learning.persistence import (
+from cloudsig.recognizer.persistence import (
     ALLOWED_TYPES,
     METADATA_ENTRY,
     load_model,

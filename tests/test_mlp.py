@@ -1,4 +1,4 @@
-"""Tests of cloudsig.learning.mlp.SigmoidMLP (the fast ``mlp`` network, Section 5.2.1)."""
+"""Tests of cloudsig.learning.estimators.mlp.SigmoidMLP (the fast ``mlp`` network, Section 5.2.1)."""
 
 from __future__ import annotations
 
@@ -11,13 +11,13 @@ from sklearn.base import clone
 from sklearn.pipeline import Pipeline
 from threadpoolctl import threadpool_limits
 
-from cloudsig.learning.boosting import supports_sample_weight
-from cloudsig.learning.mlp import SigmoidMLP
+from cloudsig.learning.estimators.boosting import supports_sample_weight
+from cloudsig.learning.estimators.mlp import SigmoidMLP
 from cloudsig.learning.models import (
     WekaStratifiedKFold,
     build_model,
 )
-from cloudsig.learning.persistence import load_model, save_model
+from cloudsig.recognizer.persistence import load_model, save_model
 
 
 def blobs(n_classes: int, per_class: int, n_features: int, seed: int = 0, signal: float = 1.5):

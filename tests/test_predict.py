@@ -40,8 +40,8 @@ from workflow_copy import copy_workflow
 from cloudsig.errors import CloudsigError
 from cloudsig.features.extraction import feature_params
 from cloudsig.learning.models import attribute_columns, build_model, encode_features
-from cloudsig.learning.persistence import METADATA_ENTRY, read_metadata, save_model
-from cloudsig.learning.predict import content_seed, file_features, predict_files
+from cloudsig.recognizer.persistence import METADATA_ENTRY, read_metadata, save_model
+from cloudsig.recognizer.predict import content_seed, file_features, predict_files
 
 SMALL = "tests/configs/small.yaml"
 VECTOR = "fourier_polynomial"
@@ -167,7 +167,7 @@ def test_predict_refuses_foreign_model_files(foreign_models, tmp_path, name):
 def test_forged_model_with_a_foreign_type_is_refused_before_construction(tmp_path):
     """A forger can recompute the (unsigned) checksum; the type allow-list still refuses the file
     before skops constructs anything, so the foreign class's code never runs."""
-    from cloudsig.learning import persistence
+    from cloudsig.recognizer import persistence
 
     package = tmp_path / "pkg"
     package.mkdir()
@@ -214,7 +214,7 @@ def test_a_model_from_another_release_is_refused_naming_both_versions(tmp_path, 
     a patch release is accepted."""
     from sklearn.tree import DecisionTreeClassifier
 
-    from cloudsig.learning import persistence
+    from cloudsig.recognizer import persistence
 
     installed = persistence._versions()
     tree = DecisionTreeClassifier().fit([[0.0], [1.0]], ["a", "b"])
@@ -348,9 +348,9 @@ def run_config(run: Path) -> dict:
 
 
 def train(run: Path, out: Path, model: str = "forest", leave_out: str | None = None) -> Path:
-    """A cloudsig model file trained by cloudsig.learning.study.train_final_model on the run's matrix
+    """A cloudsig model file trained by cloudsig.recognizer.final_model.train_final_model on the run's matrix
     (optionally without one object), with the run's own pipeline parameters."""
-    from cloudsig.learning.study import train_final_model
+    from cloudsig.recognizer.final_model import train_final_model
 
     config = run_config(run)
     frame = pd.read_parquet(run / f"results/matrices/{VECTOR}.parquet")
@@ -418,7 +418,7 @@ def test_the_models_pipeline_reproduces_the_workflows_features(small_run, tmp_pa
     """With the workflow's object seed in place of the content seed, predict's features of a
     CAD mesh, made only from the model file's stored pipeline, are the workflow's feature
     document (less timings and cache flags): no setting comes from a config file or a default."""
-    import cloudsig.learning.predict as predict_module
+    import cloudsig.recognizer.predict as predict_module
 
     model = train(small_run, tmp_path / "model.skops")
     metadata = read_metadata(model)
@@ -453,10 +453,10 @@ def test_a_renamed_copy_gets_the_identical_prediction(small_run, tmp_path):
 
 
 def loo_cv_accuracy(run: Path, frame: pd.DataFrame, model: str) -> float:
-    """Leave-one-out CV accuracy of ``model`` on ``frame`` (cloudsig.learning.evaluation.run_model,
+    """Leave-one-out CV accuracy of ``model`` on ``frame`` (cloudsig.learning.model_selection.evaluation.run_model,
     one fold per object, the run's seed and hyperparameters, float64 as the final model is fitted):
     each fold's training set and seed are those of the model predict is given for that object."""
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
 
     config = run_config(run)
     evaluation = {"protocol": "cv", "folds": len(frame), "repeats": 1, "seed": int(config["seed"])}
@@ -536,7 +536,7 @@ def test_predict_with_two_workers_streams_the_same_results_in_order(small_run, t
 
 def test_results_stream_before_the_last_file_is_done(monkeypatch):
     """iter_predictions yields each file's result before it starts the next file."""
-    from cloudsig.learning import predict as module
+    from cloudsig.recognizer import predict as module
 
     started: list[str] = []
 

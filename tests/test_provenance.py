@@ -44,10 +44,19 @@ def test_closure_follows_imports_inside_functions():
 
 
 def test_a_package_root_takes_all_its_modules():
+    closure = module_closure(("cloudsig.reproduction",))
+    # every module of the package, whether or not the rest of the package imports it
+    assert {"cloudsig.reproduction.report", "cloudsig.reproduction.claims_impact"} <= set(closure)
     closure = module_closure(("cloudsig.figures",))
-    assert {"cloudsig.figures.style", "cloudsig.figures.tables", "cloudsig.figures.summary"} <= set(closure)
-    # and the modules of its sub-packages, whether or not the rest of the package imports them
-    assert {"cloudsig.figures.summary.report", "cloudsig.figures.summary.claims_impact"} <= set(closure)
+    assert {"cloudsig.figures.style", "cloudsig.figures.tables", "cloudsig.figures.symmetry"} <= set(closure)
+
+
+def test_the_figures_and_the_reproduction_have_separate_digests():
+    """A claim rule is not in the figures' code, and no figure is in the summary's."""
+    figures = module_closure(("cloudsig.figures",))
+    reproduction = module_closure(("cloudsig.reproduction",))
+    assert not any(name.startswith("cloudsig.reproduction") for name in figures)
+    assert not any(name.startswith("cloudsig.figures") for name in reproduction)
 
 
 def test_the_features_digest_takes_the_catalog_it_reads_and_not_the_figures():

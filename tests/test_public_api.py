@@ -61,7 +61,7 @@ def test_the_recognizer_stage_records_its_choice_and_estimate(small_workflow_run
     import json
 
     from cloudsig import model_card
-    from cloudsig.learning.card import format_card
+    from cloudsig.recognizer.card import format_card
 
     report = json.loads((small_workflow_run / "results/recognizer/selection.json").read_text(encoding="utf-8"))
     card = model_card(str(small_workflow_run / "results/recognizer/recognizer.skops"))
@@ -83,7 +83,7 @@ def test_a_recognizer_on_a_vector_beyond_the_text_predicts_new_files(small_workf
 
     from cloudsig import Recognizer, model_card
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.learning.recognizer import save_recognizer, train_recognizer
+    from cloudsig.recognizer.training import save_recognizer, train_recognizer
 
     run = small_workflow_run / "results"
     documents = [read_feature_document(p) for p in sorted((run / "features").glob("*.json"))]
@@ -104,6 +104,6 @@ def test_a_recognizer_on_a_vector_beyond_the_text_predicts_new_files(small_workf
 
 def json_safe_pipeline(run_folder: Path) -> dict:
     """The small run's recognizer pipeline (what ``cloudsig predict`` rebuilds features from)."""
-    from cloudsig.learning.persistence import read_metadata
+    from cloudsig.recognizer.persistence import read_metadata
 
     return read_metadata(str(run_folder / "results/recognizer/recognizer.skops"))["pipeline"]

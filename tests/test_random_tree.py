@@ -1,4 +1,4 @@
-"""Weka 3.6's RandomTree and RandomForest (cloudsig.learning.random_tree, Section 5.2.1).
+"""Weka 3.6's RandomTree and RandomForest (cloudsig.learning.estimators.random_tree, Section 5.2.1).
 
 With K = M attributes per node and no bootstrap nothing random is left, so the tree must be
 Weka's own, line for line as Weka prints it, and predict what Weka predicts. The test runs real
@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cloudsig.learning.random_tree import RandomTree, WekaRandomForest, weka_k_value
+from cloudsig.learning.estimators.random_forest import WekaRandomForest
+from cloudsig.learning.estimators.random_tree import RandomTree, weka_k_value
 
 WEKA_JAR = Path("/usr/share/java/weka.jar")
 needs_weka = pytest.mark.skipif(not WEKA_JAR.is_file(),

@@ -322,7 +322,7 @@ def test_single_object_class_in_cross_validation():
     """make_folds (Weka stratification, the default) deals a one-object class into one test fold;
     run_model then scores that object as a miss (its class is absent from the training folds)
     and keeps the class in the confusion matrix. sklearn stratification refuses, naming the class."""
-    from cloudsig.learning.evaluation import make_folds, run_model
+    from cloudsig.learning.model_selection.evaluation import make_folds, run_model
 
     rng = np.random.default_rng(0)
     labels = ["a"] * 6 + ["b"] * 6 + ["lonely"]

@@ -1,12 +1,12 @@
 """The recognizer's choice: successive halving, the one-standard-error rule and nested
-cross-validation on the training rows only (cloudsig.learning.selection, .recognizer)."""
+cross-validation on the training rows only (cloudsig.learning.model_selection.selection, .recognizer)."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from cloudsig.learning.recognizer import recognizer_from_matrices, holdout_report, training_mask
-from cloudsig.learning.selection import (
+from cloudsig.recognizer.training import recognizer_from_matrices, holdout_report, training_mask
+from cloudsig.learning.model_selection.selection import (
     Candidate,
     candidate_size,
     choose_among_finalists,

@@ -1,4 +1,4 @@
-"""cloudsig.learning.significance: corrected CV uncertainty, paired tests and the one-SE rule,
+"""cloudsig.learning.metrics.significance: corrected CV uncertainty, paired tests and the one-SE rule,
 checked by hand-computed cases, against scipy, and against Weka's own corrected tester."""
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from cloudsig.learning import significance as sig
-from cloudsig.learning.significance import (
+from cloudsig.learning.metrics import significance as sig
+from cloudsig.learning.metrics.significance import (
     Estimate,
     McNemarTest,
     PairedTest,
@@ -372,8 +372,8 @@ def test_the_hold_out_paired_test_pairs_by_object_with_mcnemars_p():
 
 
 def test_a_claim_on_one_hold_out_split_is_not_tested_by_the_fold_test():
-    from cloudsig.figures.summary.evidence import fold_test, rank_verdict
-    from cloudsig.figures.summary.inputs import Missing
+    from cloudsig.reproduction.evidence import fold_test, rank_verdict
+    from cloudsig.reproduction.inputs import Missing
 
     with pytest.raises(Missing, match="one hold-out split has no folds"):
         fold_test(np.array([0.8]), np.array([0.7]), 0.25, 0.05)

@@ -1,5 +1,5 @@
 """Tests of cloudsig.features.stability (the coefficient-stability statistic) and of the
-ablation helpers in cloudsig.learning.ablation."""
+ablation helpers in cloudsig.learning.analyses.ablation."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from cloudsig.features.stability import (
     stability_table,
     variance_shares,
 )
-from cloudsig.learning.ablation import (
+from cloudsig.learning.analyses.ablation import (
     cap_per_class,
     parse_setting,
     setting_name,
@@ -144,7 +144,7 @@ def test_cap_per_class_keeps_the_first_objects_of_each_class_and_split():
 
 
 def test_a_split_dataset_chooses_settings_by_cross_validation_on_its_training_objects():
-    from cloudsig.learning.ablation import training_documents
+    from cloudsig.learning.analyses.ablation import training_documents
 
     documents = [{"object_id": f"o{i}", "split": "train" if i % 3 else "test"} for i in range(9)]
     chosen, evaluation = training_documents(documents, {"protocol": "holdout", "cv": {"folds": 10}})

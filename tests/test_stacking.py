@@ -1,4 +1,4 @@
-"""The shared stacking base layer (cloudsig.learning.stacking) gives the one-model results."""
+"""The shared stacking base layer (cloudsig.learning.estimators.stacking) gives the one-model results."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import pytest
 from test_learning import FAST, synthetic_matrix
 
 from cloudsig.errors import CloudsigError
-from cloudsig.learning.evaluation import compute_base_layers, run_model
-from cloudsig.learning.stacking import FULL_FIT, layers_from_frame, layers_to_frame
+from cloudsig.learning.model_selection.evaluation import compute_base_layers, run_model
+from cloudsig.learning.estimators.stacking import FULL_FIT, layers_from_frame, layers_to_frame
 
 METAS = ("stacking_tree", "stacking_mlp", "stacking_forest")
 

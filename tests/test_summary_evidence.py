@@ -15,7 +15,7 @@ from crafted_results import write_shape_matrix
 from scipy import stats
 
 from cloudsig.catalog.models import MODEL_FAMILIES
-from cloudsig.figures.summary.evidence import (
+from cloudsig.reproduction.evidence import (
     CONTRADICTED,
     HOLDS,
     INCONCLUSIVE,
@@ -27,7 +27,7 @@ from cloudsig.figures.summary.evidence import (
     superiority,
 )
 from cloudsig.learning.models import MODEL_NAMES
-from cloudsig.learning.significance import corrected_resampled_ttest
+from cloudsig.learning.metrics.significance import corrected_resampled_ttest
 
 FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
 VECTORS = (FP, GSP)
@@ -186,14 +186,14 @@ def _crafted(root: Path, noise: float) -> Path:
 
 
 def _summary(root: Path, noise: float):
-    from cloudsig.figures.summary import build_summary, default_paths
+    from cloudsig.reproduction import build_summary, default_paths
 
     results = _crafted(root, noise)
     return build_summary(default_paths(results, VECTORS, {c: f"{c}_000" for c in EXAMPLES})).set_index("id")
 
 
 def test_every_claim_gets_a_verdict_with_its_test(tmp_path):
-    from cloudsig.figures.summary import VERDICTS, load_dissertation_numbers
+    from cloudsig.reproduction import VERDICTS, load_dissertation_numbers
 
     frame = _summary(tmp_path, noise=0.005)
     assert list(frame.index) == [c["id"] for c in load_dissertation_numbers()]
@@ -233,7 +233,7 @@ def test_numeric_claims_use_both_uncertainties(tmp_path):
 
 
 def test_summary_markdown_counts_the_verdicts(tmp_path):
-    from cloudsig.figures.summary import summary_markdown
+    from cloudsig.reproduction import summary_markdown
 
     frame = _summary(tmp_path, noise=0.005).reset_index()
     text = summary_markdown(frame)
@@ -242,7 +242,7 @@ def test_summary_markdown_counts_the_verdicts(tmp_path):
 
 
 def test_runs_without_folds_are_not_tested(tmp_path):
-    from cloudsig.figures.summary import build_summary, default_paths
+    from cloudsig.reproduction import build_summary, default_paths
 
     results = _crafted(tmp_path, noise=0.005)
     path = results / f"learning/runs/{GSP}/forest.json"

@@ -211,7 +211,7 @@ def test_stability_report_and_ablation(workdir):
 
 
 def test_figures_tables_summary_and_report(workdir):
-    from cloudsig.figures.summary import load_dissertation_numbers
+    from cloudsig.reproduction import load_dissertation_numbers
 
     results = workdir / "results"
     assert (results / "figures/fig_5_8_all_accuracy.png").stat().st_size > 10_000

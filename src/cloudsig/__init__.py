@@ -18,7 +18,7 @@ __version__ = "0.1.0"
 
 #: Where each public name lives.
 _EXPORTS: dict[str, str] = {
-    "Recognizer": "cloudsig.learning.predict",
+    "Recognizer": "cloudsig.recognizer.predict",
     "extract_features": "cloudsig.api",
     "model_card": "cloudsig.api",
 }

@@ -2,7 +2,7 @@
 
     from cloudsig import Recognizer, extract_features, model_card
 
-:class:`Recognizer` (:class:`cloudsig.learning.predict.Recognizer`) loads a saved model once and
+:class:`Recognizer` (:class:`cloudsig.recognizer.predict.Recognizer`) loads a saved model once and
 recognizes mesh or cloud files with the model's own stored pipeline. :func:`extract_features`
 makes one file's feature document exactly as the workflow does, with a model's settings or the
 workflow's defaults. :func:`model_card` reads what a model file says about itself without
@@ -34,7 +34,7 @@ def extract_features(path: str, model: str | None = None, config: str | None = N
     """
     from cloudsig.cli import feature_pipeline
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.predict import file_features
+    from cloudsig.recognizer.predict import file_features
 
     if model is not None and config is not None:
         raise CloudsigError("give model or config, not both")
@@ -43,11 +43,11 @@ def extract_features(path: str, model: str | None = None, config: str | None = N
 
 
 def model_card(path: str) -> dict[str, Any]:
-    """The card of a saved model (:func:`cloudsig.learning.card.model_card`): its model, vector,
+    """The card of a saved model (:func:`cloudsig.recognizer.card.model_card`): its model, vector,
     classes and training objects, its accuracy with standard error and 95 % interval and how it
     was measured, and for a recognizer chosen by nested cross-validation the choice and the
     runner-up. Reads the file's checked metadata only."""
-    from cloudsig.learning.card import model_card as card_of
-    from cloudsig.learning.persistence import read_metadata
+    from cloudsig.recognizer.card import model_card as card_of
+    from cloudsig.recognizer.persistence import read_metadata
 
     return card_of(read_metadata(path))

@@ -46,7 +46,7 @@ def _predict(args: argparse.Namespace) -> int:
     import csv
 
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.predict import expand_inputs, iter_predictions
+    from cloudsig.recognizer.predict import expand_inputs, iter_predictions
 
     try:
         files = expand_inputs(args.files, recursive=args.recursive)
@@ -98,8 +98,8 @@ def feature_pipeline(config_path: str | None, model_path: str | None, units: str
     from cloudsig.features.extraction import feature_params
 
     if model_path is not None:
-        from cloudsig.learning.persistence import read_metadata
-        from cloudsig.learning.predict import model_pipeline
+        from cloudsig.recognizer.persistence import read_metadata
+        from cloudsig.recognizer.predict import model_pipeline
 
         pipeline, seed = model_pipeline(model_path, read_metadata(model_path))
     else:
@@ -125,7 +125,7 @@ def packaged_defaults() -> dict:
 
 def _features(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.predict import file_features
+    from cloudsig.recognizer.predict import file_features
 
     try:
         if args.config is not None and args.model is not None:
@@ -210,8 +210,8 @@ def _plot(args: argparse.Namespace) -> int:
 
 def _info(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
-    from cloudsig.learning.card import format_card, model_card
-    from cloudsig.learning.persistence import read_metadata
+    from cloudsig.recognizer.card import format_card, model_card
+    from cloudsig.recognizer.persistence import read_metadata
 
     try:
         card = model_card(read_metadata(args.model))

@@ -31,11 +31,13 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "features": ("cloudsig.features.extraction",),
     "invariance": ("cloudsig.features.invariance",),
     "stability": ("cloudsig.features.stability",),
-    "ablation": ("cloudsig.learning.ablation",),
+    "ablation": ("cloudsig.learning.analyses.ablation",),
     "matrix": ("cloudsig.features.matrices",),
     "learning": ("cloudsig.learning.study",),
-    "recognizer": ("cloudsig.learning.recognizer", "cloudsig.learning.persistence", "cloudsig.learning.card"),
+    "final_model": ("cloudsig.recognizer.final_model",),
+    "recognizer": ("cloudsig.recognizer.training", "cloudsig.recognizer.persistence", "cloudsig.recognizer.card"),
     "figures": ("cloudsig.figures", "cloudsig.figures.plots", "cloudsig.figures.contact_sheet"),
+    "reproduction": ("cloudsig.reproduction",),
 }
 
 

@@ -13,7 +13,7 @@ from cloudsig.catalog.models import MODEL_FAMILIES, MODELS as MODEL_CATALOG, hyp
 from cloudsig.config import check_config, validate_schema
 from cloudsig.data.dataset import max_file_bytes
 from cloudsig.features.extraction import cache_key, feature_params as features_of_config
-from cloudsig.learning.study import learning_seed
+from cloudsig.learning.model_selection.settings import learning_seed
 from cloudsig.provenance import code_digest
 
 validate_schema(config, workflow.source_path("../schemas/config.schema.yaml"))
@@ -305,7 +305,7 @@ def impact_priority(wildcards):
 def ablation_priority(wildcards):
     """Between 1 and 2, the costliest population (most tuples) highest: the longest report jobs
     start first, so the run does not end on one long job."""
-    from cloudsig.learning.ablation import parse_population
+    from cloudsig.learning.analyses.ablation import parse_population
 
     ordered = sorted(float(rate) for rate in config["ablation"]["sampling_rates"])
     return 1 + ordered.index(parse_population(wildcards.population)) / len(ordered)
@@ -313,7 +313,7 @@ def ablation_priority(wildcards):
 
 def ablation_population_names():
     """One ablation job per population: its tuples serve every bin count of the grid."""
-    from cloudsig.learning.ablation import population_name
+    from cloudsig.learning.analyses.ablation import population_name
 
     return [population_name(rate) for rate in config["ablation"]["sampling_rates"]]
 

@@ -93,7 +93,7 @@ rule final_model:
     output:
         model=LAYOUT.final_model,
     params:
-        code=code_digest("learning"),
+        code=code_digest("final_model"),
         hyperparameters=config["learning"]["hyperparameters"],
         seed=LEARNING_SEED,
         features=feature_params(),

@@ -2,7 +2,7 @@
 # default of configs/best.yaml). One job reads every feature document, chooses a vector and a
 # model by successive halving and the one-standard-error rule on the training rows only,
 # estimates that choice by nested cross-validation, fits it on the training rows and, where the
-# dataset has a test split, tests it there once (cloudsig.learning.recognizer).
+# dataset has a test split, tests it there once (cloudsig.recognizer.training).
 
 
 rule recognizer:

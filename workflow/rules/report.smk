@@ -12,7 +12,7 @@ rule reproduction_summary:
         html=report(LAYOUT.summary("html"), caption="../report/summary.rst",
                     category="Reproduction summary", labels={"file": "summary (HTML)"}),
     params:
-        code=code_digest("figures"),
+        code=code_digest("reproduction"),
         synthetic=SYNTHETIC,
         verdicts=config["verdicts"],
     log:

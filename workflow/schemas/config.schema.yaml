@@ -179,7 +179,7 @@ properties:
     additionalProperties: false
     description: >-
       Beyond the dissertation: the recognizer chosen for the data by nested cross-validation on
-      the training rows only (cloudsig.learning.recognizer); results/recognizer/.
+      the training rows only (cloudsig.recognizer.training); results/recognizer/.
     properties:
       choice: {enum: [none, auto], description: "none: no recognizer stage (the study); auto: choose one."}
       vectors:

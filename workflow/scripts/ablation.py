@@ -11,7 +11,7 @@ def main(snakemake):
     import pandas as pd
 
     from cloudsig.atomic import atomic_write, atomic_write_text
-    from cloudsig.learning.ablation import ablation_markdown, compare_settings, reference_setting
+    from cloudsig.learning.analyses.ablation import ablation_markdown, compare_settings, reference_setting
 
     records, run_settings = [], set()
     for path in snakemake.input.populations:

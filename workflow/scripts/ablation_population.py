@@ -16,7 +16,7 @@ def main(snakemake):
     from cloudsig.batches import indexed_files
     from cloudsig.data.io import read_ply_points
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.learning.ablation import (
+    from cloudsig.learning.analyses.ablation import (
         cap_per_class,
         evaluate_vectors,
         own_feature_seconds,

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.learning.study import train_final_model
+    from cloudsig.recognizer.final_model import train_final_model
 
     train_final_model(
         matrix_path=snakemake.input.matrix,

@@ -1,4 +1,4 @@
-"""Rule recognizer: choose, estimate, fit and save the recognizer (cloudsig.learning.recognizer)."""
+"""Rule recognizer: choose, estimate, fit and save the recognizer (cloudsig.recognizer.training)."""
 
 from _glue import run
 
@@ -9,7 +9,7 @@ def main(snakemake):
 
     from cloudsig.batches import indexed_files
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.learning.recognizer import save_recognizer, train_recognizer
+    from cloudsig.recognizer.training import save_recognizer, train_recognizer
 
     logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="%(asctime)s %(message)s")
     documents = [d for d in map(read_feature_document, indexed_files(snakemake.input.feature_batches))

@@ -4,7 +4,7 @@ from _glue import run
 
 
 def main(snakemake):
-    from cloudsig.figures.summary import VerdictSettings, build_summary, run_facts, write_summary
+    from cloudsig.reproduction import VerdictSettings, build_summary, run_facts, write_summary
 
     inputs = dict(snakemake.input.items())
     paths = {key: inputs.get(key) for key in ("manifest", "summary", "best_models", "invariance")}

@@ -7,7 +7,8 @@ def main(snakemake):
 
     from cloudsig.catalog.figures import TABLES
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.figures.tables import bounding_box_table, write_table
+    from cloudsig.figures.tables import bounding_box_table
+    from cloudsig.tabular import write_table
 
     examples = []
     for example in snakemake.params.examples:

@@ -7,7 +7,8 @@ def main(snakemake):
     from cloudsig.catalog.figures import TABLES
     from cloudsig.data.dataset import read_table
     from cloudsig.data.generator import CLASS_COUNTS
-    from cloudsig.figures.tables import class_table, write_table
+    from cloudsig.figures.tables import class_table
+    from cloudsig.tabular import write_table
 
     classes = [row["class"] for row in read_table(snakemake.input.manifest)]
     frame = class_table(classes, order=list(CLASS_COUNTS) if snakemake.params.synthetic else None)

@@ -9,7 +9,8 @@ def main(snakemake):
     from pathlib import Path
 
     from cloudsig.catalog.figures import TABLES
-    from cloudsig.figures.tables import decision_tree_note, decision_tree_table, write_table
+    from cloudsig.figures.tables import decision_tree_note, decision_tree_table
+    from cloudsig.tabular import write_table
 
     runs = {v: json.loads(Path(p).read_text(encoding="utf-8"))
             for v, p in zip(snakemake.params.vectors, snakemake.input.runs)}

@@ -8,7 +8,8 @@ def main(snakemake):
     import pyarrow.parquet as pq
 
     from cloudsig.catalog.figures import TABLES
-    from cloudsig.figures.tables import feature_vector_table, write_table
+    from cloudsig.figures.tables import feature_vector_table
+    from cloudsig.tabular import write_table
 
     columns, nominal = {}, {}
     for vector, path in zip(snakemake.params.vectors, snakemake.input.matrices):

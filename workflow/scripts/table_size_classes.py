@@ -8,7 +8,8 @@ def main(snakemake):
     from cloudsig.batches import indexed_files
     from cloudsig.catalog.figures import TABLES
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.figures.tables import size_class_table, write_table
+    from cloudsig.figures.tables import size_class_table
+    from cloudsig.tabular import write_table
 
     objects = []
     for path in indexed_files(snakemake.input.feature_batches):

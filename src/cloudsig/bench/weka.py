@@ -165,7 +165,7 @@ def _cloudsig_cv(frame: Any, model: str, hyperparameters: Mapping[str, Any] | No
 
 def _cloudsig_run(frame: Any, model: str, hyperparameters: Mapping[str, Any] | None,
                   evaluation: Mapping[str, Any]) -> dict:
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
 
     start = time.perf_counter()
     metrics, _ = run_model(frame, model, hyperparameters, evaluation)
@@ -301,7 +301,7 @@ def parity_report(
     import pandas as pd
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.figures.tables import to_markdown
+    from cloudsig.tabular import to_markdown
     from cloudsig.learning.models import weka_cv_fold_ids
 
     def markdown_table(frame: Any) -> str:
@@ -344,7 +344,7 @@ def holdout_parity_report(
     import pandas as pd
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.figures.tables import to_markdown
+    from cloudsig.tabular import to_markdown
 
     output.parent.mkdir(parents=True, exist_ok=True)
     rows = holdout_parity(jar, matrices, models, seeds, hyperparameters)

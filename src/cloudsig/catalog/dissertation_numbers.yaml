@@ -1,10 +1,10 @@
 # The dissertation's published numbers and claims, transcribed once (Chapters 3-5).
-# cloudsig.figures.summary compares each entry with the value computed from a run's results;
+# cloudsig.reproduction compares each entry with the value computed from a run's results;
 # nothing in this file is ever copied into a result as "this run's value".
 #
-# Every claim: id (unique; cloudsig.figures.summary has one rule per id), section (where the
+# Every claim: id (unique; cloudsig.reproduction has one rule per id), section (where the
 # number or sentence is printed), claim (what the dissertation says), value (the published
-# number or answer), kind (how the comparison is made, see cloudsig.figures.summary.RULES).
+# number or answer), kind (how the comparison is made, see cloudsig.reproduction.RULES).
 # Percentages are given in percent, ROC areas as fractions, times in seconds, boxes in mm.
 source: "Recognizing objects from their 3-D point clouds (dissertation), Chapters 3-5"
 claims:

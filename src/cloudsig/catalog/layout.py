@@ -185,7 +185,7 @@ class Layout:
         self, vectors: Iterable[str], examples: Mapping[str, str] | None = None,
         models: Iterable[str] | None = None,
     ) -> dict[str, Any]:
-        """The result files the reproduction summary reads (:mod:`cloudsig.figures.summary`):
+        """The result files the reproduction summary reads (:mod:`cloudsig.reproduction`):
         the run-wide files, per vector its matrix, every model run's metrics and predictions
         (``models``: default the study's twelve), impact tables and their per-group details, and
         per Chapter 4 example class (``examples``: class -> object id) its feature document."""

@@ -203,7 +203,7 @@ def stability_markdown(table: pd.DataFrame, groups: pd.DataFrame, rows: pd.DataF
                        settings: Mapping[str, Any]) -> str:
     """The stability report as Markdown: how it was measured, the per-family medians and the
     per-descriptor table."""
-    from cloudsig.figures.tables import to_markdown
+    from cloudsig.tabular import to_markdown
 
     n_objects = rows["object_id"].nunique()
     n_classes = rows["class"].nunique()

@@ -4,6 +4,6 @@ Submodules: :mod:`~cloudsig.catalog.figures` (numbering, labels, targets; in the
 :mod:`~cloudsig.figures.style`, :mod:`~cloudsig.figures.dataset` (Chapter 3),
 :mod:`~cloudsig.figures.objects` and :mod:`~cloudsig.figures.symmetry` (Chapter 4),
 :mod:`~cloudsig.figures.learning` (Chapter 5), :mod:`~cloudsig.figures.tables` and
-:mod:`~cloudsig.figures.summary`. Nothing here imports snakemake; matplotlib is imported inside
+:mod:`~cloudsig.reproduction`. Nothing here imports snakemake; matplotlib is imported inside
 the drawing functions with the Agg backend.
 """

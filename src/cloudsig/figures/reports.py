@@ -1,6 +1,6 @@
 """The figures of the signature reports beyond the dissertation: coefficient stability (per
 descriptor and fit family) and the population x bins ablation. Their tables are written by
-:mod:`cloudsig.features.stability` and :mod:`cloudsig.learning.ablation`."""
+:mod:`cloudsig.features.stability` and :mod:`cloudsig.learning.analyses.ablation`."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from cloudsig.features.stability import family_rank
-from cloudsig.learning.ablation import setting_name
+from cloudsig.learning.analyses.ablation import setting_name
 from cloudsig.figures.style import pyplot, save_figure
 
 

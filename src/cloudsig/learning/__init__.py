@@ -1,15 +1,19 @@
-"""Learning and feature impact (Chapter 5): models, evaluation, impact analyses, persistence.
+"""Learning and feature impact (Chapter 5), by role.
 
-- :mod:`cloudsig.learning.models`: the twelve models of Section 5.2 and gradient-boosted trees beyond it (``build_model``).
-- :mod:`cloudsig.learning.columns`: a matrix's attribute columns and their encoding.
-- :mod:`cloudsig.learning.j48`: the J48 tree (a decision tree with J48's collapse step).
-- :mod:`cloudsig.learning.folds`: Weka's stratified folds (Java's generator), ``make_folds``.
-- :mod:`cloudsig.learning.boosting`: Weka's AdaBoost.M1.
-- :mod:`cloudsig.learning.evaluation`: ``run_model``, one model's evaluation.
-- :mod:`cloudsig.learning.metrics`: Weka's ROC areas, per-class measures, J48 tree size.
-- :mod:`cloudsig.learning.impact`: attribute groups and the Section 5.3 analyses.
-- :mod:`cloudsig.learning.infogain`: Weka's information-gain ranking with MDL discretization.
-- :mod:`cloudsig.learning.persistence`: skops model files with checked metadata.
+- :mod:`~cloudsig.learning.estimators`: the learners Weka ran, re-implemented (J48, RandomTree and
+  RandomForest, the MultilayerPerceptron, AdaBoost.M1, stacking's base layer).
+- :mod:`~cloudsig.learning.models`: the twelve models of Section 5.2 built from them
+  (``build_model``); :mod:`~cloudsig.learning.columns`: a matrix's columns and their encoding.
+- :mod:`~cloudsig.learning.metrics`: Weka's measures and the statistics of the verdicts
+  (uncertainty of CV accuracies, paired tests).
+- :mod:`~cloudsig.learning.model_selection`: Weka's folds, one model's evaluation
+  (``run_model``) and the nested choice among candidates.
+- :mod:`~cloudsig.learning.analyses`: the Section 5.3 impact analyses, information gain and the
+  population / bins ablation.
+- :mod:`~cloudsig.learning.study`: the learning stage's tasks as functions of files.
+
+The layers import downward only: estimators and metrics know nothing of model selection, and
+nothing here imports the recognizer (:mod:`cloudsig.recognizer`) or the reproduction.
 
 Its modules import scikit-learn; the package itself loads them on first use, and ``cloudsig``
 itself does not import this package.
@@ -19,30 +23,28 @@ from importlib import import_module
 from typing import Any
 
 #: Where each public name lives. They load on first use (PEP 562), so that importing a light
-#: submodule (``cloudsig.learning.ablation``'s setting names, which the workflow reads when it
+#: submodule (``cloudsig.learning.analyses.ablation``'s setting names, which the workflow reads when it
 #: plans the jobs) does not import scikit-learn (~2.5 s).
 _EXPORTS: dict[str, str] = {
-    "AdaBoostM1": "boosting",
+    "AdaBoostM1": "estimators.boosting",
     "attribute_columns": "columns",
     "encode_features": "columns",
-    "run_model": "evaluation",
-    "make_folds": "folds",
-    "descriptor_groups": "impact",
-    "select_best": "impact",
-    "singleton_sets": "impact",
-    "subtraction_sets": "impact",
-    "tree_top_attributes": "impact",
-    "group_info_gain": "infogain",
-    "info_gain_ranking": "infogain",
-    "J48Tree": "j48",
-    "j48_tree_size": "metrics",
-    "per_class_roc_auc": "metrics",
-    "weighted_roc_auc": "metrics",
+    "run_model": "model_selection.evaluation",
+    "make_folds": "model_selection.folds",
+    "descriptor_groups": "analyses.impact",
+    "select_best": "analyses.impact",
+    "singleton_sets": "analyses.impact",
+    "subtraction_sets": "analyses.impact",
+    "tree_top_attributes": "analyses.impact",
+    "group_info_gain": "analyses.infogain",
+    "info_gain_ranking": "analyses.infogain",
+    "J48Tree": "estimators.j48",
+    "j48_tree_size": "metrics.weka",
+    "per_class_roc_auc": "metrics.weka",
+    "weighted_roc_auc": "metrics.weka",
     "DEFAULT_HYPERPARAMETERS": "models",
     "MODEL_NAMES": "models",
     "build_model": "models",
-    "load_model": "persistence",
-    "save_model": "persistence",
 }
 
 
@@ -70,11 +72,9 @@ __all__ = [
     "group_info_gain",
     "info_gain_ranking",
     "j48_tree_size",
-    "load_model",
     "make_folds",
     "per_class_roc_auc",
     "run_model",
-    "save_model",
     "select_best",
     "singleton_sets",
     "subtraction_sets",

@@ -9,14 +9,14 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
   ``DecisionTreeClassifier`` with ``min_samples_leaf=2`` followed by J48's *collapse* step.
 - ``mlp``: MultilayerPerceptron (``-L 0.3 -M 0.2 -N 500 -H a``) -> inputs scaled to [-1, 1],
   one sigmoid hidden layer of ``a`` units, plain SGD with momentum
-  (:class:`cloudsig.learning.mlp.SigmoidMLP`; ``implementation: sklearn`` gives the
+  (:class:`cloudsig.learning.estimators.mlp.SigmoidMLP`; ``implementation: sklearn`` gives the
   equivalent ``MinMaxScaler`` + ``MLPClassifier`` pipeline).
 - ``forest``: RandomForest ``-I 10`` with K = int(log2 M) + 1 features per split ->
-  :class:`cloudsig.learning.random_tree.WekaRandomForest`, Bagging of Weka 3.6's RandomTree,
+  :class:`cloudsig.learning.estimators.random_forest.WekaRandomForest`, Bagging of Weka 3.6's RandomTree,
   which draws attributes past K until one has gain (``implementation: sklearn`` gives
   scikit-learn's ``RandomForestClassifier``, which stops at K).
 - ``bagging_X``: Bagging ``-P 100 -I 10``; ``boosting_X``: AdaBoostM1 ``-P 100 -I 10``
-  (:class:`cloudsig.learning.boosting.AdaBoostM1`); ``stacking_X``: Stacking ``-X 10`` of the
+  (:class:`cloudsig.learning.estimators.boosting.AdaBoostM1`); ``stacking_X``: Stacking ``-X 10`` of the
   fixed stack tree + forest + mlp with ``X`` as the meta classifier.
 - ``gradient_boosting`` (beyond the dissertation, for ``configs/best.yaml``): scikit-learn's
   ``HistGradientBoostingClassifier`` with its defaults, early stopping off so that every run
@@ -24,7 +24,7 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
 
 Where the estimators depart from Weka, ``docs/deviations.d/learning.md`` says how and why.
 The matrix columns and their encoding live in :mod:`cloudsig.learning.columns`, the J48 tree
-in :mod:`cloudsig.learning.j48` and Weka's folds in :mod:`cloudsig.learning.folds`; this
+in :mod:`cloudsig.learning.estimators.j48` and Weka's folds in :mod:`cloudsig.learning.model_selection.folds`; this
 module re-exports them and builds the models.
 """
 
@@ -54,7 +54,7 @@ from cloudsig.catalog.models import MODEL_NAMES as CATALOG_MODEL_NAMES
 from cloudsig.catalog.models import MODELS as CATALOG_MODELS
 from cloudsig.catalog.models import STACK_ORDER
 from cloudsig.errors import ConfigError
-from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.estimators.boosting import AdaBoostM1
 from cloudsig.learning.columns import (
     META_COLUMNS,
     NOMINAL_COLUMNS,
@@ -62,10 +62,10 @@ from cloudsig.learning.columns import (
     attribute_columns,
     encode_features,
 )
-from cloudsig.learning.folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
-from cloudsig.learning.j48 import J48Tree, j48_collapsed_structure
-from cloudsig.learning.mlp import SigmoidMLP
-from cloudsig.learning.random_tree import WekaRandomForest
+from cloudsig.learning.model_selection.folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
+from cloudsig.learning.estimators.j48 import J48Tree, j48_collapsed_structure
+from cloudsig.learning.estimators.mlp import SigmoidMLP
+from cloudsig.learning.estimators.random_forest import WekaRandomForest
 
 __all__ = [
     "DEFAULT_HYPERPARAMETERS",

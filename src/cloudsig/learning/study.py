@@ -12,7 +12,9 @@ from pathlib import Path
 from typing import Any
 
 from cloudsig.atomic import atomic_write, atomic_write_text
+from cloudsig.learning.model_selection.settings import evaluation_settings
 from cloudsig.provenance import code_version
+
 
 #: Columns of ``results/learning/summary.csv`` (timing columns last).
 SUMMARY_COLUMNS = (
@@ -58,25 +60,6 @@ def _jsonable(value: Any) -> Any:
     raise TypeError(f"not JSON serializable: {type(value).__name__}")
 
 
-def learning_seed(evaluation: Mapping[str, Any], seed: int) -> int:
-    """The seed of the CV folds and the learners (Weka's ``-s``): ``evaluation.seed`` when set,
-    else the global ``seed``. A separate setting lets the folds change while the data stay."""
-    own = evaluation.get("seed")
-    return int(seed if own is None else own)
-
-
-def evaluation_settings(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
-    """The evaluation section of a configuration and the seed, as :func:`run_model` takes them
-    (the seed by :func:`learning_seed`)."""
-    cv = evaluation.get("cv", {})
-    return {
-        "protocol": evaluation.get("protocol", "cv"),
-        "folds": int(cv.get("folds", 10)),
-        "repeats": int(cv.get("repeats", 1)),
-        "seed": learning_seed(evaluation, seed),
-    }
-
-
 def write_base_layers(
     matrix_path: str | Path,
     hyperparameters: Mapping[str, Any],
@@ -89,8 +72,8 @@ def write_base_layers(
     """Compute the stacking base layer of every evaluation split once (5.2.2) and write it as
     Parquet, with its provenance in the schema metadata; the three stacking runs read it."""
     from cloudsig.features.matrices import write_parquet
-    from cloudsig.learning.evaluation import compute_base_layers
-    from cloudsig.learning.stacking import layers_to_frame
+    from cloudsig.learning.model_selection.evaluation import compute_base_layers
+    from cloudsig.learning.estimators.stacking import layers_to_frame
 
     frame = read_matrix(matrix_path)
     layers = compute_base_layers(frame, hyperparameters, evaluation_settings(evaluation, seed), n_threads=threads)
@@ -118,8 +101,8 @@ def run_and_write(
     """
     import pandas as pd
 
-    from cloudsig.learning.evaluation import run_model
-    from cloudsig.learning.stacking import layers_from_frame
+    from cloudsig.learning.model_selection.evaluation import run_model
+    from cloudsig.learning.estimators.stacking import layers_from_frame
 
     frame = read_matrix(matrix_path)
     layers = None
@@ -172,7 +155,7 @@ def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str
     """
     import pandas as pd
 
-    from cloudsig.learning.impact import select_best
+    from cloudsig.learning.analyses.impact import select_best
 
     summary = pd.read_csv(summary_path)
     best = select_best(summary)
@@ -207,8 +190,8 @@ def attribute_selection(
     groups_path: str | Path,
 ) -> None:
     """5.3.1: root and first-level attributes of the tree on all data; information-gain ranking."""
-    from cloudsig.learning.impact import tree_top_attributes
-    from cloudsig.learning.infogain import group_info_gain, info_gain_ranking
+    from cloudsig.learning.analyses.impact import tree_top_attributes
+    from cloudsig.learning.analyses.infogain import group_info_gain, info_gain_ranking
 
     frame = read_matrix(matrix_path)
     tree, columns = fit_on_all_objects(frame, "tree", hyperparameters, seed)
@@ -221,7 +204,7 @@ def attribute_selection(
 
 def impact_columns(columns: Sequence[str], analysis: str, group: str) -> list[str]:
     """The attributes kept by one subtraction (all but ``group``) or singleton (only ``group``) run."""
-    from cloudsig.learning.impact import singleton_sets, subtraction_sets
+    from cloudsig.learning.analyses.impact import singleton_sets, subtraction_sets
 
     sets = subtraction_sets(columns) if analysis == "subtraction" else singleton_sets(columns)
     return list(sets[group])
@@ -234,7 +217,7 @@ def change_against_full(metrics: Mapping[str, Any], best: Mapping[str, Any], alp
     NaN when the best run's folds are not known (an old ``best_models.json``) or the protocol
     has a single split (hold-out: no folds to pair).
     """
-    from cloudsig.learning.significance import corrected_resampled_ttest
+    from cloudsig.learning.metrics.significance import corrected_resampled_ttest
 
     nan = float("nan")
     full = [a for rep in best.get("fold_accuracies", []) for a in rep]
@@ -263,7 +246,7 @@ def impact_analysis(
     with the change in accuracy and ROC area against the full vector's best run."""
     import pandas as pd
 
-    from cloudsig.learning.evaluation import run_model
+    from cloudsig.learning.model_selection.evaluation import run_model
     from cloudsig.learning.models import attribute_columns
 
     best = best_model_of(best_path, vector)
@@ -300,43 +283,3 @@ def impact_analysis(
     _write_json(details_path, {"vector": vector, "analysis": analysis, "model": best["model"],
                                "groups": details, "code": code_version()})
     atomic_write_text(table_path, pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"))
-
-
-def train_final_model(
-    matrix_path: str | Path,
-    best_path: str | Path,
-    vector: str,
-    hyperparameters: Mapping[str, Any],
-    seed: int,
-    pipeline: Mapping[str, Any],
-    output_path: str | Path,
-    card: Mapping[str, Any] | None = None,
-) -> None:
-    """Retrain the vector's best model on all objects and save it with everything predict needs
-    and the facts of its model card (:mod:`cloudsig.learning.card`).
-
-    ``card`` holds the configuration's ``evaluation`` and ``dataset`` sections and its digest
-    (``config_digest``); without it the file carries no card facts.
-    """
-    from cloudsig.learning.card import card_metadata
-    from cloudsig.learning.persistence import save_model
-
-    frame = read_matrix(matrix_path)
-    best = best_model_of(best_path, vector)
-    model_name = best["model"]
-    estimator, columns = fit_on_all_objects(frame, model_name, hyperparameters, seed)
-    metadata = {
-        "vector": vector,
-        "model": model_name,
-        "columns": list(columns),
-        "classes": [str(c) for c in estimator.classes_],
-        "pipeline": dict(pipeline),
-        "hyperparameters": dict(hyperparameters),
-        "seed": int(seed),
-        "n_training_objects": len(frame),
-        "code": code_version(),
-    }
-    if card is not None:
-        metadata.update(card_metadata(frame["label"], best, card["evaluation"], card["dataset"],
-                                      card["config_digest"]))
-    save_model(output_path, estimator, metadata)

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from cloudsig.learning.impact import GROUP_ORDER, attribute_descriptor, attribute_group
+from cloudsig.learning.analyses.impact import GROUP_ORDER, attribute_descriptor, attribute_group
 
 __all__ = [
     "entropy_bits",

@@ -111,7 +111,7 @@ def _tally(frame: Any) -> str:
 
 def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     """The summary as Markdown (header, tally, one table row per claim)."""
-    from cloudsig.figures.tables import to_markdown
+    from cloudsig.tabular import to_markdown
 
     body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + facts + _tally(frame)
     return body + to_markdown(frame.drop(columns=["id"]))

@@ -4,7 +4,7 @@ Section 5.3 measures the impact of the attributes in three ways, all on the best
 of each feature vector (Section 5.2):
 
 - attribute selection (5.3.1): the attributes at the top of the decision tree, and an
-  information-gain ranking (:mod:`cloudsig.learning.infogain`);
+  information-gain ranking (:mod:`cloudsig.learning.analyses.infogain`);
 - attribute subtraction (5.3.2): retrain without one group of attributes at a time;
 - singleton training (5.3.3): retrain with one group only.
 

@@ -24,10 +24,10 @@ from threadpoolctl import threadpool_limits
 from cloudsig.catalog.models import MODELS as CATALOG_MODELS
 from cloudsig.caveats import CloudsigWarning
 from cloudsig.errors import CloudsigError, ConfigError
-from cloudsig.learning.boosting import AdaBoostM1
+from cloudsig.learning.estimators.boosting import AdaBoostM1
 from cloudsig.learning.columns import attribute_columns, encode_features
-from cloudsig.learning.folds import Folds, make_folds
-from cloudsig.learning.metrics import _per_class, j48_tree_size, per_class_roc_auc, weighted_roc_auc
+from cloudsig.learning.model_selection.folds import Folds, make_folds
+from cloudsig.learning.metrics.weka import _per_class, j48_tree_size, per_class_roc_auc, weighted_roc_auc
 from cloudsig.learning.models import (
     MODEL_NAMES,
     build_model,
@@ -36,7 +36,7 @@ from cloudsig.learning.models import (
     stacking_parts,
     too_few_rows_to_learn,
 )
-from cloudsig.learning.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
+from cloudsig.learning.estimators.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
 
 __all__ = [
     "DEFAULT_EVALUATION",
@@ -166,7 +166,7 @@ class _Problem:
 
     def fit_plan(self) -> list[tuple[tuple[int, int], NDArray[np.int64], NDArray[np.int64], int]]:
         """Every fit of a run as ``(key, train rows, test rows, seed)``: first
-        :data:`~cloudsig.learning.stacking.FULL_FIT` on all fit rows (tested on the test rows
+        :data:`~cloudsig.learning.estimators.stacking.FULL_FIT` on all fit rows (tested on the test rows
         under ``holdout``, on none under ``cv``) with ``seed``, then each CV fold ``(repeat,
         fold)`` with ``seed + repeat``."""
         full_test = self.test_rows if self.holdout else self.test_rows[:0]
@@ -208,7 +208,7 @@ def compute_base_layers(
 ) -> dict[tuple[int, int], BaseLayer]:
     """The stacking base layer of every fit :func:`run_model` makes (5.2.2), computed once.
 
-    Keys and seeds are those of the run's fit plan: :data:`~cloudsig.learning.stacking.FULL_FIT`
+    Keys and seeds are those of the run's fit plan: :data:`~cloudsig.learning.estimators.stacking.FULL_FIT`
     for the fit on all training rows (with the test rows under ``holdout``), ``(repeat, fold)``
     for each CV fold.
     """
@@ -273,7 +273,7 @@ def accuracy_uncertainty(
     spread; the t interval (``k r - 1`` degrees of freedom) is centred on the run's accuracy. Hold-out: the binomial standard error over the test objects (one split gives no
     spread of folds) and the normal interval, clipped to [0, 1].
     """
-    from cloudsig.learning.significance import binomial_standard_error, mean_estimate
+    from cloudsig.learning.metrics.significance import binomial_standard_error, mean_estimate
 
     if problem.holdout:
         n_test = int(sum(sum(s) for s in fold_sizes))
@@ -300,7 +300,7 @@ def roc_interval(fold_rocs: Sequence[Sequence[float]], ratio: float, roc: float,
     """The ``1 - alpha`` interval of a run's weighted ROC area from its per-fold areas (the
     corrected variance of :func:`accuracy_uncertainty`); NaN for a hold-out run (one split) or
     when a fold has no area (too few classes in it)."""
-    from cloudsig.learning.significance import mean_estimate
+    from cloudsig.learning.metrics.significance import mean_estimate
 
     values = [v for rep in fold_rocs for v in rep]
     if holdout or len(values) < 2 or not np.all(np.isfinite(values)):

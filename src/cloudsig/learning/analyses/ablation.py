@@ -198,8 +198,8 @@ def evaluate_vectors(
     left out of that vector (and counted).
     """
     from cloudsig.features.matrices import build_matrix
-    from cloudsig.learning.evaluation import run_model
-    from cloudsig.learning.study import evaluation_settings
+    from cloudsig.learning.model_selection.evaluation import run_model
+    from cloudsig.learning.model_selection.settings import evaluation_settings
 
     rows = []
     for vector in vectors:
@@ -248,7 +248,7 @@ def compare_settings(
     fewest bins, the first whose accuracy is at least the best's minus the best's SE). The
     reference row has ``delta`` 0 and no test.
     """
-    from cloudsig.learning.significance import corrected_resampled_ttest, one_standard_error_choice
+    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
 
     out = frame.copy().reset_index(drop=True)
     names = [setting_name(r, b) for r, b in zip(out["sampling_rate"], out["bins"])]
@@ -351,7 +351,7 @@ def ablation_markdown(compared: pd.DataFrame, alpha: float = ALPHA) -> str:  # n
     """The ablation as Markdown: accuracy ± SE and its interval per (population, bins) and
     vector, each setting's paired test against the reference, the one-SE recommendation, the
     cost, and one verdict per vector (from :func:`compare_settings`' frame)."""
-    from cloudsig.figures.tables import to_markdown
+    from cloudsig.tabular import to_markdown
 
     shown = compared[["sampling_rate", "bins", "vector", "model"]].copy()
     level = f"{100 * (1 - alpha):g} %"

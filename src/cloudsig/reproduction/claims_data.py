@@ -57,7 +57,7 @@ def _size(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcom
 
 
 def _descriptor_counts(columns: Sequence[str]) -> dict[str, int]:
-    from cloudsig.learning.impact import attribute_descriptor
+    from cloudsig.learning.analyses.impact import attribute_descriptor
 
     counts: dict[str, int] = {}
     for c in columns:

@@ -45,7 +45,7 @@ def _ig_first(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Ou
 
 @rule("infogain.lowest")
 def _ig_lowest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
-    from cloudsig.learning.infogain import group_info_gain
+    from cloudsig.learning.analyses.infogain import group_info_gain
 
     def bottom(v: str) -> list[str]:
         per = group_info_gain(r.info_gain(v), by="descriptor")

@@ -9,7 +9,7 @@ the folds that chose it is biased upwards. This module keeps the two apart:
   ``HalvingGridSearchCV``): every candidate is cross-validated on a small stratified share of
   the rows, the best ``1 / factor`` go on to ``factor`` times more rows, and so on until the
   finalists are cross-validated on every row. Among the finalists the one-standard-error rule
-  (:func:`cloudsig.learning.significance.one_standard_error_choice`) takes the simplest whose
+  (:func:`cloudsig.learning.metrics.significance.one_standard_error_choice`) takes the simplest whose
   mean accuracy is within one standard error of the best: fewest trees, then fewest attributes.
 - :func:`nested_estimate` runs that whole selection again inside each fold of an outer
   cross-validation and tests each fold's choice on the fold's held-out rows: the estimate of
@@ -150,10 +150,10 @@ def _cross_validate(
     folds: int, seed: int, hyperparameters: Mapping[str, Any] | None, jobs: int,
 ) -> list[list[float]]:
     """Each candidate's fold accuracies on ``rows``, every candidate on the same Weka-style
-    stratified folds (:func:`cloudsig.learning.folds.make_folds`)."""
+    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`)."""
     from joblib import Parallel, delayed
 
-    from cloudsig.learning.folds import make_folds
+    from cloudsig.learning.model_selection.folds import make_folds
 
     split = make_folds(y[rows], n_folds=min(folds, len(rows)), seed=seed)[0]
     tasks = [(c, rows[train], rows[test]) for c in candidates for train, test in split]
@@ -167,9 +167,9 @@ def _cross_validate(
 
 def corrected_standard_error(fold_accuracies: Sequence[float], n_folds: int) -> float:
     """The Nadeau-Bengio corrected standard error of a k-fold mean, the project's standard for
-    fold-based accuracies (:func:`cloudsig.learning.significance.mean_estimate`); 0 for a
+    fold-based accuracies (:func:`cloudsig.learning.metrics.significance.mean_estimate`); 0 for a
     single fold."""
-    from cloudsig.learning.significance import mean_estimate, test_train_ratio
+    from cloudsig.learning.metrics.significance import mean_estimate, test_train_ratio
 
     if len(fold_accuracies) < 2:
         return 0.0
@@ -244,7 +244,7 @@ def choose_among_finalists(
     accuracies (``scores[i]``, the same folds for all): the simplest candidate (fewest trees,
     :func:`candidate_size`; then fewest ``attributes``; then catalog order) whose mean is at
     least the best mean less the best candidate's corrected standard error."""
-    from cloudsig.learning.significance import one_standard_error_choice
+    from cloudsig.learning.metrics.significance import one_standard_error_choice
 
     alive = list(alive)
     k = len(scores[0])
@@ -277,9 +277,9 @@ def nested_estimate(
     Each outer fold runs :func:`select` (with ``selection``'s settings) on the other folds'
     rows only, fits the chosen candidate on them and tests it on the fold. Returns the mean
     accuracy, its corrected standard error and 95 % t interval
-    (:func:`cloudsig.learning.significance.mean_estimate`), each fold's accuracy and choice.
+    (:func:`cloudsig.learning.metrics.significance.mean_estimate`), each fold's accuracy and choice.
     """
-    from cloudsig.learning.folds import make_folds
+    from cloudsig.learning.model_selection.folds import make_folds
 
     labels = np.asarray(list(y)).astype(str)
     by_name = {c.name: c for c in candidates}
@@ -291,7 +291,7 @@ def nested_estimate(
         fold_results.append({"accuracy": accuracy, "chosen": inner.chosen, "test_rows": int(len(test))})
         LOG.info("outer fold %d of %d: chose %s, %.4f on its %d held-out rows", len(fold_results), outer_folds,
                  inner.chosen, accuracy, len(test))
-    from cloudsig.learning.significance import mean_estimate, test_train_ratio
+    from cloudsig.learning.metrics.significance import mean_estimate, test_train_ratio
 
     estimate = mean_estimate([f["accuracy"] for f in fold_results], test_train_ratio(outer_folds))
     return {"accuracy": estimate.mean, "accuracy_se": estimate.standard_error,

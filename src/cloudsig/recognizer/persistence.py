@@ -27,7 +27,7 @@ from typing import Any
 from cloudsig.atomic import atomic_write
 from cloudsig.errors import CloudsigError
 
-__all__ = ["ALLOWED_TYPES", "METADATA_ENTRY", "check_versions", "load_model", "read_metadata", "save_model"]
+__all__ = ["ALLOWED_TYPES", "METADATA_ENTRY", "MOVED_TYPES", "check_versions", "load_model", "read_metadata", "save_model"]
 
 #: Name of the metadata entry inside the skops zip.
 METADATA_ENTRY = "cloudsig-metadata.json"
@@ -36,21 +36,16 @@ _FORMAT_VERSION = 1
 
 #: Types a cloudsig model file may contain beyond skops' default trusted set (which covers
 #: scikit-learn's estimators): exactly those the twelve models of Section 5.2 and
-#: ``gradient_boosting`` are made of (checked by the tests for every model). Anything else is refused. ``J48Tree`` and
-#: ``WekaStratifiedKFold`` were defined in ``cloudsig.learning.models`` until they moved to
-#: ``j48`` and ``folds``; files saved before then name the old paths, which
-#: ``cloudsig.learning.models`` still re-exports, so they stay allowed and loadable.
+#: ``gradient_boosting`` are made of (checked by the tests for every model). Anything else is refused.
 ALLOWED_TYPES: frozenset[str] = frozenset(
     {
-        "cloudsig.learning.boosting.AdaBoostM1",
-        "cloudsig.learning.folds.WekaStratifiedKFold",
-        "cloudsig.learning.j48.J48Tree",
-        "cloudsig.learning.mlp.SigmoidMLP",
-        "cloudsig.learning.models.J48Tree",
+        "cloudsig.learning.estimators.boosting.AdaBoostM1",
+        "cloudsig.learning.estimators.j48.J48Tree",
+        "cloudsig.learning.estimators.mlp.SigmoidMLP",
+        "cloudsig.learning.estimators.random_forest.WekaRandomForest",
+        "cloudsig.learning.estimators.random_tree.RandomTree",
+        "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
         "cloudsig.learning.models.QuietMLPClassifier",
-        "cloudsig.learning.models.WekaStratifiedKFold",
-        "cloudsig.learning.random_tree.RandomTree",
-        "cloudsig.learning.random_tree.WekaRandomForest",
         "numpy.dtype",
         "sklearn.ensemble._hist_gradient_boosting.predictor.TreePredictor",
         "sklearn.neural_network._stochastic_optimizers.SGDOptimizer",
@@ -58,6 +53,20 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
         "sklearn.utils._bunch.Bunch",
     }
 )
+
+#: Where a class that a model file names lived before it moved: a file written by an older
+#: layout names the old module, and loading reads it as the new one. The old paths are never
+#: imported, so the moves left no modules behind to keep them importable.
+MOVED_TYPES: dict[str, str] = {
+    "cloudsig.learning.boosting.AdaBoostM1": "cloudsig.learning.estimators.boosting.AdaBoostM1",
+    "cloudsig.learning.folds.WekaStratifiedKFold": "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
+    "cloudsig.learning.j48.J48Tree": "cloudsig.learning.estimators.j48.J48Tree",
+    "cloudsig.learning.mlp.SigmoidMLP": "cloudsig.learning.estimators.mlp.SigmoidMLP",
+    "cloudsig.learning.models.J48Tree": "cloudsig.learning.estimators.j48.J48Tree",
+    "cloudsig.learning.models.WekaStratifiedKFold": "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
+    "cloudsig.learning.random_tree.RandomTree": "cloudsig.learning.estimators.random_tree.RandomTree",
+    "cloudsig.learning.random_tree.WekaRandomForest": "cloudsig.learning.estimators.random_forest.WekaRandomForest",
+}
 
 
 def _canonical(obj: Any) -> bytes:
@@ -209,8 +218,9 @@ def load_model(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
 
     envelope = _open_envelope(path)
     check_versions(path, envelope.get("saved_with") or {})
+    data = _with_moved_types(Path(path).read_bytes())
     try:
-        untrusted = sio.get_untrusted_types(file=path)
+        untrusted = sio.get_untrusted_types(data=data)
     except Exception as exc:  # skops raises various errors on malformed schemas
         raise CloudsigError(f"{path}: not a readable skops model ({exc})") from exc
     refused = sorted(set(untrusted) - ALLOWED_TYPES)
@@ -219,7 +229,38 @@ def load_model(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
             f"{path}: refusing to load types outside cloudsig's allow-list: {refused}"
         )
     try:
-        estimator = sio.load(path, trusted=list(untrusted))
+        estimator = sio.loads(data, trusted=list(untrusted))
     except Exception as exc:
         raise CloudsigError(f"{path}: could not load the model ({exc})") from exc
     return estimator, dict(envelope["metadata"])
+
+
+def _moved(node: Any) -> Any:
+    """A skops schema node with every class of :data:`MOVED_TYPES` named by its new module."""
+    if isinstance(node, list):
+        return [_moved(item) for item in node]
+    if not isinstance(node, dict):
+        return node
+    node = {key: _moved(value) for key, value in node.items()}
+    name = f"{node.get('__module__')}.{node.get('__class__')}"
+    if name in MOVED_TYPES:
+        node["__module__"], _, node["__class__"] = MOVED_TYPES[name].rpartition(".")
+    return node
+
+
+def _with_moved_types(data: bytes) -> bytes:
+    """The skops archive with its schema's moved class paths renamed (the payload was checked
+    against its checksum before; this rewrites a copy in memory, never the file)."""
+    with zipfile.ZipFile(io.BytesIO(data)) as archive:
+        schema = json.loads(archive.read("schema.json"))
+        renamed = _moved(schema)
+        if renamed == schema:
+            return data
+        out = io.BytesIO()
+        with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED) as copy:
+            for info in archive.infolist():
+                if info.filename == "schema.json":
+                    copy.writestr(info, json.dumps(renamed))
+                elif info.filename != METADATA_ENTRY:
+                    copy.writestr(info, archive.read(info.filename))
+    return out.getvalue()

@@ -138,7 +138,7 @@ class Recognizer:
     """
 
     def __init__(self, model_path: str) -> None:
-        from cloudsig.learning.persistence import load_model
+        from cloudsig.recognizer.persistence import load_model
 
         self.estimator, self.metadata = load_model(model_path)
         self.pipeline, self.seed = model_pipeline(model_path, self.metadata)

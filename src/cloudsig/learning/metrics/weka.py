@@ -2,7 +2,7 @@
 
 Weka's "Weighted Avg. ROC Area" (Figures 5.2, 5.7, 5.9) and per-class "ROC Area",
 precision, recall and F-measure from a confusion matrix, and the J48 #Leaves / #Nodes of
-Table 5.1; :func:`cloudsig.learning.evaluation.run_model` reports them.
+Table 5.1; :func:`cloudsig.learning.model_selection.evaluation.run_model` reports them.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from scipy.stats import rankdata
 from sklearn.tree import DecisionTreeClassifier
 
-from cloudsig.learning.j48 import j48_collapsed_structure
+from cloudsig.learning.estimators.j48 import j48_collapsed_structure
 
 __all__ = ["j48_tree_size", "per_class_roc_auc", "weighted_roc_auc"]
 
@@ -77,7 +77,7 @@ def j48_tree_size(tree: DecisionTreeClassifier) -> tuple[int, int]:
 
     Applies Weka's collapse rule (a subtree whose training errors are not fewer than its
     root's own errors becomes a leaf) without changing the tree; on a
-    :class:`~cloudsig.learning.j48.J48Tree` (already collapsed) it is the tree's own size.
+    :class:`~cloudsig.learning.estimators.j48.J48Tree` (already collapsed) it is the tree's own size.
     Splits are binary, so ``n_nodes = 2 * n_leaves - 1``.
     """
     if not hasattr(tree, "tree_"):

@@ -4,7 +4,7 @@
 configuration. It builds every candidate vector's matrix on the same objects, keeps the
 *training rows* (the ``train`` split of a dataset that has one, else every object), chooses a
 candidate on them by successive halving and the one-standard-error rule, estimates what that
-choice achieves by nested cross-validation (:mod:`cloudsig.learning.selection`), fits the chosen
+choice achieves by nested cross-validation (:mod:`cloudsig.learning.model_selection.selection`), fits the chosen
 candidate on every training row and saves it with its model card. Test rows are touched once,
 after every choice, to report the chosen model's accuracy and mean per-class accuracy.
 """
@@ -38,7 +38,7 @@ def candidates_of(settings: Mapping[str, Any], rows_per_class: float = math.inf)
     example, over-fits a few objects a class and fits a tree per class and round, so on the
     embedded data (6 a class) it is slow and weak (docs/benchmarks.md).
     """
-    from cloudsig.learning.selection import Candidate
+    from cloudsig.learning.model_selection.selection import Candidate
 
     eligible = {name: spec for name, spec in settings["models"].items()
                 if rows_per_class >= float(spec.get("min_rows_per_class", 0))}
@@ -102,7 +102,7 @@ def holdout_report(truth: Sequence[Any], predicted: Sequence[Any], classes: Sequ
 
 def _selection_settings(settings: Mapping[str, Any], n_rows: int, n_classes: int) -> dict[str, Any]:
     """The halving settings and folds for ``n_rows`` training rows (:func:`fold_count`)."""
-    from cloudsig.learning.selection import fold_count
+    from cloudsig.learning.model_selection.selection import fold_count
 
     folds = settings["folds"]
     halving = settings["halving"]
@@ -140,7 +140,7 @@ def recognizer_from_matrices(
     ``ids`` has each row's ``label`` and ``split``. Every choice reads the training rows only
     (:func:`training_mask`); the test rows are predicted once, by the final model."""
     from cloudsig.learning.models import build_model
-    from cloudsig.learning.selection import fold_count, nested_estimate, select
+    from cloudsig.learning.model_selection.selection import fold_count, nested_estimate, select
 
     labels = ids["label"].to_numpy().astype(str)
     train = training_mask(ids["split"])
@@ -211,8 +211,8 @@ def save_recognizer(
     import json
 
     from cloudsig.atomic import atomic_write_text
-    from cloudsig.learning.card import class_counts, training_facts
-    from cloudsig.learning.persistence import save_model
+    from cloudsig.recognizer.card import class_counts, training_facts
+    from cloudsig.recognizer.persistence import save_model
     from cloudsig.provenance import code_version
 
     nested = report["nested_cv"]

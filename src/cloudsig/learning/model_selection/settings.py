@@ -1,0 +1,30 @@
+"""The evaluation protocol of a configuration: folds, repeats and the learning seed (Section 5.2).
+
+Light on purpose (no numpy, no scikit-learn): the workflow reads the seed when it plans the jobs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+__all__ = ["evaluation_settings", "learning_seed"]
+
+
+def learning_seed(evaluation: Mapping[str, Any], seed: int) -> int:
+    """The seed of the CV folds and the learners (Weka's ``-s``): ``evaluation.seed`` when set,
+    else the global ``seed``. A separate setting lets the folds change while the data stay."""
+    own = evaluation.get("seed")
+    return int(seed if own is None else own)
+
+
+def evaluation_settings(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
+    """The evaluation section of a configuration and the seed, as :func:`run_model` takes them
+    (the seed by :func:`learning_seed`)."""
+    cv = evaluation.get("cv", {})
+    return {
+        "protocol": evaluation.get("protocol", "cv"),
+        "folds": int(cv.get("folds", 10)),
+        "repeats": int(cv.get("repeats", 1)),
+        "seed": learning_seed(evaluation, seed),
+    }
