@@ -289,9 +289,11 @@ def dry_run_rules(workdir: Path, env: dict) -> set[str]:
     return set(job_counts(result.stdout)) - {"total", "all"}
 
 
-def test_an_edit_to_the_fitting_code_reruns_the_features_and_a_figure_edit_only_figures(workdir):
+def test_an_edit_reruns_only_what_it_decides(workdir):
     """Snakemake sees the code: each rule carries the digest of the modules it runs
-    (cloudsig.provenance.code_digest). Checked with a copy of the package on PYTHONPATH."""
+    (cloudsig.provenance.code_digest). A fitting edit re-runs the features and what follows; a
+    figure edit re-draws figures only; a claim-rule edit re-runs the summary only. Checked with a
+    copy of the package on PYTHONPATH."""
     import os
     import shutil
 
@@ -308,11 +310,16 @@ def test_an_edit_to_the_fitting_code_reruns_the_features_and_a_figure_edit_only_
         assert {r for r in planned if r.startswith("features_b_")} and not {r for r in planned if r.startswith("cloud_")}
         assert "matrix" in planned and "model_run" in planned
         fitting.write_text(original)
+        style = (package / "cloudsig/figures/style.py").read_text()
         with (package / "cloudsig/figures/style.py").open("a") as handle:
             handle.write("\nEXTRA_MARGIN = 0.1\n")
         planned = dry_run_rules(workdir, env)
-        assert planned and all(r.startswith(("fig_", "table_", "contact_sheet", "reproduction", "config_used"))
-                               for r in planned), planned
+        assert planned and all(r.startswith(("fig_", "table_", "contact_sheet", "config_used"))
+                               for r in planned), planned  # the summary's verdicts are not re-judged
+        (package / "cloudsig/figures/style.py").write_text(style)
+        claims = package / "cloudsig/reproduction/claims_learning.py"
+        claims.write_text(claims.read_text() + "\nEXTRA_NOTE = 'edited claim rule'\n")
+        assert dry_run_rules(workdir, env) == {"reproduction_summary"}  # no figure is re-drawn
     finally:
         shutil.rmtree(package)
 
