@@ -23,7 +23,7 @@ SCALING_SIZES: tuple[int, ...] = (1_000, 3_000, 10_000, 30_000, 100_000, 300_000
 POPULATIONS: tuple[int, ...] = (1_000, 3_000, 10_000, 30_000, 100_000, 300_000, 1_000_000, 3_000_000)
 POPULATION_POINTS = 100_000
 
-#: Targets of the feature and workflow benchmarks (docs/performance.md, "Targets").
+#: The benchmarks' targets (docs/performance.md, "Targets of the feature and workflow benchmarks").
 TARGET_SECONDS_1M = 10.0
 TARGET_PEAK_MB_1M = 2048.0
 TARGET_COMPUTE_SHARE = 0.80
