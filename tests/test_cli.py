@@ -15,7 +15,8 @@ import pytest
 import yaml
 
 from cloudsig import __version__
-from cloudsig.cli import main, packaged_defaults
+from cloudsig.cli import main
+from cloudsig.config import packaged_defaults
 
 DATA = Path(__file__).parent / "data"
 CUBE = DATA / "modelnet_quirk_cube.off"

@@ -49,7 +49,7 @@ def test_a_venv_built_from_the_env_file_runs_a_jobs_code(repo_root, tmp_path):
         "import sys; sys.path.insert(0, 'workflow/scripts'); import _glue\n"
         "import cloudsig, numpy as np\n"
         "from cloudsig.features.extraction import extract_features\n"
-        "from cloudsig.cli import packaged_defaults\n"
+        "from cloudsig.config import packaged_defaults\n"
         "import cloudsig.learning.study, cloudsig.figures.reports, cloudsig.data.scan, snakemake.script\n"
         "from cloudsig.features.extraction import feature_params\n"
         "points = np.random.default_rng(0).normal(size=(3000, 3))\n"

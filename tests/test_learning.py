@@ -33,14 +33,12 @@ from cloudsig.learning.models import (
     DEFAULT_HYPERPARAMETERS,
     MODEL_NAMES,
     J48Tree,
-    WekaStratifiedKFold,
     attribute_columns,
     build_model,
     encode_features,
-    java_random_ints,
     mlp_hidden_units,
-    weka_cv_fold_ids,
 )
+from cloudsig.learning.estimators.weka_folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
 from cloudsig.recognizer.persistence import (
     ALLOWED_TYPES,
     METADATA_ENTRY,

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from cloudsig.bench.weka import _evaluation, weka_classifier, weka_folds
-from cloudsig.learning.models import weka_cv_fold_ids
+from cloudsig.learning.estimators.weka_folds import weka_cv_fold_ids
 
 WEKA_JAR = Path("/usr/share/java/weka.jar")
 

@@ -32,7 +32,7 @@ def extract_features(path: str, model: str | None = None, config: str | None = N
         Naming the file: missing, unreadable, not a mesh or cloud, too large; or both ``model``
         and ``config`` given.
     """
-    from cloudsig.cli import feature_pipeline
+    from cloudsig.recognizer.predict import feature_pipeline
     from cloudsig.errors import CloudsigError
     from cloudsig.recognizer.predict import file_features
 

@@ -9,6 +9,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cloudsig.config import packaged_defaults, read_config
+
 
 def _printable(text: str) -> str:
     """``text`` with the undecodable bytes of a file name (surrogate escapes) shown as ``\\xNN``,
@@ -90,42 +92,9 @@ def _positive(text: str) -> int:
     return value
 
 
-def feature_pipeline(config_path: str | None, model_path: str | None, units: str | None) -> tuple[dict, int]:
-    """The pipeline and seed ``cloudsig features`` uses: a model file's stored settings
-    (``--model``), a configuration file (``--config``), or the packaged defaults (the workflow's
-    ``config.yaml`` defaults), so that the command works from any directory."""
-    from cloudsig.data.dataset import max_file_bytes
-    from cloudsig.features.extraction import feature_params
-
-    if model_path is not None:
-        from cloudsig.recognizer.persistence import read_metadata
-        from cloudsig.recognizer.predict import model_pipeline
-
-        pipeline, seed = model_pipeline(model_path, read_metadata(model_path))
-    else:
-        config = read_config(config_path) if config_path is not None else packaged_defaults()
-        pipeline = {"features": feature_params(config), "cloud": config["cloud"],
-                    "units": config["dataset"]["units"],
-                    "max_bytes": max_file_bytes(config["dataset"])}
-        seed = int(config["seed"])
-    if units is not None:
-        pipeline = {**pipeline, "units": units}
-    return pipeline, seed
-
-
-def packaged_defaults() -> dict:
-    """The feature settings packaged with cloudsig (``cloudsig/catalog/feature_defaults.yaml``)."""
-    from importlib import resources
-
-    import yaml
-
-    text = resources.files("cloudsig.catalog").joinpath("feature_defaults.yaml").read_text(encoding="utf-8")
-    return yaml.safe_load(text)
-
-
 def _features(args: argparse.Namespace) -> int:
     from cloudsig.errors import CloudsigError
-    from cloudsig.recognizer.predict import file_features
+    from cloudsig.recognizer.predict import feature_pipeline, file_features
 
     try:
         if args.config is not None and args.model is not None:
@@ -220,35 +189,6 @@ def _info(args: argparse.Namespace) -> int:
         return 2
     print(json.dumps(card, indent=1) if args.json else _printable(format_card(card, args.model)))
     return 0
-
-
-def load_config(path: str) -> dict:
-    """The YAML configuration file at ``path`` (the ``features`` and ``bench`` sub-commands)."""
-    import yaml
-
-    with open(path, encoding="utf-8") as handle:
-        return yaml.safe_load(handle)
-
-
-def read_config(path: str) -> dict:
-    """:func:`load_config` with a one-line :class:`CloudsigError` naming the file when it is
-    missing, unreadable, not YAML or not a mapping."""
-    import yaml
-
-    from cloudsig.errors import CloudsigError
-
-    try:
-        config = load_config(path)
-    except FileNotFoundError:
-        raise CloudsigError(f"config file not found: {path}") from None
-    except OSError as error:
-        raise CloudsigError(f"cannot read config file {path}: {error.strerror or error}") from None
-    except yaml.YAMLError as error:
-        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise CloudsigError(f"config file {path} is not valid YAML: {reason}") from None
-    if not isinstance(config, dict):
-        raise CloudsigError(f"config file {path} does not hold a mapping of sections")
-    return config
 
 
 def bench_feature_params(path: str) -> dict:

@@ -100,3 +100,42 @@ def check_recognizer(config: Mapping[str, Any]) -> None:
             known = (config.get("learning", {}).get("hyperparameters") or {}).get(section)
             if known is None or not isinstance(values, Mapping):
                 raise ConfigError(f"recognizer.models.{name}.hyperparameters.{section}", "unknown section")
+
+
+def load_config(path: str) -> dict:
+    """The YAML configuration file at ``path`` (the command line's ``--config``)."""
+    import yaml
+
+    with open(path, encoding="utf-8") as handle:
+        return yaml.safe_load(handle)
+
+
+def read_config(path: str) -> dict:
+    """:func:`load_config` with a one-line :class:`CloudsigError` naming the file when it is
+    missing, unreadable, not YAML or not a mapping."""
+    import yaml
+
+    from cloudsig.errors import CloudsigError
+
+    try:
+        config = load_config(path)
+    except FileNotFoundError:
+        raise CloudsigError(f"config file not found: {path}") from None
+    except OSError as error:
+        raise CloudsigError(f"cannot read config file {path}: {error.strerror or error}") from None
+    except yaml.YAMLError as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise CloudsigError(f"config file {path} is not valid YAML: {reason}") from None
+    if not isinstance(config, dict):
+        raise CloudsigError(f"config file {path} does not hold a mapping of sections")
+    return config
+
+
+def packaged_defaults() -> dict:
+    """The feature settings packaged with cloudsig (``cloudsig/catalog/feature_defaults.yaml``)."""
+    from importlib import resources
+
+    import yaml
+
+    text = resources.files("cloudsig.catalog").joinpath("feature_defaults.yaml").read_text(encoding="utf-8")
+    return yaml.safe_load(text)

@@ -302,7 +302,7 @@ def parity_report(
 
     from cloudsig.atomic import atomic_write_text
     from cloudsig.tabular import to_markdown
-    from cloudsig.learning.models import weka_cv_fold_ids
+    from cloudsig.learning.estimators.weka_folds import weka_cv_fold_ids
 
     def markdown_table(frame: Any) -> str:
         return to_markdown(frame.round(2)).rstrip("\n")

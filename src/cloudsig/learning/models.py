@@ -24,7 +24,7 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
 
 Where the estimators depart from Weka, ``docs/deviations.d/learning.md`` says how and why.
 The matrix columns and their encoding live in :mod:`cloudsig.learning.columns`, the J48 tree
-in :mod:`cloudsig.learning.estimators.j48` and Weka's folds in :mod:`cloudsig.learning.model_selection.folds`; this
+in :mod:`cloudsig.learning.estimators.j48` and Weka's folds in :mod:`cloudsig.learning.estimators.weka_folds`; this
 module re-exports them and builds the models.
 """
 
@@ -62,7 +62,7 @@ from cloudsig.learning.columns import (
     attribute_columns,
     encode_features,
 )
-from cloudsig.learning.model_selection.folds import WekaStratifiedKFold, java_random_ints, weka_cv_fold_ids
+from cloudsig.learning.estimators.weka_folds import WekaStratifiedKFold
 from cloudsig.learning.estimators.j48 import J48Tree, j48_collapsed_structure
 from cloudsig.learning.estimators.mlp import SigmoidMLP
 from cloudsig.learning.estimators.random_forest import WekaRandomForest
@@ -75,17 +75,14 @@ __all__ = [
     "NOMINAL_COLUMNS",
     "SIZE_CLASS_ORDER",
     "QuietMLPClassifier",
-    "WekaStratifiedKFold",
     "attribute_columns",
     "build_model",
     "encode_features",
     "j48_collapsed_structure",
-    "java_random_ints",
     "mlp_hidden_units",
     "resolve_hyperparameters",
     "stacking_parts",
     "too_few_rows_to_learn",
-    "weka_cv_fold_ids",
 ]
 
 #: The twelve models of Section 5.2 then ``gradient_boosting``, in the order used for tie-breaking.

@@ -44,7 +44,7 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
         "cloudsig.learning.estimators.mlp.SigmoidMLP",
         "cloudsig.learning.estimators.random_forest.WekaRandomForest",
         "cloudsig.learning.estimators.random_tree.RandomTree",
-        "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
+        "cloudsig.learning.estimators.weka_folds.WekaStratifiedKFold",
         "cloudsig.learning.models.QuietMLPClassifier",
         "numpy.dtype",
         "sklearn.ensemble._hist_gradient_boosting.predictor.TreePredictor",
@@ -59,11 +59,11 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
 #: imported, so the moves left no modules behind to keep them importable.
 MOVED_TYPES: dict[str, str] = {
     "cloudsig.learning.boosting.AdaBoostM1": "cloudsig.learning.estimators.boosting.AdaBoostM1",
-    "cloudsig.learning.folds.WekaStratifiedKFold": "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
+    "cloudsig.learning.folds.WekaStratifiedKFold": "cloudsig.learning.estimators.weka_folds.WekaStratifiedKFold",
     "cloudsig.learning.j48.J48Tree": "cloudsig.learning.estimators.j48.J48Tree",
     "cloudsig.learning.mlp.SigmoidMLP": "cloudsig.learning.estimators.mlp.SigmoidMLP",
     "cloudsig.learning.models.J48Tree": "cloudsig.learning.estimators.j48.J48Tree",
-    "cloudsig.learning.models.WekaStratifiedKFold": "cloudsig.learning.model_selection.folds.WekaStratifiedKFold",
+    "cloudsig.learning.models.WekaStratifiedKFold": "cloudsig.learning.estimators.weka_folds.WekaStratifiedKFold",
     "cloudsig.learning.random_tree.RandomTree": "cloudsig.learning.estimators.random_tree.RandomTree",
     "cloudsig.learning.random_tree.WekaRandomForest": "cloudsig.learning.estimators.random_forest.WekaRandomForest",
 }

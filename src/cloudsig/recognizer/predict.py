@@ -222,3 +222,28 @@ def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: 
 def predict_files(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1) -> list[dict[str, Any]]:
     """Predicted class and top-``top`` probabilities per file; a failing file gets its error."""
     return list(iter_predictions(model_path, files, top, jobs))
+
+
+def feature_pipeline(config_path: str | None, model_path: str | None, units: str | None) -> tuple[dict, int]:
+    """The pipeline and seed ``cloudsig features`` uses: a model file's stored settings
+    (``--model``), a configuration file (``--config``), or the packaged defaults (the workflow's
+    ``config.yaml`` defaults), so that the command works from any directory."""
+    from cloudsig.data.dataset import max_file_bytes
+    from cloudsig.features.extraction import feature_params
+
+    if model_path is not None:
+        from cloudsig.recognizer.persistence import read_metadata
+        from cloudsig.recognizer.predict import model_pipeline
+
+        pipeline, seed = model_pipeline(model_path, read_metadata(model_path))
+    else:
+        from cloudsig.config import packaged_defaults, read_config
+
+        config = read_config(config_path) if config_path is not None else packaged_defaults()
+        pipeline = {"features": feature_params(config), "cloud": config["cloud"],
+                    "units": config["dataset"]["units"],
+                    "max_bytes": max_file_bytes(config["dataset"])}
+        seed = int(config["seed"])
+    if units is not None:
+        pipeline = {**pipeline, "units": units}
+    return pipeline, seed
