@@ -6,7 +6,8 @@
 Compares the files a change meant to leave numbers alone must not move: both matrices (the
 Parquet frames value for value, the ARFF files after their provenance line), every model run
 (metrics JSON and predictions), the stacking base layers, the impact analyses, the best models,
-the learning summary and the ablation's rows. Keys and columns that hold timings (``*_s``,
+the learning summary, the ablation's, stability's and invariance's rows, and the reproduction
+summary (every claim's value, verdict, p-value and interval). Keys and columns that hold timings (``*_s``,
 ``*_seconds``, ``fit_time_s``, ``load_average``) or provenance (``provenance``, ``code``) are
 left out; a column only one side has is named and not compared. Prints one line per differing file and a count; exits 1 if any differ.
 """
@@ -57,7 +58,8 @@ def same(before: Path, after: Path) -> bool:
 def study_files(results: Path) -> list[Path]:
     patterns = ["matrices/*.parquet", "matrices/*.arff", "matrices/*.excluded.tsv", "learning/runs/*/*",
                 "learning/stacking_base/*", "learning/summary.csv", "impact/best_models.json", "impact/*/*",
-                "reports/ablation_population_bins.csv"]
+                "reports/ablation_population_bins.csv", "reports/stability.csv", "reports/invariance.csv",
+                "report/summary.csv"]
     return sorted(p.relative_to(results) for pattern in patterns for p in results.glob(pattern))
 
 
