@@ -26,6 +26,8 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TextIO
 
+from cloudsig.progress import Progress, duration
+
 
 @dataclass(frozen=True)
 class ObjectBatch:
@@ -123,9 +125,8 @@ def run_batch(
     from cloudsig.errors import BadInputError, BadObjectsError
 
     failures: list[tuple[str, str]] = []
-    start = time.perf_counter()
-    total = len(object_ids)
-    for done, object_id in enumerate(object_ids, 1):
+    progress = Progress("batch", len(object_ids), "object")
+    for object_id in object_ids:
         began = time.perf_counter()
         status = "done"
         try:
@@ -136,11 +137,11 @@ def run_batch(
             if on_bad_object == "skip":
                 exclude(object_id, error.reason)
                 status = f"excluded ({error.reason})"
-        now = time.perf_counter()
-        left = (now - start) / done * (total - done)
+        seconds = time.perf_counter() - began
+        tick = progress.tick()
         if log is not None:
-            print(f"[{done}/{total}] {object_id}: {status} in {now - began:.2f} s; about {left:.0f} s left",
-                  file=log, flush=True)
+            print(f"[{tick.done}/{tick.total}] {object_id}: {status} in {seconds:.2f} s; "
+                  f"about {duration(tick.left_s)} left", file=log, flush=True)
     if failures and on_bad_object == "fail":
         raise BadObjectsError(failures)
     return [object_id for object_id, _ in failures]
@@ -207,10 +208,5 @@ def progress_line(plan_path: str, stage: str) -> str | None:
     elapsed = time.time() - started
     line = f"{stage}: {done}/{total} objects ({100 * done / max(total, 1):.0f} %)"
     if done_now and done < total:
-        line += f", about {_duration((total - done) * elapsed / done_now)} left"
+        line += f", about {duration((total - done) * elapsed / done_now)} left"
     return line
-
-
-def _duration(seconds: float) -> str:
-    minutes, secs = divmod(round(seconds), 60)
-    return f"{minutes} min {secs:02d} s" if minutes else f"{secs} s"

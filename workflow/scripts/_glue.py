@@ -5,7 +5,9 @@ A :class:`cloudsig.errors.CloudsigError` (bad input, bad config) is printed as o
 job's log and to the terminal, and the job exits with status 1; Snakemake then removes the
 job's outputs, so no partial file is left. Any other exception keeps its traceback in the log.
 A :class:`cloudsig.caveats.CloudsigWarning` (a run that completes but probably not as meant) is
-printed as one line to both as well; other warnings go to the log only.
+printed as one line to both as well; other warnings go to the log only. The ``cloudsig``
+loggers (the progress of a long job, :mod:`cloudsig.progress`) write to the log at INFO, a
+flushed line each, so the log of a running job shows how far it is.
 """
 
 import sys
@@ -40,11 +42,26 @@ def echo_cloudsig_warnings(rule, log, terminal):
     warnings.showwarning = show
 
 
+def route_cloudsig_logging(log):
+    """Send the ``cloudsig`` loggers' INFO lines to ``log`` with their time, one flushed line
+    each (a StreamHandler flushes per record), and not on to the root logger: Snakemake's own
+    handlers in the job process stay as they were."""
+    import logging
+
+    handler = logging.StreamHandler(log)
+    handler.setFormatter(logging.Formatter("%(asctime)s %(message)s"))
+    logger = logging.getLogger("cloudsig")
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    logger.propagate = False
+
+
 def run(snakemake, main):
     """Redirect stderr to the rule's log, call ``main(snakemake)``, report errors in one line."""
     terminal = sys.__stderr__
     log = open(snakemake.log[0], "w", encoding="utf-8")
     sys.stderr = log
+    route_cloudsig_logging(log)
     echo_cloudsig_warnings(snakemake.rule, log, terminal)
     try:
         main(snakemake)

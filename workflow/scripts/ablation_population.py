@@ -27,6 +27,7 @@ def main(snakemake):
         uniform_setting,
         with_setting,
     )
+    from cloudsig.progress import Progress
     from cloudsig.provenance import code_version
 
     settings = snakemake.params.ablation
@@ -42,6 +43,8 @@ def main(snakemake):
     start = time.perf_counter()
     by_bins = {b: [] for b in names}
     seconds = {b: 0.0 for b in names}
+    job = f"ablation_population {snakemake.wildcards.population}"
+    recomputing = Progress(f"{job} features", len(documents) if recomputed_bins else 0, "object")
     for document in documents:
         if recomputed_bins:
             points = read_ply_points(snakemake.params.cloud_pattern.format(object=document["object_id"]))
@@ -50,14 +53,17 @@ def main(snakemake):
                                                            sampling_rate, recomputed_bins, seed).items():
                 by_bins[b].append(changed)
                 seconds[b] += cost
+            recomputing.step(document["object_id"])
         for b in own:
             by_bins[b].append(document)
             seconds[b] += own_feature_seconds(document)
     results = []
+    evaluating = Progress(job, len(names), "setting")
     for b, name in names.items():
         rows = evaluate_vectors(by_bins[b], snakemake.params.vectors, settings["model"],
                                 snakemake.params.model_hyperparameters, evaluation,
-                                int(snakemake.params.seed))
+                                int(snakemake.params.seed), progress_label=f"{job} {name}")
+        evaluating.step(name)
         results.append({
             "setting": name,
             "sampling_rate": sampling_rate,

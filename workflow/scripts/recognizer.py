@@ -4,14 +4,10 @@ from _glue import run
 
 
 def main(snakemake):
-    import logging
-    import sys
-
     from cloudsig.batches import indexed_files
     from cloudsig.features.extraction import read_feature_document
     from cloudsig.recognizer.training import save_recognizer, train_recognizer
 
-    logging.basicConfig(stream=sys.stderr, level=logging.INFO, format="%(asctime)s %(message)s")
     documents = [d for d in map(read_feature_document, indexed_files(snakemake.input.feature_batches))
                  if "excluded" not in d]
     params = snakemake.params

@@ -76,7 +76,8 @@ def write_base_layers(
     from cloudsig.learning.estimators.stacking import layers_to_frame
 
     frame = read_matrix(matrix_path)
-    layers = compute_base_layers(frame, hyperparameters, evaluation_settings(evaluation, seed), n_threads=threads)
+    layers = compute_base_layers(frame, hyperparameters, evaluation_settings(evaluation, seed), n_threads=threads,
+                                 progress_label=_job_label(provenance, "stacking_base_layer"))
     table = layers_to_frame(layers, frame["object_id"].to_numpy())
     write_parquet(table, layers_path, {**provenance, "hyperparameters": dict(hyperparameters)})
 
@@ -97,7 +98,8 @@ def run_and_write(
     """Evaluate one model on one matrix; write its metrics JSON and predictions Parquet.
 
     A stacking model given ``base_layers_path`` (from :func:`write_base_layers` on the same
-    matrix and settings) fits only its meta classifier on the shared base layer.
+    matrix and settings) fits only its meta classifier on the shared base layer. Its progress
+    lines name the job ``"<stage> <model>@<vector>"`` from ``provenance``.
     """
     import pandas as pd
 
@@ -111,7 +113,7 @@ def run_and_write(
         layers = layers_from_frame(table, frame["object_id"].to_numpy(), str(base_layers_path))
     metrics, predictions = run_model(
         frame, model, hyperparameters, evaluation_settings(evaluation, seed), columns=columns,
-        n_threads=threads, base_layers=layers,
+        n_threads=threads, base_layers=layers, progress_label=_job_label(provenance, "model_run", model),
     )
     metrics = {**metrics, "model": model, "shared_base_layer": layers is not None,
                "provenance": dict(provenance)}
@@ -119,6 +121,13 @@ def run_and_write(
     with atomic_write(predictions_path, "wb") as handle:
         predictions.to_parquet(handle, index=False)
     return metrics
+
+
+def _job_label(provenance: Mapping[str, Any], stage: str, model: str | None = None) -> str:
+    """How a progress line names a job: its stage and ``<model>@<vector>`` (or the vector)."""
+    vector = provenance.get("vector")
+    target = f"{model}@{vector}" if model and vector else (model or vector or "")
+    return f"{provenance.get('stage', stage)} {target}".rstrip()
 
 
 def summary_row(metrics: Mapping[str, Any], vector: str) -> dict[str, Any]:
@@ -243,21 +252,27 @@ def impact_analysis(
     details_path: str | Path,
 ) -> None:
     """5.3.2 / 5.3.3: the vector's best model on each group's attribute subset, one row per group,
-    with the change in accuracy and ROC area against the full vector's best run."""
+    with the change in accuracy and ROC area against the full vector's best run. A progress line
+    follows each group (and each group's fits, :func:`run_model`)."""
     import pandas as pd
 
     from cloudsig.learning.model_selection.evaluation import run_model
     from cloudsig.learning.models import attribute_columns
+    from cloudsig.progress import Progress
 
     best = best_model_of(best_path, vector)
     frame = read_matrix(matrix_path)
     columns = attribute_columns(frame)
     rows, details = [], {}
+    label = f"impact_analysis {analysis} {best['model']}@{vector}"
+    progress = Progress(label, len(groups), "group")
     for group in groups:
         kept = impact_columns(columns, analysis, group)
         metrics, _ = run_model(
-            frame, best["model"], hyperparameters, evaluation_settings(evaluation, seed), columns=kept, n_threads=threads
+            frame, best["model"], hyperparameters, evaluation_settings(evaluation, seed), columns=kept,
+            n_threads=threads, progress_label=f"{label} group {group}",
         )
+        progress.step(f"{group}: accuracy {metrics['accuracy']:.4f}")
         details[group] = metrics
         rows.append(
             {

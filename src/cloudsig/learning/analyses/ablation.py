@@ -188,9 +188,11 @@ def evaluate_vectors(
     hyperparameters: Mapping[str, Any],
     evaluation: Mapping[str, Any],
     seed: int,
+    progress_label: str = "ablation",
 ) -> list[dict[str, Any]]:
     """Accuracy with its uncertainty, weighted ROC area and objects used of ``model`` on each
     vector's matrix, with the run's evaluation section (protocol, folds, repeats) and seed.
+    Each fit's progress line names the job ``"<progress_label> <model>@<vector>"``.
 
     Each row carries the accuracy's corrected standard error and 95 % interval, the per-fold
     accuracies (one list per repeat; the paired tests' units), the folds' test/train ratio and
@@ -204,7 +206,8 @@ def evaluate_vectors(
     rows = []
     for vector in vectors:
         frame, excluded = build_matrix(documents, vector, on_bad_object="skip")
-        metrics, _ = run_model(frame, model, hyperparameters, evaluation_settings(evaluation, seed))
+        metrics, _ = run_model(frame, model, hyperparameters, evaluation_settings(evaluation, seed),
+                               progress_label=f"{progress_label} {model}@{vector}")
         rows.append(
             {
                 "vector": vector,

@@ -37,6 +37,7 @@ from cloudsig.learning.models import (
     too_few_rows_to_learn,
 )
 from cloudsig.learning.estimators.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
+from cloudsig.progress import Progress
 
 __all__ = [
     "DEFAULT_EVALUATION",
@@ -176,6 +177,15 @@ class _Problem:
                      for r, rep in enumerate(self.splits) for f, (tr, te) in enumerate(rep)]
         return plan
 
+    def describe(self, key: tuple[int, int], train_rows: NDArray) -> str:
+        """A fit of :meth:`fit_plan` as a progress line says it: ``"fold 3/10"`` (``"repeat 2
+        fold 3/10"`` with repeats) or ``"all 300 training rows"``."""
+        if key == FULL_FIT:
+            return f"all {len(train_rows)} training rows"
+        repeat, fold = key
+        where = f"fold {fold + 1}/{len(self.splits[repeat])}"
+        return f"repeat {repeat + 1} {where}" if len(self.splits) > 1 else where
+
 
 def _prepare(
     df: pd.DataFrame,
@@ -205,21 +215,26 @@ def compute_base_layers(
     columns: Sequence[str] | None = None,
     n_threads: int = 1,
     dtype: type = np.float32,
+    progress_label: str = "stacking base layer",
 ) -> dict[tuple[int, int], BaseLayer]:
     """The stacking base layer of every fit :func:`run_model` makes (5.2.2), computed once.
 
     Keys and seeds are those of the run's fit plan: :data:`~cloudsig.learning.estimators.stacking.FULL_FIT`
     for the fit on all training rows (with the test rows under ``holdout``), ``(repeat, fold)``
-    for each CV fold.
+    for each CV fold. A progress line (:mod:`cloudsig.progress`, job ``progress_label``)
+    follows each split.
     """
     problem = _prepare(df, hyper, evaluation, columns, dtype)
     n_attr, n_cls = len(problem.columns), len(problem.classes)
     layers: dict[tuple[int, int], BaseLayer] = {}
+    plan = problem.fit_plan()
+    progress = Progress(progress_label, len(plan), "split")
     with threadpool_limits(limits=int(n_threads)):
-        for key, tr, te, s in problem.fit_plan():
+        for key, tr, te, s in plan:
             # the meta classifier's name does not change the stack or the inner CV
             stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
             layers[key] = base_layer(stack, cv, problem.X, problem.y, tr, te)
+            progress.step(problem.describe(key, tr))
     return layers
 
 
@@ -320,6 +335,7 @@ def run_model(
     dtype: type = np.float32,
     return_model: bool = False,
     base_layers: Mapping[tuple[int, int], BaseLayer] | None = None,
+    progress_label: str | None = None,
 ) -> tuple[dict[str, Any], pd.DataFrame] | tuple[dict[str, Any], pd.DataFrame, Any]:
     """Evaluate one model of Section 5.2 on a feature matrix, as Weka's Explorer reports it.
 
@@ -350,6 +366,9 @@ def run_model(
         :func:`compute_base_layers` with the same data, hyperparameters, evaluation and columns.
         Only the meta classifier is then fitted; the predictions are those of the full model,
         and ``build_time_s`` / ``cv_time_s`` include the base layer's fit times.
+    progress_label : str or None
+        The job its progress lines name (:mod:`cloudsig.progress`; default ``model_name``): one
+        line after each fit, the fit on all rows and every fold of every repeat.
 
     Returns
     -------
@@ -403,8 +422,10 @@ def run_model(
     reason = too_few_rows_to_learn(model_name, hp, min(len(tr) for _, tr, _, _ in (full_fit, *fold_fits)))
     if reason is not None:
         warnings.warn(reason, CloudsigWarning, stacklevel=2)
+    progress = Progress(progress_label or model_name, 1 + len(fold_fits), "fit")
     with threadpool_limits(limits=int(n_threads)):
         proba, full_model, build_time = fit_predict(*full_fit)
+        progress.step(problem.describe(full_fit[0], full_fit[1]))
         t1 = time.perf_counter()
         if problem.holdout:
             full_test = full_fit[2]
@@ -416,6 +437,7 @@ def run_model(
             if model_name == "tree":
                 fold_tree_sizes.append(j48_tree_size(m))
             records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
+            progress.step(problem.describe((r, f), tr))
         cv_time = time.perf_counter() - t1
         if shared:
             cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-#: Progress of the rounds and outer folds (the workflow's rule log shows it).
+#: Progress of the rounds, their fits and the outer folds (the workflow's rule log shows it).
 LOG = logging.getLogger("cloudsig.recognizer")
 
 __all__ = [
@@ -147,21 +147,30 @@ def _fold_accuracy(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candid
 
 def _cross_validate(
     matrices: Mapping[str, NDArray], y: NDArray, rows: NDArray, candidates: Sequence[Candidate],
-    folds: int, seed: int, hyperparameters: Mapping[str, Any] | None, jobs: int,
+    folds: int, seed: int, hyperparameters: Mapping[str, Any] | None, jobs: int, label: str = "recognizer",
 ) -> list[list[float]]:
     """Each candidate's fold accuracies on ``rows``, every candidate on the same Weka-style
-    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`)."""
+    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`).
+
+    A progress line (:mod:`cloudsig.progress`, job ``label``) follows each fit as its result
+    arrives, in the tasks' order; the results and their order are those of a plain list."""
     from joblib import Parallel, delayed
 
     from cloudsig.learning.model_selection.folds import make_folds
+    from cloudsig.progress import Progress
 
     split = make_folds(y[rows], n_folds=min(folds, len(rows)), seed=seed)[0]
     tasks = [(c, rows[train], rows[test]) for c in candidates for train, test in split]
-    scores = Parallel(n_jobs=jobs)(
+    k = len(split)
+    progress = Progress(label, len(tasks), "fit", logger=LOG)
+    results = Parallel(n_jobs=jobs, return_as="generator")(
         delayed(_fold_accuracy)(matrices[c.vector], y, train, test, c, hyperparameters, seed)
         for c, train, test in tasks
     )
-    k = len(split)
+    scores = []
+    for number, score in enumerate(results):
+        scores.append(score)
+        progress.step(f"{tasks[number][0].name} fold {number % k + 1}/{k}")
     return [list(scores[i * k:(i + 1) * k]) for i in range(len(candidates))]
 
 
@@ -189,6 +198,7 @@ def select(
     seed: int = 1,
     hyperparameters: Mapping[str, Any] | None = None,
     jobs: int = 1,
+    label: str = "recognizer",
 ) -> Selection:
     """Choose a candidate on ``rows`` (default every row) by successive halving and the
     one-standard-error rule (module docstring).
@@ -209,6 +219,8 @@ def select(
         The study's hyperparameter sections, under each candidate's own.
     jobs : int
         Worker processes for the folds (the choice does not depend on it).
+    label : str
+        The job its progress lines name (``"<label> round 1/3: fit 4/60 done ..."``).
     """
     if not candidates:
         raise ValueError("no candidate to choose from")
@@ -220,7 +232,8 @@ def select(
     rounds: list[dict[str, Any]] = []
     for number, n_rows in enumerate(schedule):
         subset = np.sort(order[:n_rows])
-        scores = _cross_validate(matrices, labels, subset, alive, folds, seed, hyperparameters, jobs)
+        scores = _cross_validate(matrices, labels, subset, alive, folds, seed, hyperparameters, jobs,
+                                 f"{label} round {number + 1}/{len(schedule)}")
         means = [float(np.mean(s)) for s in scores]
         best = int(np.argmax(means))
         LOG.info("round %d of %d: %d candidates on %d rows; best %s %.4f", number + 1, len(schedule), len(alive),
@@ -280,17 +293,20 @@ def nested_estimate(
     (:func:`cloudsig.learning.metrics.significance.mean_estimate`), each fold's accuracy and choice.
     """
     from cloudsig.learning.model_selection.folds import make_folds
+    from cloudsig.progress import Progress
 
     labels = np.asarray(list(y)).astype(str)
     by_name = {c.name: c for c in candidates}
     fold_results = []
-    for train, test in make_folds(labels, n_folds=outer_folds, seed=seed + 1)[0]:
-        inner = select(matrices, labels, candidates, rows=train, seed=seed, jobs=jobs, **selection)
+    outer = make_folds(labels, n_folds=outer_folds, seed=seed + 1)[0]
+    progress = Progress("recognizer nested estimate", len(outer), "outer fold", logger=LOG)
+    for number, (train, test) in enumerate(outer, 1):
+        inner = select(matrices, labels, candidates, rows=train, seed=seed, jobs=jobs,
+                       label=f"recognizer outer fold {number}/{len(outer)}", **selection)
         accuracy = _fold_accuracy(matrices[by_name[inner.chosen].vector], labels, train, test,
                                   by_name[inner.chosen], selection.get("hyperparameters"), seed)
         fold_results.append({"accuracy": accuracy, "chosen": inner.chosen, "test_rows": int(len(test))})
-        LOG.info("outer fold %d of %d: chose %s, %.4f on its %d held-out rows", len(fold_results), outer_folds,
-                 inner.chosen, accuracy, len(test))
+        progress.step(f"chose {inner.chosen}, {accuracy:.4f} on its {len(test)} held-out rows")
     from cloudsig.learning.metrics.significance import mean_estimate, test_train_ratio
 
     estimate = mean_estimate([f["accuracy"] for f in fold_results], test_train_ratio(outer_folds))
