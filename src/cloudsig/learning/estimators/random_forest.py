@@ -16,12 +16,12 @@ from numpy.typing import NDArray
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from cloudsig.learning.estimators.random_tree import (
-    _SMALL,
-    RandomTree,
-    _column_ranks,
-    _nominal_sizes,
-    _weights,
+from cloudsig.learning.estimators.contingency import WEKA_SMALL
+from cloudsig.learning.estimators.random_tree import RandomTree
+from cloudsig.learning.estimators.tree_inputs import (
+    column_ranks,
+    instance_weights,
+    nominal_sizes,
     weka_k_value,
 )
 
@@ -92,12 +92,12 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         self.classes_, y_idx = np.unique(y, return_inverse=True)
         y_idx = y_idx.astype(np.intp)
         n, n_attr = X.shape
-        w = _weights(sample_weight, n)
+        w = instance_weights(sample_weight, n)
         p = w / w.sum()
         self.k_ = self._k(n_attr)
-        nominal = _nominal_sizes(X, self.nominal_features, self.nominal_values)
+        nominal = nominal_sizes(X, self.nominal_features, self.nominal_values)
         rng = np.random.default_rng(self.random_state)
-        ranks = _column_ranks(X) if not np.isnan(X).any() else None  # once for all the trees
+        ranks = column_ranks(X) if not np.isnan(X).any() else None  # once for all the trees
         trees = []
         for _ in range(int(self.n_estimators)):
             counts = rng.multinomial(n, p)  # n draws with replacement, by weight; each weighs 1
@@ -124,7 +124,7 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         for tree in self.estimators_:
             sums += tree._proba_encoded(X)
         s = sums.sum(axis=1, keepdims=True)
-        return np.divide(sums, s, out=sums.copy(), where=np.abs(s) >= _SMALL)
+        return np.divide(sums, s, out=sums.copy(), where=np.abs(s) >= WEKA_SMALL)
 
     def predict(self, X: Any) -> NDArray:
         """Most probable class (the first on ties, as Weka's ``maxIndex``)."""
