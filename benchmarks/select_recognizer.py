@@ -95,7 +95,8 @@ def choose(rows: list[dict[str, Any]], faithful: str | None = None, alpha: float
     the pick, the best mean, the faithful candidate, the candidates significantly better than
     it, and a plain verdict.
     """
-    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
+    from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
+    from cloudsig.learning.metrics.uncertainty import one_standard_error_choice
 
     names = [row["candidate"] for row in rows]
     means = [float(row["accuracy"]) for row in rows]

@@ -26,7 +26,8 @@ def main() -> None:
     from cloudsig.learning.model_selection.folds import make_folds
     from cloudsig.learning.models import build_model
     from cloudsig.recognizer.training import recognizer_matrices, training_mask
-    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, holdout_paired_test, mean_estimate, test_train_ratio
+    from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest, holdout_paired_test
+    from cloudsig.learning.metrics.uncertainty import mean_estimate, test_train_ratio
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path)

@@ -19,7 +19,8 @@ from cloudsig.learning.analyses.ablation import (
     reference_setting,
     uniform_setting,
 )
-from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
+from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
+from cloudsig.learning.metrics.uncertainty import one_standard_error_choice
 
 RATIO = 1 / 9
 

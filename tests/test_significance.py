@@ -1,4 +1,4 @@
-"""cloudsig.learning.metrics.significance: corrected CV uncertainty, paired tests and the one-SE rule,
+"""cloudsig.learning.metrics.uncertainty and .paired_tests: corrected CV uncertainty, paired tests and the one-SE rule,
 checked by hand-computed cases, against scipy, and against Weka's own corrected tester."""
 
 from __future__ import annotations
@@ -13,16 +13,18 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from cloudsig.learning.metrics import significance as sig
-from cloudsig.learning.metrics.significance import (
-    Estimate,
+from cloudsig.learning.metrics import paired_tests, significance, uncertainty
+from cloudsig.learning.metrics.paired_tests import (
     McNemarTest,
     PairedTest,
-    binomial_standard_error,
     corrected_resampled_ttest,
+    mcnemar_test,
+)
+from cloudsig.learning.metrics.uncertainty import (
+    Estimate,
+    binomial_standard_error,
     corrected_variance_factor,
     fold_values,
-    mcnemar_test,
     mean_estimate,
     one_standard_error_choice,
 )
@@ -45,13 +47,13 @@ def _two_sided_p_df4(t: float) -> float:
 # The correction
 # --------------------------------------------------------------------------------------
 def test_ratio_and_variance_factor():
-    assert sig.test_train_ratio(10) == pytest.approx(1 / 9)
-    assert sig.test_train_ratio(2) == 1.0
+    assert uncertainty.test_train_ratio(10) == pytest.approx(1 / 9)
+    assert uncertainty.test_train_ratio(2) == 1.0
     assert corrected_variance_factor(100, 1 / 9) == pytest.approx(0.01 + 1 / 9)
     assert corrected_variance_factor(5, 0.0) == pytest.approx(0.2)
     for bad in (1, 0, 2.5, True):
         with pytest.raises(ValueError, match="n_folds"):
-            sig.test_train_ratio(bad)
+            uncertainty.test_train_ratio(bad)
     with pytest.raises(ValueError, match="ratio"):
         corrected_variance_factor(5, -0.1)
     with pytest.raises(ValueError, match="n must be"):
@@ -331,7 +333,7 @@ def test_verdicts_agree_with_wekas_paired_corrected_ttester(tmp_path):
               "similar": shared + 0.3 + rng.normal(0.0, 2.0, (runs, folds))}
     values = {name: np.round(v, 4) for name, v in values.items()}
     column = _write_experiment(tmp_path / "experiment.arff", values, n_train, n_test)
-    ratio = sig.test_train_ratio(folds)
+    ratio = uncertainty.test_train_ratio(folds)
     assert ratio == pytest.approx(n_test / n_train)  # what Weka computes from the two size columns
 
     ours = {s: corrected_resampled_ttest(values[s].ravel(), values["base"].ravel(), ratio) for s in _SCHEMES[1:]}
@@ -360,7 +362,7 @@ def test_the_hold_out_paired_test_pairs_by_object_with_mcnemars_p():
     2 * P(Bin(4, 1/2) <= 1) = 2 * 5/16 = 0.625."""
     a = np.array([1, 1, 1, 0, 1, 1, 1, 1, 0, 0], dtype=bool)
     b = np.array([0, 0, 0, 1, 1, 1, 1, 1, 0, 0], dtype=bool)
-    test = sig.holdout_paired_test(a, b, alpha=0.05)
+    test = paired_tests.holdout_paired_test(a, b, alpha=0.05)
     assert test.mean_difference == pytest.approx(0.2)
     assert test.standard_error == pytest.approx(math.sqrt(3.6) / 10)
     assert test.p_value == pytest.approx(0.625)
@@ -368,7 +370,7 @@ def test_the_hold_out_paired_test_pairs_by_object_with_mcnemars_p():
     assert (test.ci_low, test.ci_high) == pytest.approx((0.2 - half, 0.2 + half))
     assert not test.significant and test.n == 10 and "McNemar" in test.method
     with pytest.raises(ValueError, match="same objects"):
-        sig.holdout_paired_test(a, b[:5])
+        paired_tests.holdout_paired_test(a, b[:5])
 
 
 def test_a_claim_on_one_hold_out_split_is_not_tested_by_the_fold_test():
@@ -380,3 +382,9 @@ def test_a_claim_on_one_hold_out_split_is_not_tested_by_the_fold_test():
     with pytest.raises(Missing, match="one hold-out split"):
         rank_verdict({"a": np.array([0.8]), "b": np.array([0.7])}, "a", 0.25, 0.05)
     assert fold_test(np.array([0.8, 0.7, 0.9]), np.array([0.6, 0.7, 0.8]), 0.1, 0.05).n == 3
+
+
+def test_the_former_module_name_still_imports_every_name() -> None:
+    for name in significance.__all__:
+        module = paired_tests if name in paired_tests.__all__ else uncertainty
+        assert getattr(significance, name) is getattr(module, name)

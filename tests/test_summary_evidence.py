@@ -27,7 +27,7 @@ from cloudsig.reproduction.evidence import (
     superiority,
 )
 from cloudsig.learning.models import MODEL_NAMES
-from cloudsig.learning.metrics.significance import corrected_resampled_ttest
+from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
 
 FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
 VECTORS = (FP, GSP)

@@ -5,7 +5,7 @@ For every ``results/learning/runs/<vector>/<model>.json`` present in both result
 each run's accuracy with its standard error, the difference (second minus first), and the
 paired test: the corrected resampled t-test on the per-fold accuracies when both runs were
 cross-validated on the same folds, McNemar's exact test on the same test objects for a
-hold-out split (``cloudsig.learning.metrics.significance``). A Markdown table goes to stdout.
+hold-out split (``cloudsig.learning.metrics.paired_tests``). A Markdown table goes to stdout.
 
     .venv/bin/python tools/paired-runs.py BEFORE/results AFTER/results [--vectors gaussian_sinusoid_polynomial]
 """
@@ -23,7 +23,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from cloudsig.learning.metrics.significance import corrected_resampled_ttest, holdout_paired_test  # noqa: E402
+from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest, holdout_paired_test  # noqa: E402
 
 
 def _correct(path: Path) -> pd.Series:

@@ -109,7 +109,7 @@ def metric_intervals(frame: Any, metric: str,
     fold_col = FOLD_COLUMNS.get(metric)
     if fold_col is None or fold_col not in frame.columns or "test_train_ratio" not in frame.columns:
         return None
-    from cloudsig.learning.metrics.significance import mean_estimate
+    from cloudsig.learning.metrics.uncertainty import mean_estimate
 
     low, high = [], []
     for value, cell, ratio in zip(frame[metric], frame[fold_col], frame["test_train_ratio"]):

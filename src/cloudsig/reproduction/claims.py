@@ -20,7 +20,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from cloudsig.catalog.figures import MODEL_LABELS, describe
-from cloudsig.learning.metrics.significance import PairedTest, holdout_paired_test, mcnemar_test
+from cloudsig.learning.metrics.paired_tests import PairedTest, holdout_paired_test, mcnemar_test
 
 from .evidence import (
     CONTRADICTED,
@@ -122,7 +122,7 @@ def paired(r: RunResults, a: tuple[str, str], b: tuple[str, str], settings: Verd
     common folds, and McNemar's test on their per-object predictions as a second opinion (text;
     empty when the predictions are not in the run or the metric is not accuracy). On one
     hold-out split (a single fold) accuracies are paired by object instead
-    (:func:`~cloudsig.learning.metrics.significance.holdout_paired_test`, McNemar's p); other metrics
+    (:func:`~cloudsig.learning.metrics.paired_tests.holdout_paired_test`, McNemar's p); other metrics
     are then not tested."""
     fa, fb = r.folds(*a, metric=metric), r.folds(*b, metric=metric)
     if min(fa.size, fb.size) < 2 and metric == "accuracy":  # one hold-out split: pair by object

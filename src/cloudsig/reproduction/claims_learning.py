@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from cloudsig.catalog.figures import MODEL_FAMILIES, VECTOR_SHORT
-from cloudsig.learning.metrics.significance import mean_estimate
+from cloudsig.learning.metrics.uncertainty import mean_estimate
 
 from .claims import (
     Outcome,

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from cloudsig.learning.metrics.significance import PairedTest, corrected_resampled_ttest
+from cloudsig.learning.metrics.paired_tests import PairedTest, corrected_resampled_ttest
 
 from .inputs import Missing
 
@@ -161,7 +161,7 @@ def fold_test(a: Any, b: Any, ratio: float, alpha: float) -> PairedTest:
 
     Raises :class:`~.inputs.Missing` (the claim is then "not tested", with the reason) when a
     side has fewer than two folds: one hold-out split is a single test set, with nothing to
-    resample (accuracies are then paired by object instead, :func:`cloudsig.learning.metrics.significance.holdout_paired_test`).
+    resample (accuracies are then paired by object instead, :func:`cloudsig.learning.metrics.paired_tests.holdout_paired_test`).
     """
     if min(np.size(a), np.size(b)) < 2:
         raise Missing("one hold-out split has no folds to pair (no corrected t-test; accuracies are paired "
@@ -215,7 +215,7 @@ def combine(verdicts: Iterable[str]) -> str:
 
 def binomial_standard_error_at(p: float, n: int = DISSERTATION_N) -> float:
     """The dissertation's own standard error of an accuracy ``p`` (a fraction) at its ``n``."""
-    from cloudsig.learning.metrics.significance import binomial_standard_error
+    from cloudsig.learning.metrics.uncertainty import binomial_standard_error
 
     return binomial_standard_error(min(max(p, 0.0), 1.0), n)
 
