@@ -186,11 +186,9 @@ def roc_standard_error(metrics: Mapping[str, Any]) -> float | None:
         return None
     values = [float(v) for rep in folds for v in (rep if isinstance(rep, Sequence) else [rep])
               if v is not None and math.isfinite(float(v))]
-    if len(values) < 2:
-        return None
-    from cloudsig.learning.metrics.significance import mean_estimate
+    from cloudsig.learning.metrics.uncertainty import fold_standard_error
 
-    return float(mean_estimate(values, float(ratio)).standard_error)
+    return fold_standard_error(values, float(ratio))
 
 
 def _tree_cell(metrics: Mapping[str, Any], key: str, kind: str) -> str:

@@ -18,6 +18,8 @@ NOT_STORED = "not stored (the model file predates model cards)"
 
 #: The coverage of the card's accuracy interval (the runs' ``accuracy_ci_*`` are 95 % intervals).
 INTERVAL_LEVEL = 0.95
+#: Its ``alpha`` (``1 - alpha`` coverage), as the runs' intervals take it.
+INTERVAL_ALPHA = 0.05
 
 
 def accuracy_uncertainty(best: Mapping[str, Any], protocol: str) -> dict[str, Any]:
@@ -26,30 +28,29 @@ def accuracy_uncertainty(best: Mapping[str, Any], protocol: str) -> dict[str, An
 
     The entry's own ``accuracy_ci_low`` / ``accuracy_ci_high`` / ``accuracy_se_method`` where it
     carries them (the run's metrics wrote them); else they are rebuilt from ``accuracy_se`` as the
-    run made them: cross-validation, the t interval with ``k r - 1`` degrees of freedom over the
+    run made them (:func:`cloudsig.learning.metrics.uncertainty.clipped_interval`):
+    cross-validation, the t interval with ``k r - 1`` degrees of freedom over the
     ``fold_accuracies`` (Nadeau-Bengio corrected); hold-out, the normal interval of the binomial
     error over the test objects (``fold_sizes``); both centred on the accuracy, clipped to [0, 1].
     """
     se = best.get("accuracy_se")
     if se is None or not math.isfinite(float(se)):
         return {}
-    from scipy import stats
+    from cloudsig.learning.metrics.uncertainty import clipped_interval
 
     accuracy, se = float(best["accuracy"]), float(se)
     out: dict[str, Any] = {"accuracy_se": se}
     folds = [a for rep in best.get("fold_accuracies") or [] for a in rep]
     if protocol == "cv":
-        half = float(stats.t.ppf(0.5 + INTERVAL_LEVEL / 2, len(folds) - 1)) * se if len(folds) > 1 else math.nan
+        rebuilt = clipped_interval(accuracy, se, len(folds), INTERVAL_ALPHA)
         method = f"corrected resampled (Nadeau-Bengio) over {len(folds) or 'the'} folds"
     else:
-        half = float(stats.norm.ppf(0.5 + INTERVAL_LEVEL / 2)) * se
+        rebuilt = clipped_interval(accuracy, se, None, INTERVAL_ALPHA)
         n_test = sum(int(n) for rep in best.get("fold_sizes") or [] for n in rep)
         method = f"binomial over the {n_test} test objects" if n_test else "binomial over the test objects"
     low, high = best.get("accuracy_ci_low"), best.get("accuracy_ci_high")
-    out["accuracy_ci_low"] = float(low) if low is not None else (
-        max(0.0, accuracy - half) if math.isfinite(half) else math.nan)
-    out["accuracy_ci_high"] = float(high) if high is not None else (
-        min(1.0, accuracy + half) if math.isfinite(half) else math.nan)
+    out["accuracy_ci_low"] = float(low) if low is not None else rebuilt[0]
+    out["accuracy_ci_high"] = float(high) if high is not None else rebuilt[1]
     out["accuracy_se_method"] = str(best.get("accuracy_se_method") or method)
     return out
 

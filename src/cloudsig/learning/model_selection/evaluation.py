@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy import stats
 from threadpoolctl import threadpool_limits
 
 from cloudsig.catalog.models import MODELS as CATALOG_MODELS
@@ -288,14 +287,18 @@ def accuracy_uncertainty(
     spread; the t interval (``k r - 1`` degrees of freedom) is centred on the run's accuracy. Hold-out: the binomial standard error over the test objects (one split gives no
     spread of folds) and the normal interval, clipped to [0, 1].
     """
-    from cloudsig.learning.metrics.significance import binomial_standard_error, mean_estimate
+    from cloudsig.learning.metrics.uncertainty import (
+        binomial_standard_error,
+        clipped_interval,
+        mean_estimate,
+    )
 
     if problem.holdout:
         n_test = int(sum(sum(s) for s in fold_sizes))
         se = binomial_standard_error(accuracy, n_test)
-        z = float(stats.norm.ppf(1 - alpha / 2))
-        return {"accuracy_se": se, "accuracy_ci_low": max(0.0, accuracy - z * se),
-                "accuracy_ci_high": min(1.0, accuracy + z * se), "accuracy_alpha": alpha,
+        low, high = clipped_interval(accuracy, se, None, alpha)
+        return {"accuracy_se": se, "accuracy_ci_low": low, "accuracy_ci_high": high,
+                "accuracy_alpha": alpha,
                 "accuracy_se_method": f"binomial over the {n_test} test objects",
                 "test_train_ratio": n_test / max(len(problem.fit_rows), 1)}
     n_test = sum(len(te) for rep in problem.splits for _, te in rep)
@@ -303,9 +306,9 @@ def accuracy_uncertainty(
     ratio = n_test / n_train
     values = [a for rep in fold_accuracies for a in rep]
     se = mean_estimate(values, ratio, alpha).standard_error
-    half = float(stats.t.ppf(1 - alpha / 2, len(values) - 1)) * se if len(values) > 1 else float("nan")
-    return {"accuracy_se": se, "accuracy_ci_low": max(0.0, accuracy - half),
-            "accuracy_ci_high": min(1.0, accuracy + half), "accuracy_alpha": alpha,
+    low, high = clipped_interval(accuracy, se, len(values), alpha)
+    return {"accuracy_se": se, "accuracy_ci_low": low, "accuracy_ci_high": high,
+            "accuracy_alpha": alpha,
             "accuracy_se_method": f"corrected resampled (Nadeau-Bengio) over {len(values)} folds",
             "test_train_ratio": ratio}
 
@@ -315,14 +318,13 @@ def roc_interval(fold_rocs: Sequence[Sequence[float]], ratio: float, roc: float,
     """The ``1 - alpha`` interval of a run's weighted ROC area from its per-fold areas (the
     corrected variance of :func:`accuracy_uncertainty`); NaN for a hold-out run (one split) or
     when a fold has no area (too few classes in it)."""
-    from cloudsig.learning.metrics.significance import mean_estimate
+    from cloudsig.learning.metrics.uncertainty import clipped_interval, fold_standard_error
 
     values = [v for rep in fold_rocs for v in rep]
     if holdout or len(values) < 2 or not np.all(np.isfinite(values)):
         return {"weighted_roc_auc_ci_low": float("nan"), "weighted_roc_auc_ci_high": float("nan")}
-    se = mean_estimate(values, ratio, alpha).standard_error
-    half = float(stats.t.ppf(1 - alpha / 2, len(values) - 1)) * se
-    return {"weighted_roc_auc_ci_low": max(0.0, roc - half), "weighted_roc_auc_ci_high": min(1.0, roc + half)}
+    low, high = clipped_interval(roc, fold_standard_error(values, ratio), len(values), alpha)
+    return {"weighted_roc_auc_ci_low": low, "weighted_roc_auc_ci_high": high}
 
 
 def run_model(

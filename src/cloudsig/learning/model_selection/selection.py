@@ -176,13 +176,13 @@ def _cross_validate(
 
 def corrected_standard_error(fold_accuracies: Sequence[float], n_folds: int) -> float:
     """The Nadeau-Bengio corrected standard error of a k-fold mean, the project's standard for
-    fold-based accuracies (:func:`cloudsig.learning.metrics.significance.mean_estimate`); 0 for a
-    single fold."""
-    from cloudsig.learning.metrics.significance import mean_estimate, test_train_ratio
+    fold-based accuracies (:func:`cloudsig.learning.metrics.uncertainty.fold_standard_error`); 0
+    for a single fold."""
+    from cloudsig.learning.metrics.uncertainty import fold_standard_error, test_train_ratio
 
     if len(fold_accuracies) < 2:
         return 0.0
-    return float(mean_estimate(fold_accuracies, test_train_ratio(n_folds)).standard_error)
+    return fold_standard_error(list(fold_accuracies), test_train_ratio(n_folds))
 
 
 def select(
