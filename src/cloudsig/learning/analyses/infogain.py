@@ -26,6 +26,7 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from cloudsig.learning.analyses.impact import GROUP_ORDER, attribute_descriptor, attribute_group
+from cloudsig.learning.estimators.contingency import LN2, xlogx
 
 __all__ = [
     "entropy_bits",
@@ -35,26 +36,19 @@ __all__ = [
     "mdl_cut_points",
 ]
 
-_LN2 = math.log(2.0)
-
-
-def _xlogx(x: NDArray[np.float64]) -> NDArray[np.float64]:
-    out = np.zeros_like(x, dtype=np.float64)
-    pos = x > 0
-    out[pos] = x[pos] * np.log(x[pos])
-    return out
-
-
 def entropy_bits(counts: NDArray[np.floating]) -> NDArray[np.float64] | float:
     """Entropy in bits of class-count vectors along the last axis.
 
     Weka's ``ContingencyTables.entropy``: ``(N log N - sum c log c) / (N ln 2)``; 0 when N = 0.
+    The sums are numpy's (pairwise), not Weka's in-order loops of
+    :mod:`cloudsig.learning.estimators.contingency`: with the study's 50 classes the two differ
+    in the last bits, and the stored rankings were made with these.
     """
     c = np.asarray(counts, dtype=np.float64)
     tot = c.sum(axis=-1)
-    num = _xlogx(tot) - _xlogx(c).sum(axis=-1)
+    num = xlogx(tot) - xlogx(c).sum(axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
-        ent = np.where(tot > 0, num / (np.where(tot > 0, tot, 1.0) * _LN2), 0.0)
+        ent = np.where(tot > 0, num / (np.where(tot > 0, tot, 1.0) * LN2), 0.0)
     return float(ent) if ent.ndim == 0 else ent
 
 
@@ -63,8 +57,8 @@ def _conditional_entropy(table: NDArray[np.float64]) -> float:
     total = table.sum()
     if total <= 0:
         return 0.0
-    val = _xlogx(table).sum() - _xlogx(table.sum(axis=1)).sum()
-    return float(-val / (total * _LN2))
+    val = xlogx(table).sum() - xlogx(table.sum(axis=1)).sum()
+    return float(-val / (total * LN2))
 
 
 def _fayyad_irani_accept(
