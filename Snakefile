@@ -28,45 +28,37 @@ include: "workflow/rules/recognizer.smk"
 include: "workflow/rules/reports.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
-
-
-onstart:
-    release_default_job_rate_limit(workflow)
-    record_progress_plan()
-
-
-onsuccess:
-    print(run_summary_line())
+include: "workflow/rules/hooks.smk"
 
 
 rule all:
     default_target: True
     input:
-        dataset_targets(),
-        feature_targets(),
-        learning_targets(),
-        figure_targets(),
-        stability_targets(),
-        ablation_targets(),
-        recognizer_targets(),
+        TARGETS["dataset"],
+        TARGETS["features"],
+        TARGETS["learning"],
+        TARGETS["figures"],
+        TARGETS["stability"],
+        TARGETS["ablation"],
+        TARGETS["recognizer"],
 
 
 rule matrices:
     input:
-        feature_targets(),
+        TARGETS["features"],
 
 
 rule learning:
     input:
-        learning_targets(),
+        TARGETS["learning"],
 
 
 rule figures:
     input:
-        figure_targets(),
+        TARGETS["figures"],
 
 
 rule reports:
     input:
-        stability_targets(),
-        ablation_targets(),
+        TARGETS["stability"],
+        TARGETS["ablation"],

@@ -7,7 +7,16 @@
 #   five example objects (config figures.example_objects); 4.64-4.66 symmetry; 5.1-5.9 model
 #   comparisons; 5.10-5.17 attribute subtraction / singleton training; X.1 confusion matrices,
 #   X.2 invariance. Tables 3.1, 4.1, 4.2, 4.3, 5.1 go to results/tables/ (CSV, Markdown, HTML).
-# Their input functions and output helpers are in common.smk ("Figures and tables").
+# What each rule reads and writes is planned by cloudsig.plan.figures (from the figure
+# catalogue, cloudsig.catalog.figures); reported() (common.smk) marks its files for the report.
+
+from cloudsig.catalog import figures as figcat
+from cloudsig.catalog.descriptors import DESCRIPTOR_NAMES as FIG_DESCRIPTORS
+
+#: The input functions and params of the Chapter 4 examples (they wait for the manifest).
+EXAMPLES = figplan.ExampleInputs(manifest, FIG_SLOTS, LAYOUT)
+FIG_MODEL_SPECS = figcat.model_figures(MODELS)
+FIG_IMPACT_SPECS = figcat.impact_figures(VECTORS)
 
 
 # ------------------------------------------------------------------ Chapter 3: Figures 3.1-3.3
@@ -18,12 +27,12 @@ rule fig_dataset:
         manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        class_png=figure_files("instances_per_class")["png"],
-        class_pdf=figure_files("instances_per_class")["pdf"],
-        size_png=figure_files("instances_per_size_class")["png"],
-        size_pdf=figure_files("instances_per_size_class")["pdf"],
-        symmetry_png=figure_files("instances_per_symmetry")["png"],
-        symmetry_pdf=figure_files("instances_per_symmetry")["pdf"],
+        class_png=reported(figplan.figure_files("instances_per_class"))["png"],
+        class_pdf=reported(figplan.figure_files("instances_per_class"))["pdf"],
+        size_png=reported(figplan.figure_files("instances_per_size_class"))["png"],
+        size_pdf=reported(figplan.figure_files("instances_per_size_class"))["pdf"],
+        symmetry_png=reported(figplan.figure_files("instances_per_symmetry"))["png"],
+        symmetry_pdf=reported(figplan.figure_files("instances_per_symmetry"))["pdf"],
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -46,13 +55,13 @@ rule fig_dataset:
 
 rule fig_views:
     input:
-        unpack(fig_example_inputs("cloud")),
+        unpack(EXAMPLES.clouds),
     output:
-        **_example_outputs("views", "views", "Figures 4.2-4.6: views and bounding box"),
+        **reported(figplan.example_files("views", "views", "Figures 4.2-4.6: views and bounding box", FIG_SLOTS)),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
-        examples=fig_example_params,
+        examples=EXAMPLES.params,
     log:
         log_path("figures", "fig_views"),
     resources:
@@ -67,14 +76,14 @@ rule fig_views:
 
 rule fig_distributions:
     input:
-        unpack(fig_example_inputs("features")),
+        unpack(EXAMPLES.features),
     output:
-        **_example_outputs("distribution", "distributions", "Figures 4.8-4.58: shape distributions",
-                           FIG_DESCRIPTORS),
+        **reported(figplan.example_files("distribution", "distributions", "Figures 4.8-4.58: shape distributions",
+                                         FIG_SLOTS, FIG_DESCRIPTORS)),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
-        examples=fig_example_params,
+        examples=EXAMPLES.params,
         descriptors=list(FIG_DESCRIPTORS),
     log:
         log_path("figures", "fig_distributions"),
@@ -90,13 +99,13 @@ rule fig_distributions:
 
 rule fig_poly:
     input:
-        unpack(_poly_inputs),
+        unpack(EXAMPLES.clouds_and_features),
     output:
-        **_example_outputs("poly", "poly", "Figures 4.59-4.63: Poly(5,5) surfaces"),
+        **reported(figplan.example_files("poly", "poly", "Figures 4.59-4.63: Poly(5,5) surfaces", FIG_SLOTS)),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
-        examples=fig_example_params,
+        examples=EXAMPLES.params,
     log:
         log_path("figures", "fig_poly"),
     resources:
@@ -111,19 +120,19 @@ rule fig_poly:
 
 rule fig_symmetry:
     input:
-        cloud=lambda w: LAYOUT.cloud.format(object=fig_symmetry_object()),
-        features=lambda w: LAYOUT.features.format(object=fig_symmetry_object()),
+        cloud=EXAMPLES.symmetry_cloud,
+        features=EXAMPLES.symmetry_features,
     output:
-        directions_png=figure_files("symmetry_directions")["png"],
-        directions_pdf=figure_files("symmetry_directions")["pdf"],
-        symmetric_png=figure_files("symmetric_direction")["png"],
-        symmetric_pdf=figure_files("symmetric_direction")["pdf"],
-        nonsymmetric_png=figure_files("nonsymmetric_direction")["png"],
-        nonsymmetric_pdf=figure_files("nonsymmetric_direction")["pdf"],
+        directions_png=reported(figplan.figure_files("symmetry_directions"))["png"],
+        directions_pdf=reported(figplan.figure_files("symmetry_directions"))["pdf"],
+        symmetric_png=reported(figplan.figure_files("symmetric_direction"))["png"],
+        symmetric_pdf=reported(figplan.figure_files("symmetric_direction"))["pdf"],
+        nonsymmetric_png=reported(figplan.figure_files("nonsymmetric_direction"))["png"],
+        nonsymmetric_pdf=reported(figplan.figure_files("nonsymmetric_direction"))["pdf"],
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
-        title=lambda w: f"{manifest()[fig_symmetry_object()]['class'].replace('_', ' ')} ({fig_symmetry_object()})",
+        title=EXAMPLES.symmetry_title,
     log:
         log_path("figures", "fig_symmetry"),
     resources:
@@ -143,13 +152,7 @@ rule fig_models:
     input:
         summary=LAYOUT.learning_summary,
     output:
-        png=[
-            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("models"),
-                   category="Chapter 5: learning", subcategory="Figures 5.1-5.9: model comparison",
-                   labels={"figure": s["number"], "title": s["title"]})
-            for s in FIG_MODEL_SPECS
-        ],
-        pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_MODEL_SPECS],
+        **reported(figplan.spec_files(FIG_MODEL_SPECS, "models", "Figures 5.1-5.9: model comparison", ["title"])),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -171,14 +174,8 @@ rule fig_impact:
     input:
         tables=list(dict.fromkeys(LAYOUT.impact_table.format(**s) for s in FIG_IMPACT_SPECS)),
     output:
-        png=[
-            report(f"{figcat.figure_stem(s['number'], s['name'])}.png", caption=_caption("impact"),
-                   category="Chapter 5: learning", subcategory="Figures 5.10-5.17: feature impact",
-                   labels={"figure": s["number"], "analysis": s["analysis"], "vector": s["vector"],
-                           "metric": s["metric"]})
-            for s in FIG_IMPACT_SPECS
-        ],
-        pdf=[f"{figcat.figure_stem(s['number'], s['name'])}.pdf" for s in FIG_IMPACT_SPECS],
+        **reported(figplan.spec_files(FIG_IMPACT_SPECS, "impact", "Figures 5.10-5.17: feature impact",
+                                      ["analysis", "vector", "metric"])),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -200,13 +197,7 @@ rule fig_confusion:
         best=LAYOUT.best_models,
         runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=MODELS),
     output:
-        png=[
-            report(f"{figcat.confusion_stem(v)}.png", caption=_caption("confusion"),
-                   category="Beyond the dissertation", subcategory="Confusion matrices",
-                   labels={"figure": figcat.CONFUSION_NUMBER, "vector": v})
-            for v in VECTORS
-        ],
-        pdf=[f"{figcat.confusion_stem(v)}.pdf" for v in VECTORS],
+        **reported(figplan.confusion_files(VECTORS)),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -228,7 +219,7 @@ rule fig_invariance:
     input:
         report=LAYOUT.invariance,
     output:
-        **figure_files("invariance"),
+        **reported(figplan.figure_files("invariance")),
     params:
         code=code_digest("figures"),
         style=FIG_STYLE,
@@ -251,7 +242,7 @@ rule table_classes:
     input:
         manifest=LAYOUT.manifest,
     output:
-        **_table("classes"),
+        **reported(figplan.table_files("classes")),
     params:
         code=code_digest("figures"),
         synthetic=SYNTHETIC,
@@ -269,12 +260,12 @@ rule table_classes:
 
 rule table_bounding_boxes:
     input:
-        unpack(fig_example_inputs("features")),
+        unpack(EXAMPLES.features),
     output:
-        **_table("bounding_boxes"),
+        **reported(figplan.table_files("bounding_boxes")),
     params:
         code=code_digest("figures"),
-        examples=fig_example_params,
+        examples=EXAMPLES.params,
     log:
         log_path("figures", "table_bounding_boxes"),
     resources:
@@ -292,11 +283,11 @@ rule table_size_classes:
         manifest=LAYOUT.manifest,
         feature_batches=feature_batch_indexes(),
     output:
-        **_table("size_classes"),
+        **reported(figplan.table_files("size_classes")),
     params:
         code=code_digest("figures"),
         thresholds=config["size_classes"]["thresholds_cm3"],
-        preferred=lambda w: list(fig_example_objects().values()),
+        preferred=EXAMPLES.object_ids,
     log:
         log_path("figures", "table_size_classes"),
     resources:
@@ -313,7 +304,7 @@ rule table_feature_vectors:
     input:
         matrices=expand(LAYOUT.matrix(), vector=VECTORS),
     output:
-        **_table("feature_vectors"),
+        **reported(figplan.table_files("feature_vectors")),
     params:
         code=code_digest("figures"),
         vectors=VECTORS,
@@ -333,7 +324,7 @@ rule table_decision_trees:
     input:
         runs=expand(LAYOUT.run_metrics, vector=VECTORS, model=["tree"]),
     output:
-        **_table("decision_trees"),
+        **reported(figplan.table_files("decision_trees")),
     params:
         code=code_digest("figures"),
         vectors=VECTORS,
