@@ -32,7 +32,7 @@ default-resources:
 # set from the benchmarks on the 2-core reference machine, docs/performance.md): twice the time
 # limit for the long single jobs, since cluster nodes are often slower or shared and a job
 # killed at its limit has to start over. A batch job asks for 5 minutes plus 2 s an object (at the
-# default 10 000 points; rules/common.smk batch_runtime), so a group of two batches of 25 run at
+# default 10 000 points; cloudsig.plan.objects.batch_runtime), so a group of two batches of 25 run at
 # once asks for about 2 x (5 + 1) minutes.
 set-resources:
   invariance_object:
