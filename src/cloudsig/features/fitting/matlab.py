@@ -43,15 +43,23 @@ feature vectors keep their 203/263 attributes.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import solver
 from .results import FitResult, _check_order
 from .sinusoid import _phase_wrap
-from .solver import BasisFn, DBasisFn, _Attempt, _finish, _prepare, _Scaled, _VarPro
+from .solver import (
+    BasisFn,
+    DBasisFn,
+    StartRule,
+    _Attempt,
+    _finish,
+    _prepare,
+    _run_starts,
+    _Scaled,
+    _VarPro,
+)
 
 #: MATLAB ``fit``'s MaxIter and MaxFunEvals (``fitoptions``' defaults for library models).
 MATLAB_MAX_ITER = 400
@@ -59,7 +67,7 @@ MATLAB_MAX_FUN_EVALS = 600
 
 
 # --------------------------------------------------------------------------------------------
-# The driver: one MATLAB start, MATLAB's budget
+# MATLAB's budget: one start, MaxIter and MaxFunEvals (the driver is solver._run_starts)
 # --------------------------------------------------------------------------------------------
 class _IterationCap:
     """``least_squares`` callback: stop after ``MATLAB_MAX_ITER`` iterations (MaxIter)."""
@@ -74,69 +82,22 @@ class _IterationCap:
             raise StopIteration
 
 
-def _run_matlab(
-    problem: _VarPro,
-    starts: Sequence[tuple[str, NDArray[np.float64]]],
-    lb: NDArray[np.float64],
-    ub: NDArray[np.float64],
-) -> tuple[_Attempt | None, int, list[str]]:
-    """Trust-region least squares from the first start with MATLAB's tolerances and budget.
-
-    The first start's result is kept whether it converged or ran out of iterations or
-    evaluations (MATLAB returns it, with a warning); a later start is tried only when an
-    earlier one raised or went non-finite.  Returns the attempt, the number of starts tried
-    and one log line per start.
-    """
-    from scipy.optimize import least_squares
-
-    log: list[str] = []
-    tried = 0
-    for label, start in starts:
-        tried += 1
-        theta0 = np.asarray(start, dtype=np.float64)
-        cap = _IterationCap(MATLAB_MAX_ITER)
-        try:
-            with np.errstate(all="ignore"):
-                res = least_squares(
-                    problem.fun,
-                    theta0,
-                    jac=problem.jac,
-                    bounds=(lb, ub),
-                    method="trf",
-                    ftol=solver.FTOL,
-                    xtol=solver.XTOL,
-                    gtol=solver.GTOL,
-                    max_nfev=MATLAB_MAX_FUN_EVALS,
-                    x_scale="jac",
-                    callback=cap,
-                )
-                theta = np.asarray(res.x, dtype=np.float64)
-                lin, cost, rank = problem.linear(theta)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError) as exc:
-            log.append(f"start {tried} ({label}): raised {type(exc).__name__}: {exc}")
-            continue
-        if not (np.isfinite(theta).all() and np.isfinite(lin).all() and math.isfinite(cost)):
-            log.append(f"start {tried} ({label}): non-finite result")
-            continue
-        if res.status == -2:
-            why = f"MaxIter ({MATLAB_MAX_ITER}) reached"
-        elif res.status == 0:
-            why = f"MaxFunEvals ({MATLAB_MAX_FUN_EVALS}) reached"
-        else:
-            why = solver._LSQ_STATUS.get(int(res.status), f"status {res.status}")
-        log.append(f"start {tried} ({label}): {why} after {res.nfev} evaluations")
-        converged = res.status > 0
-        info = f"start {tried} ({label})" + ("" if converged else f", {why}")
-        return _Attempt(theta, lin, cost, converged, rank, problem.n_lin, info), tried, log
-    return None, tried, log
-
-
-def _inside(theta: NDArray[np.float64], lb: NDArray[np.float64], ub: NDArray[np.float64]) -> NDArray:
-    """A start point moved strictly inside the bounds (``least_squares`` needs a feasible one)."""
-    with np.errstate(invalid="ignore"):  # an infinite bound stays infinite
-        lo = np.where(np.isfinite(lb), lb + 1e-10 * np.maximum(1.0, np.abs(lb)), -np.inf)
-        hi = np.where(np.isfinite(ub), ub - 1e-10 * np.maximum(1.0, np.abs(ub)), np.inf)
-    return np.clip(theta, lo, hi)
+def _matlab_rule() -> StartRule:
+    """MATLAB ``fit``'s way through the start points (:class:`~.solver.StartRule`), from this
+    module's budget at call time: the first start's result is kept whether it converged or ran
+    out of iterations (the cap's stop) or evaluations (MATLAB returns it, with a warning); a
+    later start is tried only when an earlier one raised or went non-finite."""
+    return StartRule(
+        max_nfev=MATLAB_MAX_FUN_EVALS,
+        total_nfev=math.inf,
+        callback=lambda: _IterationCap(MATLAB_MAX_ITER),
+        first_finite=True,
+        callback_stop_converges=False,
+        status_text=((-2, f"MaxIter ({MATLAB_MAX_ITER}) reached"),
+                     (0, f"MaxFunEvals ({MATLAB_MAX_FUN_EVALS}) reached")),
+        nonfinite_status=False,
+        unconverged_info=True,
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -243,8 +204,7 @@ def fit_gauss_matlab(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
         ("even centres, width = 2 spacing", _gauss_even_start(data, n, 2.0)),
         ("even centres, width = spacing/2", _gauss_even_start(data, n, 0.5)),
     ]
-    starts = [(label, _inside(theta, lb, ub)) for label, theta in starts]
-    attempt, tried, log = _run_matlab(problem, starts, lb, ub)
+    attempt, tried, log = _run_starts(problem, starts, lb, ub, _matlab_rule())
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         b = at.theta[:n] * data.xrange
@@ -339,8 +299,7 @@ def fit_sin_matlab(x: ArrayLike, y: ArrayLike, order: int = 8) -> FitResult:
         ("half-integer cycles", math.pi * cycles / span),
         ("integer cycles", 2.0 * math.pi * cycles / span),
     ]
-    starts = [(label, _inside(theta, lb, ub)) for label, theta in starts]
-    attempt, tried, log = _run_matlab(problem, starts, lb, ub)
+    attempt, tried, log = _run_starts(problem, starts, lb, ub, _matlab_rule())
 
     def convert(at: _Attempt) -> NDArray[np.float64]:
         alpha, beta = at.lin[0::2] * data.yscale, at.lin[1::2] * data.yscale

@@ -9,7 +9,9 @@ separable least squares (``REFERENCE-NOTES.md``, "Curve fitting").
 * input checks and the internal scaling ``u = x / (x range)``, ``v = y / max |y|``
   (``_Scaled``, ``_prepare``);
 * variable projection (``_VarPro``: the projected residual and its Golub-Pereyra Jacobian);
-* the multi-start driver (``_run_starts``) with its stall monitor (``_StallMonitor``);
+* the multi-start driver (``_run_starts``, one for both fit styles: ``StartRule``) with its
+  stall monitor (``_StallMonitor``) and the start points' move inside the bounds
+  (``_inside_bounds``);
 * ``_finish``: the attempt kept, converted to a :class:`~.results.FitResult` with its status
   and message.
 """
@@ -317,10 +319,53 @@ class _StallMonitor:
             raise StopIteration
 
 
-def _clip_inside(theta: NDArray, lb: NDArray, ub: NDArray) -> NDArray:
-    """Clip a start point into the box, a hair inside so ``least_squares`` accepts it."""
-    span = ub - lb
-    return np.clip(theta, lb + 1e-10 * span, ub - 1e-10 * span)
+def _inside_bounds(theta: NDArray, lb: NDArray, ub: NDArray) -> NDArray:
+    """A start point moved a hair inside its bounds (``least_squares`` needs a strictly
+    feasible one): 1e-10 of the box's width from a bound where both are finite (the default
+    fits), else 1e-10 of ``max(1, |bound|)`` from a finite bound (MATLAB's half-open bounds);
+    an infinite bound stays infinite."""
+    both = np.isfinite(lb) & np.isfinite(ub)
+    with np.errstate(invalid="ignore"):
+        span = ub - lb
+        lo = np.where(both, lb + 1e-10 * span,
+                      np.where(np.isfinite(lb), lb + 1e-10 * np.maximum(1.0, np.abs(lb)), -np.inf))
+        hi = np.where(both, ub - 1e-10 * span,
+                      np.where(np.isfinite(ub), ub - 1e-10 * np.maximum(1.0, np.abs(ub)), np.inf))
+    return np.clip(theta, lo, hi)
+
+
+@dataclass(frozen=True)
+class StartRule:
+    """How :func:`_run_starts` goes through its start points.
+
+    The default fits try starts until one converges and keep the finite attempt of lowest
+    cost, within ``MAX_NFEV`` evaluations a start and ``TOTAL_NFEV`` in all, a stalled cost
+    counting as converged (:data:`WELL_POSED`). MATLAB's own fits (:mod:`.matlab`) keep the
+    first finite result, converged or not, with MATLAB's budget (``matlab.MATLAB_RULE``).
+    None reads the module's setting at call time.
+    """
+
+    max_nfev: int | None = None  # a start's evaluations (None: MAX_NFEV)
+    total_nfev: float | None = None  # all starts' together (None: TOTAL_NFEV)
+    #: a fresh ``least_squares`` callback per start (None: the stall monitor)
+    callback: Callable[[], Callable[[Any], None] | None] | None = None
+    #: the first finite attempt is the fit (MATLAB), instead of the best until one converges
+    first_finite: bool = False
+    #: a stop by the callback (status -2) is convergence (a stall), not a cap
+    callback_stop_converges: bool = True
+    #: status texts that replace :data:`_LSQ_STATUS`' for this rule
+    status_text: tuple[tuple[int, str], ...] = ()
+    #: the log line of a non-finite result names the optimizer's status
+    nonfinite_status: bool = True
+    #: an unconverged attempt's ``info`` says why
+    unconverged_info: bool = False
+
+
+WELL_POSED = StartRule()
+
+
+def _stall_monitor() -> _StallMonitor | None:
+    return _StallMonitor() if STALL_WINDOW > 0 else None
 
 
 def _run_starts(
@@ -328,28 +373,33 @@ def _run_starts(
     starts: Sequence[tuple[str, NDArray[np.float64]]],
     lb: NDArray[np.float64],
     ub: NDArray[np.float64],
+    rule: StartRule = WELL_POSED,
 ) -> tuple[_Attempt | None, int, list[str]]:
-    """Optimize from each start in turn until one converges with finite values.
+    """Optimize from each start in turn (moved inside the bounds), as ``rule`` says.
 
-    Each attempt may use ``MAX_NFEV`` residual evaluations and all attempts together
-    ``TOTAL_NFEV``; an attempt that raises, goes non-finite or exhausts its evaluations moves on
-    to the next start.  Returns the finite attempt of lowest cost (normally the converged one
-    that ended the search; an earlier unconverged attempt is kept only if it is better), the
-    number of starts tried and one log line per start.
+    With the default rule each attempt may use ``MAX_NFEV`` residual evaluations and all
+    attempts together ``TOTAL_NFEV``; an attempt that raises, goes non-finite or exhausts its
+    evaluations moves on to the next start, and the result is the finite attempt of lowest
+    cost (normally the converged one that ended the search; an earlier unconverged attempt is
+    kept only if it is better). With ``rule.first_finite`` the first finite attempt is the
+    result. Returns the attempt, the number of starts tried and one log line per start.
     """
     from scipy.optimize import least_squares
 
+    per_start = MAX_NFEV if rule.max_nfev is None else rule.max_nfev
+    remaining = TOTAL_NFEV if rule.total_nfev is None else rule.total_nfev
+    make_callback = _stall_monitor if rule.callback is None else rule.callback
+    texts = {**_LSQ_STATUS, **dict(rule.status_text)}
     best: _Attempt | None = None
     log: list[str] = []
     tried = 0
-    remaining = TOTAL_NFEV
     for label, start in starts:
         if remaining <= 0:
             break
         tried += 1
-        budget = min(MAX_NFEV, remaining)
-        theta0 = _clip_inside(np.asarray(start, dtype=np.float64), lb, ub)
-        monitor = _StallMonitor()
+        budget = min(per_start, remaining)
+        theta0 = _inside_bounds(np.asarray(start, dtype=np.float64), lb, ub)
+        callback = make_callback()
         solves_before = problem.n_solves
         try:
             with np.errstate(all="ignore"):
@@ -364,7 +414,7 @@ def _run_starts(
                     gtol=GTOL,
                     max_nfev=budget,
                     x_scale="jac",
-                    callback=monitor if STALL_WINDOW > 0 else None,
+                    callback=callback,
                 )
                 theta = np.asarray(res.x, dtype=np.float64)
                 lin, cost, rank = problem.linear(theta)
@@ -374,15 +424,19 @@ def _run_starts(
             continue
         remaining -= int(res.nfev)
         finite = bool(np.isfinite(theta).all() and np.isfinite(lin).all() and math.isfinite(cost))
-        why = _LSQ_STATUS.get(int(res.status), f"status {res.status}")
+        why = texts.get(int(res.status), f"status {res.status}")
         if not finite:
-            log.append(f"start {tried} ({label}): non-finite result ({why})")
+            reason = f" ({why})" if rule.nonfinite_status else ""
+            log.append(f"start {tried} ({label}): non-finite result{reason}")
             continue
         log.append(f"start {tried} ({label}): {why} after {res.nfev} evaluations")
-        converged = res.status > 0 or res.status == -2
-        attempt = _Attempt(
-            theta, lin, cost, converged, rank, problem.n_lin, f"start {tried} ({label})"
-        )
+        converged = res.status > 0 or (res.status == -2 and rule.callback_stop_converges)
+        info = f"start {tried} ({label})"
+        if rule.unconverged_info and not converged:
+            info += f", {why}"
+        attempt = _Attempt(theta, lin, cost, converged, rank, problem.n_lin, info)
+        if rule.first_finite:
+            return attempt, tried, log
         if best is None or attempt.cost < best.cost:
             best = attempt
         if converged:
