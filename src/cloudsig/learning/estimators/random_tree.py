@@ -80,6 +80,46 @@ class _Batch:
                        self.w[a:b], self.whole[i:i + 1], self.depth)
                 for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
 
+    def children(self, chosen: list[tuple[int, int, float, NDArray[np.float64]]],
+                 n_branches: NDArray[np.intp], child_ids: NDArray[np.intp], X: NDArray[np.float64],
+                 nominal_mask: NDArray[np.bool_]) -> _Batch:
+        """The batch of the children of the ``chosen`` nodes (place in this batch, attribute,
+        split point, branch shares; ``n_branches`` each, ids ``child_ids`` in order): each row
+        goes down its branch; a missing value goes down every branch with the branch's share
+        of its weight (none where the share is 0), after the child's known rows."""
+        seg_of = np.full(len(self.ids), -1, dtype=np.intp)
+        seg_of[[s for s, _, _, _ in chosen]] = np.arange(len(chosen))
+        first_child = np.concatenate([[0], np.cumsum(n_branches)[:-1]])
+        goes = seg_of[self.seg] >= 0
+        rows, c_of, wts = self.rows[goes], seg_of[self.seg[goes]], self.w[goes]
+        atts = np.array([a for _, a, _, _ in chosen], dtype=np.intp)[c_of]
+        values = X[rows, atts]
+        missing = np.isnan(values)
+        splits = np.array([p for _, _, p, _ in chosen])[c_of]
+        branch = np.where(nominal_mask[atts], np.nan_to_num(values, nan=0.0),
+                          values >= splits).astype(np.intp)
+        known = ~missing
+        child = [first_child[c_of[known]] + branch[known]]
+        c_rows, c_w = [rows[known]], [wts[known]]
+        if missing.any():
+            m_rows, m_c, m_w = rows[missing], c_of[missing], wts[missing]
+            reps = n_branches[m_c]
+            b = np.arange(int(reps.sum())) - np.repeat(np.cumsum(reps) - reps, reps)
+            m_c = np.repeat(m_c, reps)
+            share = np.concatenate([p for _, _, _, p in chosen])[first_child[m_c] + b]
+            down = share > 0
+            child.append((first_child[m_c] + b)[down])
+            c_rows.append(np.repeat(m_rows, reps)[down])
+            c_w.append((share * np.repeat(m_w, reps))[down])
+        child_seg = np.concatenate(child)
+        order = np.argsort(child_seg, kind="stable")  # a child's known rows, then its missing
+        seg = child_seg[order]
+        rows, w = np.concatenate(c_rows)[order], np.concatenate(c_w)[order]
+        not_whole = (w != np.round(w)).astype(np.float64)
+        fractional = np.bincount(seg, weights=not_whole, minlength=len(child_ids)) > 0
+        whole = np.repeat(self.whole[[s for s, _, _, _ in chosen]], n_branches) & ~fractional
+        return _Batch(child_ids, rows, seg, w, whole, self.depth + 1)
+
 
 class RandomTree(ClassifierMixin, BaseEstimator):
     """Weka 3.6's ``RandomTree -K k_value -M min_num`` (Section 5.2.1; see the module doc).
@@ -239,14 +279,13 @@ class RandomTree(ClassifierMixin, BaseEstimator):
                     chosen = [(int(i), *best)]
             if not chosen:
                 continue
-            # the children: their ids, and the rows and weights that go down to each
-            seg_of = np.full(n_seg, -1, dtype=np.intp)
+            # the children: their ids, then the rows and weights that go down to each
             n_branches = np.zeros(len(chosen), dtype=np.intp)
-            child_ids, child_depth = [], batch.depth + 1
+            child_ids: list[int] = []
             for c, (s, att, split, prop) in enumerate(chosen):
                 node = int(batch.ids[s])
                 nb = nominal[att] if att in nominal else 2
-                seg_of[s], n_branches[c] = c, nb
+                n_branches[c] = nb
                 feature[node], threshold[node], props[node] = att, split, prop
                 kids[node] = list(range(len(feature), len(feature) + nb))
                 child_ids.extend(kids[node])
@@ -257,38 +296,8 @@ class RandomTree(ClassifierMixin, BaseEstimator):
                 dists.extend(np.zeros(n_classes) for _ in range(nb))
                 empty.extend([False] * nb)
                 parent.extend([node] * nb)
-            first_child = np.concatenate([[0], np.cumsum(n_branches)[:-1]])
-            goes = seg_of[batch.seg] >= 0
-            rows, c_of, wts = batch.rows[goes], seg_of[batch.seg[goes]], batch.w[goes]
-            atts = np.array([a for _, a, _, _ in chosen], dtype=np.intp)[c_of]
-            values = X[rows, atts]
-            missing = np.isnan(values)
-            splits = np.array([p for _, _, p, _ in chosen])[c_of]
-            branch = np.where(nominal_mask[atts], np.nan_to_num(values, nan=0.0),
-                              values >= splits).astype(np.intp)
-            known = ~missing
-            child = [first_child[c_of[known]] + branch[known]]
-            c_rows, c_w = [rows[known]], [wts[known]]
-            if missing.any():  # a missing value goes down every branch with the branch's share
-                m_rows, m_c, m_w = rows[missing], c_of[missing], wts[missing]
-                reps = n_branches[m_c]
-                b = np.arange(int(reps.sum())) - np.repeat(np.cumsum(reps) - reps, reps)
-                m_c = np.repeat(m_c, reps)
-                share = np.concatenate([p for _, _, _, p in chosen])[first_child[m_c] + b]
-                down = share > 0
-                child.append((first_child[m_c] + b)[down])
-                c_rows.append(np.repeat(m_rows, reps)[down])
-                c_w.append((share * np.repeat(m_w, reps))[down])
-            child_seg = np.concatenate(child)
-            order = np.argsort(child_seg, kind="stable")  # a child's known rows, then its missing
-            c_seg = child_seg[order]
-            c_rows_a, c_w_a = np.concatenate(c_rows)[order], np.concatenate(c_w)[order]
-            n_child = len(child_ids)
-            not_whole = (c_w_a != np.round(c_w_a)).astype(np.float64)
-            fractional = np.bincount(c_seg, weights=not_whole, minlength=n_child) > 0
-            whole = np.repeat(batch.whole[[s for s, _, _, _ in chosen]], n_branches) & ~fractional
-            children = _Batch(np.asarray(child_ids, dtype=np.intp), c_rows_a, c_seg, c_w_a, whole,
-                              child_depth)
+            children = batch.children(chosen, n_branches, np.asarray(child_ids, dtype=np.intp), X,
+                                      nominal_mask)
             if by_level:
                 pending.append(children)
             else:
