@@ -263,7 +263,7 @@ def choose_attributes(
 
 
 def search_level(
-    X: NDArray[np.float64], ranks: NDArray[np.intp], rows: NDArray[np.intp],
+    X: NDArray[np.float64], ranks: NDArray[np.intp], big: np.int64, rows: NDArray[np.intp],
     seg: NDArray[np.intp], yr: NDArray[np.intp], wr: NDArray[np.int64],
     counts: NDArray[np.float64], total: NDArray[np.float64], active: NDArray[np.intp],
     k: int, rng: np.random.Generator, table: NDArray[np.float64],
@@ -271,9 +271,8 @@ def search_level(
     """Weka's split search for the ``active`` nodes of a level (rows ``rows`` of node ``seg``,
     contiguous; numeric data, no missing value, whole-number weights ``wr``): chosen attribute
     (-1: none with gain), split point and left share of each. The level's random orders come
-    from one ``rng.random`` call."""
+    from one ``rng.random`` call. ``big``: more than any rank (rows sort by node, then rank)."""
     n_attr = X.shape[1]
-    big = np.int64(ranks.max() + 1 if ranks.size else 1)
     n_act = len(active)
     present = counts[active] > 0
     code = np.cumsum(present, axis=1) - 1  # classes present, renumbered in order

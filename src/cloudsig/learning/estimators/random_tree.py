@@ -80,33 +80,31 @@ class _Batch:
                        self.w[a:b], self.whole[i:i + 1], self.depth)
                 for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
 
-    def children(self, chosen: list[tuple[int, int, float, NDArray[np.float64]]],
-                 n_branches: NDArray[np.intp], child_ids: NDArray[np.intp], X: NDArray[np.float64],
+    def children(self, split: _Splits, first_id: int, X: NDArray[np.float64],
                  nominal_mask: NDArray[np.bool_]) -> _Batch:
-        """The batch of the children of the ``chosen`` nodes (place in this batch, attribute,
-        split point, branch shares; ``n_branches`` each, ids ``child_ids`` in order): each row
-        goes down its branch; a missing value goes down every branch with the branch's share
-        of its weight (none where the share is 0), after the child's known rows."""
+        """The batch of the children of the nodes that ``split`` (their ids from ``first_id``
+        on, in order): each row goes down its branch; a missing value goes down every branch
+        with the branch's share of its weight (none where the share is 0), after the child's
+        known rows."""
         seg_of = np.full(len(self.ids), -1, dtype=np.intp)
-        seg_of[[s for s, _, _, _ in chosen]] = np.arange(len(chosen))
-        first_child = np.concatenate([[0], np.cumsum(n_branches)[:-1]])
+        seg_of[split.seg] = np.arange(len(split.seg))
+        first_child = np.concatenate([[0], np.cumsum(split.n_branches)[:-1]])
         goes = seg_of[self.seg] >= 0
         rows, c_of, wts = self.rows[goes], seg_of[self.seg[goes]], self.w[goes]
-        atts = np.array([a for _, a, _, _ in chosen], dtype=np.intp)[c_of]
+        atts = split.feature[c_of]
         values = X[rows, atts]
         missing = np.isnan(values)
-        splits = np.array([p for _, _, p, _ in chosen])[c_of]
         branch = np.where(nominal_mask[atts], np.nan_to_num(values, nan=0.0),
-                          values >= splits).astype(np.intp)
+                          values >= split.threshold[c_of]).astype(np.intp)
         known = ~missing
         child = [first_child[c_of[known]] + branch[known]]
         c_rows, c_w = [rows[known]], [wts[known]]
         if missing.any():
             m_rows, m_c, m_w = rows[missing], c_of[missing], wts[missing]
-            reps = n_branches[m_c]
+            reps = split.n_branches[m_c]
             b = np.arange(int(reps.sum())) - np.repeat(np.cumsum(reps) - reps, reps)
             m_c = np.repeat(m_c, reps)
-            share = np.concatenate([p for _, _, _, p in chosen])[first_child[m_c] + b]
+            share = split.props[first_child[m_c] + b]
             down = share > 0
             child.append((first_child[m_c] + b)[down])
             c_rows.append(np.repeat(m_rows, reps)[down])
@@ -115,10 +113,25 @@ class _Batch:
         order = np.argsort(child_seg, kind="stable")  # a child's known rows, then its missing
         seg = child_seg[order]
         rows, w = np.concatenate(c_rows)[order], np.concatenate(c_w)[order]
+        n_child = int(split.n_branches.sum())
         not_whole = (w != np.round(w)).astype(np.float64)
-        fractional = np.bincount(seg, weights=not_whole, minlength=len(child_ids)) > 0
-        whole = np.repeat(self.whole[[s for s, _, _, _ in chosen]], n_branches) & ~fractional
-        return _Batch(child_ids, rows, seg, w, whole, self.depth + 1)
+        fractional = np.bincount(seg, weights=not_whole, minlength=n_child) > 0
+        whole = np.repeat(self.whole[split.seg], split.n_branches) & ~fractional
+        return _Batch(first_id + np.arange(n_child, dtype=np.intp), rows, seg, w, whole,
+                      self.depth + 1)
+
+
+class _Splits:
+    """The nodes of a batch that split: their places in the batch, attributes, split points
+    (NaN for a nominal one), numbers of branches and branch shares (all nodes' in a row)."""
+
+    __slots__ = ("seg", "feature", "threshold", "n_branches", "props")
+
+    def __init__(self, seg: NDArray[np.intp], feature: NDArray[np.intp],
+                 threshold: NDArray[np.float64], n_branches: NDArray[np.intp],
+                 props: NDArray[np.float64]) -> None:
+        self.seg, self.feature, self.threshold = seg, feature, threshold
+        self.n_branches, self.props = n_branches, props
 
 
 class RandomTree(ClassifierMixin, BaseEstimator):
@@ -233,14 +246,12 @@ class RandomTree(ClassifierMixin, BaseEstimator):
         nominal_mask = np.zeros(n_attr, dtype=bool)
         nominal_mask[list(nominal)] = True
 
-        # the tree, node by node (a node's children get the next free ids when it splits)
-        feature: list[int] = [-1]
-        threshold: list[float] = [float("nan")]
-        kids: list[list[int]] = [[]]
-        props: list[NDArray[np.float64]] = [np.zeros(0)]
-        dists: list[NDArray[np.float64]] = [np.zeros(n_classes)]
-        empty: list[bool] = [False]
-        parent: list[int] = [-1]
+        # what each batch found, put together at the end (a node's children get the next free
+        # ids when it splits, so ids run in the order the nodes split)
+        seen: list[tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.bool_]]] = []
+        splits: list[tuple[NDArray[np.intp], _Splits, int]] = []  # (ids, splits, first child)
+        n_nodes = 1
+        big = np.int64(ranks.max() + 1 if by_level and ranks.size else 1)
 
         # nodes waiting to be grown, a batch at a time: a whole level (by level) or one node
         # (depth first, the first branch first); rows sorted by their node's place in the batch
@@ -255,63 +266,70 @@ class RandomTree(ClassifierMixin, BaseEstimator):
                                  minlength=n_seg * n_classes).reshape(n_seg, n_classes)
             total = counts.sum(axis=1)
             reached = np.bincount(batch.seg, minlength=n_seg) > 0
+            seen.append((batch.ids, counts, ~reached))
             pure = np.abs(counts.max(axis=1) - total) < WEKA_SMALL
             leaf = ~reached | (total < 2 * min_num) | pure
             if max_depth > 0 and batch.depth >= max_depth:
                 leaf[:] = True
-            for i, node in enumerate(batch.ids):
-                dists[node] = counts[i]
-                empty[node] = not reached[i]
             active = np.flatnonzero(~leaf)
-            # (place in the batch, attribute, split point, branch shares) of each node that splits
-            chosen: list[tuple[int, int, float, NDArray[np.float64]]] = []
-            if len(active) and by_level:
-                att, split, share = search_level(X, ranks, batch.rows, batch.seg, yr,
-                                                 batch.w.astype(np.int64), counts, total, active,
-                                                 k, rng, table)
-                chosen = [(int(s), int(a), float(p), np.array([sh, 1.0 - sh]))
-                          for s, a, p, sh in zip(active, att, split, share) if a >= 0]
-            elif len(active):
+            if not len(active):
+                continue
+            if by_level:
+                att, thr, share = search_level(X, ranks, big, batch.rows, batch.seg, yr,
+                                               batch.w.astype(np.int64), counts, total, active,
+                                               k, rng, table)
+                ok = att >= 0
+                if not ok.any():
+                    continue
+                share = share[ok]
+                split = _Splits(active[ok], att[ok], thr[ok], np.full(int(ok.sum()), 2, np.intp),
+                                np.column_stack([share, 1.0 - share]).ravel())
+            else:
                 (i,) = active  # one node per batch
                 best = search_node(X, batch.rows, yr, batch.w, counts[i], k, nominal, nominal_mask,
                                    rng, table if batch.whole[i] else None)
-                if best is not None:
-                    chosen = [(int(i), *best)]
-            if not chosen:
-                continue
-            # the children: their ids, then the rows and weights that go down to each
-            n_branches = np.zeros(len(chosen), dtype=np.intp)
-            child_ids: list[int] = []
-            for c, (s, att, split, prop) in enumerate(chosen):
-                node = int(batch.ids[s])
-                nb = nominal[att] if att in nominal else 2
-                n_branches[c] = nb
-                feature[node], threshold[node], props[node] = att, split, prop
-                kids[node] = list(range(len(feature), len(feature) + nb))
-                child_ids.extend(kids[node])
-                feature.extend([-1] * nb)
-                threshold.extend([float("nan")] * nb)
-                kids.extend([] for _ in range(nb))
-                props.extend(np.zeros(0) for _ in range(nb))
-                dists.extend(np.zeros(n_classes) for _ in range(nb))
-                empty.extend([False] * nb)
-                parent.extend([node] * nb)
-            children = batch.children(chosen, n_branches, np.asarray(child_ids, dtype=np.intp), X,
-                                      nominal_mask)
+                if best is None:
+                    continue
+                att1, thr1, prop = best
+                split = _Splits(active, np.array([att1], dtype=np.intp), np.array([thr1]),
+                                np.array([len(prop)], dtype=np.intp), prop)
+            splits.append((batch.ids[split.seg], split, n_nodes))
+            children = batch.children(split, n_nodes, X, nominal_mask)
+            n_nodes += len(children.ids)
             if by_level:
                 pending.append(children)
             else:
                 pending.extend(reversed(children.nodes()))
 
-        self.feature_ = np.asarray(feature, dtype=np.intp)
-        self.threshold_ = np.asarray(threshold, dtype=np.float64)
-        self.n_children_ = np.asarray([len(c) for c in kids], dtype=np.intp)
-        self.child_start_ = np.concatenate([[0], np.cumsum(self.n_children_)[:-1]]).astype(np.intp)
-        self.children_ = np.asarray([c for cs in kids for c in cs], dtype=np.intp)
-        self.prop_ = np.concatenate(props).astype(np.float64)
-        self.distribution_ = np.vstack(dists).astype(np.float64)
-        self.empty_ = np.asarray(empty, dtype=bool)
-        self.parent_ = np.asarray(parent, dtype=np.intp)
+        self.feature_ = np.full(n_nodes, -1, dtype=np.intp)
+        self.threshold_ = np.full(n_nodes, np.nan)
+        self.n_children_ = np.zeros(n_nodes, dtype=np.intp)
+        self.distribution_ = np.zeros((n_nodes, n_classes))
+        self.empty_ = np.zeros(n_nodes, dtype=bool)
+        self.parent_ = np.full(n_nodes, -1, dtype=np.intp)
+        for ids, counts, empty in seen:
+            self.distribution_[ids] = counts
+            self.empty_[ids] = empty
+        first_child = np.zeros(n_nodes, dtype=np.intp)
+        prop_start = np.zeros(n_nodes, dtype=np.intp)  # where a node's shares are in all_props
+        all_props, offset = [], 0
+        for ids, split, first in splits:
+            nb = split.n_branches
+            within = np.concatenate([[0], np.cumsum(nb)[:-1]])
+            self.feature_[ids] = split.feature
+            self.threshold_[ids] = split.threshold
+            self.n_children_[ids] = nb
+            first_child[ids] = first + within
+            self.parent_[first:first + int(nb.sum())] = np.repeat(ids, nb)
+            prop_start[ids] = offset + within
+            all_props.append(split.props)
+            offset += len(split.props)
+        nb = self.n_children_
+        self.child_start_ = np.concatenate([[0], np.cumsum(nb)[:-1]]).astype(np.intp)
+        step = np.arange(int(nb.sum())) - np.repeat(self.child_start_, nb)  # branch of each edge
+        self.children_ = (np.repeat(first_child, nb) + step).astype(np.intp)
+        props = np.concatenate(all_props) if all_props else np.zeros(0)
+        self.prop_ = props[np.repeat(prop_start, nb) + step].astype(np.float64)
 
     # ----------------------------------------------------------------------------------
     # prediction
