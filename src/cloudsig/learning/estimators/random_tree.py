@@ -81,11 +81,12 @@ class _Batch:
                 for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
 
     def children(self, split: _Splits, first_id: int, X: NDArray[np.float64],
-                 nominal_mask: NDArray[np.bool_]) -> _Batch:
+                 nominal_mask: NDArray[np.bool_], numeric_whole: bool) -> _Batch:
         """The batch of the children of the nodes that ``split`` (their ids from ``first_id``
         on, in order): each row goes down its branch; a missing value goes down every branch
         with the branch's share of its weight (none where the share is 0), after the child's
-        known rows."""
+        known rows. ``numeric_whole``: no missing value, no nominal attribute, whole weights
+        (the level-by-level case), so each row simply goes left or right."""
         seg_of = np.full(len(self.ids), -1, dtype=np.intp)
         seg_of[split.seg] = np.arange(len(split.seg))
         first_child = np.concatenate([[0], np.cumsum(split.n_branches)[:-1]])
@@ -93,6 +94,13 @@ class _Batch:
         rows, c_of, wts = self.rows[goes], seg_of[self.seg[goes]], self.w[goes]
         atts = split.feature[c_of]
         values = X[rows, atts]
+        n_child = int(split.n_branches.sum())
+        ids = first_id + np.arange(n_child, dtype=np.intp)
+        if numeric_whole:
+            child_seg = first_child[c_of] + (values >= split.threshold[c_of])
+            order = np.argsort(child_seg, kind="stable")
+            return _Batch(ids, rows[order], child_seg[order], wts[order],
+                          np.ones(n_child, dtype=bool), self.depth + 1)
         missing = np.isnan(values)
         branch = np.where(nominal_mask[atts], np.nan_to_num(values, nan=0.0),
                           values >= split.threshold[c_of]).astype(np.intp)
@@ -113,12 +121,10 @@ class _Batch:
         order = np.argsort(child_seg, kind="stable")  # a child's known rows, then its missing
         seg = child_seg[order]
         rows, w = np.concatenate(c_rows)[order], np.concatenate(c_w)[order]
-        n_child = int(split.n_branches.sum())
         not_whole = (w != np.round(w)).astype(np.float64)
         fractional = np.bincount(seg, weights=not_whole, minlength=n_child) > 0
         whole = np.repeat(self.whole[split.seg], split.n_branches) & ~fractional
-        return _Batch(first_id + np.arange(n_child, dtype=np.intp), rows, seg, w, whole,
-                      self.depth + 1)
+        return _Batch(ids, rows, seg, w, whole, self.depth + 1)
 
 
 class _Splits:
@@ -294,7 +300,7 @@ class RandomTree(ClassifierMixin, BaseEstimator):
                 split = _Splits(active, np.array([att1], dtype=np.intp), np.array([thr1]),
                                 np.array([len(prop)], dtype=np.intp), prop)
             splits.append((batch.ids[split.seg], split, n_nodes))
-            children = batch.children(split, n_nodes, X, nominal_mask)
+            children = batch.children(split, n_nodes, X, nominal_mask, by_level)
             n_nodes += len(children.ids)
             if by_level:
                 pending.append(children)
