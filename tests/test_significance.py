@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from cloudsig.learning.metrics import paired_tests, significance, uncertainty
+from cloudsig.learning.metrics import paired_tests, uncertainty
 from cloudsig.learning.metrics.paired_tests import (
     McNemarTest,
     PairedTest,
@@ -383,8 +383,3 @@ def test_a_claim_on_one_hold_out_split_is_not_tested_by_the_fold_test():
         rank_verdict({"a": np.array([0.8]), "b": np.array([0.7])}, "a", 0.25, 0.05)
     assert fold_test(np.array([0.8, 0.7, 0.9]), np.array([0.6, 0.7, 0.8]), 0.1, 0.05).n == 3
 
-
-def test_the_former_module_name_still_imports_every_name() -> None:
-    for name in significance.__all__:
-        module = paired_tests if name in paired_tests.__all__ else uncertainty
-        assert getattr(significance, name) is getattr(module, name)

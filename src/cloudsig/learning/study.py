@@ -226,7 +226,7 @@ def change_against_full(metrics: Mapping[str, Any], best: Mapping[str, Any], alp
     NaN when the best run's folds are not known (an old ``best_models.json``) or the protocol
     has a single split (hold-out: no folds to pair).
     """
-    from cloudsig.learning.metrics.significance import corrected_resampled_ttest
+    from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
 
     nan = float("nan")
     full = [a for rep in best.get("fold_accuracies", []) for a in rep]

@@ -251,7 +251,8 @@ def compare_settings(
     fewest bins, the first whose accuracy is at least the best's minus the best's SE). The
     reference row has ``delta`` 0 and no test.
     """
-    from cloudsig.learning.metrics.significance import corrected_resampled_ttest, one_standard_error_choice
+    from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
+    from cloudsig.learning.metrics.uncertainty import one_standard_error_choice
 
     out = frame.copy().reset_index(drop=True)
     names = [setting_name(r, b) for r, b in zip(out["sampling_rate"], out["bins"])]

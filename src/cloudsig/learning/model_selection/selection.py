@@ -9,7 +9,7 @@ the folds that chose it is biased upwards. This module keeps the two apart:
   ``HalvingGridSearchCV``): every candidate is cross-validated on a small stratified share of
   the rows, the best ``1 / factor`` go on to ``factor`` times more rows, and so on until the
   finalists are cross-validated on every row. Among the finalists the one-standard-error rule
-  (:func:`cloudsig.learning.metrics.significance.one_standard_error_choice`) takes the simplest whose
+  (:func:`cloudsig.learning.metrics.uncertainty.one_standard_error_choice`) takes the simplest whose
   mean accuracy is within one standard error of the best: fewest trees, then fewest attributes.
 - :func:`nested_estimate` runs that whole selection again inside each fold of an outer
   cross-validation and tests each fold's choice on the fold's held-out rows: the estimate of
@@ -257,7 +257,7 @@ def choose_among_finalists(
     accuracies (``scores[i]``, the same folds for all): the simplest candidate (fewest trees,
     :func:`candidate_size`; then fewest ``attributes``; then catalog order) whose mean is at
     least the best mean less the best candidate's corrected standard error."""
-    from cloudsig.learning.metrics.significance import one_standard_error_choice
+    from cloudsig.learning.metrics.uncertainty import one_standard_error_choice
 
     alive = list(alive)
     k = len(scores[0])
@@ -290,7 +290,7 @@ def nested_estimate(
     Each outer fold runs :func:`select` (with ``selection``'s settings) on the other folds'
     rows only, fits the chosen candidate on them and tests it on the fold. Returns the mean
     accuracy, its corrected standard error and 95 % t interval
-    (:func:`cloudsig.learning.metrics.significance.mean_estimate`), each fold's accuracy and choice.
+    (:func:`cloudsig.learning.metrics.uncertainty.mean_estimate`), each fold's accuracy and choice.
     """
     from cloudsig.learning.model_selection.folds import make_folds
     from cloudsig.progress import Progress
@@ -307,7 +307,7 @@ def nested_estimate(
                                   by_name[inner.chosen], selection.get("hyperparameters"), seed)
         fold_results.append({"accuracy": accuracy, "chosen": inner.chosen, "test_rows": int(len(test))})
         progress.step(f"chose {inner.chosen}, {accuracy:.4f} on its {len(test)} held-out rows")
-    from cloudsig.learning.metrics.significance import mean_estimate, test_train_ratio
+    from cloudsig.learning.metrics.uncertainty import mean_estimate, test_train_ratio
 
     estimate = mean_estimate([f["accuracy"] for f in fold_results], test_train_ratio(outer_folds))
     return {"accuracy": estimate.mean, "accuracy_se": estimate.standard_error,
