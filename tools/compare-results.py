@@ -40,7 +40,15 @@ def frames_equal(a: pd.DataFrame, b: pd.DataFrame) -> bool:
     for column in sorted(set(a.columns) ^ set(b.columns)):
         print(f"  column only in {'before' if column in a.columns else 'after'}: {column}")
     keep = [c for c in a.columns if c in b.columns and not is_timing(str(c))]
-    return a[keep].reset_index(drop=True).equals(b[keep].reset_index(drop=True))
+    return without_timing_rows(a)[keep].reset_index(drop=True).equals(without_timing_rows(b)[keep].reset_index(drop=True))
+
+
+def without_timing_rows(frame: pd.DataFrame) -> pd.DataFrame:
+    """The rows that are not a timing: the summary's claim ids name a timing by a part such as
+    ``tree.build_time_s.fourier_polynomial`` (shown beside the text's, never judged)."""
+    if "id" not in frame.columns:
+        return frame
+    return frame[[not any(is_timing(part) for part in str(i).split(".")) for i in frame["id"]]]
 
 
 def same(before: Path, after: Path) -> bool:
