@@ -6,7 +6,8 @@
   split, also the information gain's ``x ln x``) and ``_split_search`` (the tree's split search);
 - :mod:`.mlp`: the MultilayerPerceptron's one-hidden-layer sigmoid network;
 - :mod:`.boosting`: Weka's AdaBoost.M1;
-- :mod:`.stacking`: stacking's base layer, shared by the three stacking models.
+- :mod:`.stacking`: stacking's base layer, shared by the three stacking models;
+- :mod:`.weka_folds`: Java's generator and Weka's stratified folds (Stacking's ``-X``).
 
 Nothing here imports the rest of :mod:`cloudsig.learning`.
 """
