@@ -259,8 +259,6 @@ def _with_moved_types(data: bytes) -> bytes:
         out = io.BytesIO()
         with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED) as copy:
             for info in archive.infolist():
-                if info.filename == "schema.json":
-                    copy.writestr(info, json.dumps(renamed))
-                elif info.filename != METADATA_ENTRY:
-                    copy.writestr(info, archive.read(info.filename))
+                data_of_entry = json.dumps(renamed) if info.filename == "schema.json" else archive.read(info)
+                copy.writestr(info, data_of_entry)
     return out.getvalue()

@@ -254,6 +254,7 @@ def clipped_interval(center: float, standard_error: float, n: int | None,
         return math.nan, math.nan
     return max(0.0, center - half), min(1.0, center + half)
 
+
 # --------------------------------------------------------------------------------------
 # From a run to the per-fold values, and choosing among candidates
 # --------------------------------------------------------------------------------------

@@ -284,8 +284,9 @@ def accuracy_uncertainty(
     Cross-validation: the ``k x r`` fold accuracies' corrected variance of their mean,
     ``(1/(k r) + n_test/n_train) s^2`` (Nadeau and Bengio; Weka Experimenter's corrected
     tester), since the folds' training sets overlap and the plain ``s^2/(k r)`` understates the
-    spread; the t interval (``k r - 1`` degrees of freedom) is centred on the run's accuracy. Hold-out: the binomial standard error over the test objects (one split gives no
-    spread of folds) and the normal interval, clipped to [0, 1].
+    spread; the t interval (``k r - 1`` degrees of freedom) is centred on the run's accuracy.
+    Hold-out: the binomial standard error over the test objects (one split gives no spread of
+    folds) and the normal interval, clipped to [0, 1].
     """
     from cloudsig.learning.metrics.uncertainty import (
         binomial_standard_error,
