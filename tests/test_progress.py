@@ -156,9 +156,12 @@ run(types.SimpleNamespace(log=[sys.argv[1]], rule="model_run"), main)
 
 FOLD_LINE = re.compile(r"model_run mlp@fourier_polynomial: fit (\d+)/11 done \(fold (\d+)/10\), "
                        r"\d+ s elapsed, ~\d+( min \d\d)? s left$")
+#: The folds' networks train together (8 to a stack): the first stack's line comes mid-job.
+PASS_LINE = re.compile(r"model_run mlp@fourier_polynomial: networks (\d+)/10 of this step trained, "
+                       r"\d+ s elapsed$")
 
 
-def test_a_running_jobs_log_shows_its_folds_and_the_time_left_before_it_ends(repo_root, tmp_path):
+def test_a_running_jobs_log_shows_its_networks_folds_and_the_time_left_before_it_ends(repo_root, tmp_path):
     log = tmp_path / f"model_run-{uuid.uuid4().hex[:6]}.log"
     scripts = str(repo_root / "workflow/scripts")
     job = subprocess.Popen([sys.executable, "-c", RUNNING_JOB, str(log), scripts], cwd=repo_root)
@@ -167,19 +170,22 @@ def test_a_running_jobs_log_shows_its_folds_and_the_time_left_before_it_ends(rep
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and job.poll() is None:
             text = log.read_text(encoding="utf-8") if log.exists() else ""
-            fold_lines = [m for m in map(FOLD_LINE.search, text.splitlines()) if m]
-            if fold_lines:
-                seen, running = fold_lines[0], job.poll() is None
+            pass_lines = [m for m in map(PASS_LINE.search, text.splitlines()) if m]
+            if pass_lines:
+                seen, running = pass_lines[0], job.poll() is None
                 break
             time.sleep(0.02)
         assert job.wait(timeout=120) == 0, log.read_text(encoding="utf-8")
     finally:
         if job.poll() is None:
             job.kill()
-    assert seen is not None, "no fold's line while the job ran"
-    assert running, "the fold's line came only when the job ended"
-    assert int(seen.group(1)) < 11 and int(seen.group(2)) == int(seen.group(1)) - 1
-    last = log.read_text(encoding="utf-8").splitlines()[-1]
+    assert seen is not None, "no line of the folds' networks while the job ran"
+    assert running, "the networks' line came only when the job ended"
+    assert int(seen.group(1)) < 10
+    text = log.read_text(encoding="utf-8").splitlines()
+    folds = [m for m in map(FOLD_LINE.search, text) if m]
+    assert [(int(m.group(1)), int(m.group(2))) for m in folds] == [(i + 2, i + 1) for i in range(10)]
+    last = text[-1]
     assert "model_run mlp@fourier_polynomial: fit 11/11 done (fold 10/10), " in last
     assert last.endswith(" elapsed, ~0 s left")
 
@@ -201,11 +207,19 @@ def test_the_stacking_base_layer_reports_each_split(caplog):
         compute_base_layers(_small_matrix(), {"stacking": {"cv_folds": 2}, "mlp": {"epochs": 5},
                                               "forest": {"n_estimators": 3}}, {"folds": 2, "seed": 1},
                             progress_label="stacking_base_layer v")
-    assert [r.getMessage().split(",")[0] for r in caplog.records] == [
+    lines = [r.getMessage().split(",")[0] for r in caplog.records]
+    assert [line for line in lines if " split " in line] == [
         "stacking_base_layer v: split 1/3 done (all 16 training rows)",
         "stacking_base_layer v: split 2/3 done (fold 1/2)",
         "stacking_base_layer v: split 3/3 done (fold 2/2)",
     ]
+    # the networks of a step train together, and each stacked pass is noted before its splits end:
+    # the full fit's 1 network on 16 rows and 2 on 8 (its inner folds), then the folds' 2 + 4
+    assert [line.split(": ")[1] for line in lines if "networks" in line] == [
+        "networks 1/3 of this step trained", "networks 3/3 of this step trained",
+        "networks 2/6 of this step trained", "networks 6/6 of this step trained"]
+    assert lines.index("stacking_base_layer v: networks 6/6 of this step trained") < lines.index(
+        "stacking_base_layer v: split 2/3 done (fold 1/2)")
 
 
 def test_the_impact_analysis_reports_each_group_and_its_fits(caplog, tmp_path):

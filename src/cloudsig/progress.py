@@ -101,11 +101,21 @@ class Progress:
         left = max(self.total - self.done, 0)
         return Tick(self.done, self.total, elapsed, elapsed / self.done * left)
 
-    def step(self, detail: str = "") -> str:
-        """Count one unit done and report its line (:func:`progress_text`); returns the line."""
-        line = progress_text(self.label, self.unit, self.tick(), detail)
+    def note(self, detail: str) -> str:
+        """Report ``"<label>: <detail>, <elapsed> elapsed"`` without counting a unit: for work
+        inside a unit (a stacked pass of networks); returns the line."""
+        line = f"{self.label}: {detail}, {duration(self._clock() - self._start)} elapsed"
+        self._emit(line)
+        return line
+
+    def _emit(self, line: str) -> None:
         if self._report is not None:
             self._report(line)
         else:
             self._logger.info("%s", line)
+
+    def step(self, detail: str = "") -> str:
+        """Count one unit done and report its line (:func:`progress_text`); returns the line."""
+        line = progress_text(self.label, self.unit, self.tick(), detail)
+        self._emit(line)
         return line

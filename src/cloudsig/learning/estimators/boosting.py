@@ -30,6 +30,8 @@ from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.tree import DecisionTreeClassifier
 from sklearn.utils.validation import check_is_fitted, has_fit_parameter, validate_data
 
+from cloudsig.learning.estimators.lockstep import Steps, drive, fit_steps
+
 __all__ = ["AdaBoostM1", "MAX_RESAMPLING_ITERATIONS", "supports_sample_weight"]
 
 #: Weka's ``MAX_NUM_RESAMPLING_ITERATIONS``: redraws of a sample whose model has zero error.
@@ -121,6 +123,11 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
 
     def fit(self, X: Any, y: Any, sample_weight: Any = None) -> AdaBoostM1:
         """Boost the base estimator on ``(X, y)`` as Weka's AdaBoostM1 does (see module doc)."""
+        return drive(self.fit_steps(X, y, sample_weight=sample_weight))
+
+    def fit_steps(self, X: Any, y: Any, sample_weight: Any = None) -> Steps[AdaBoostM1]:
+        """:meth:`fit` as a step generator (:mod:`.lockstep`): one step per model fitted, so that
+        the boosted networks of independent fits train together, round by round."""
         X, y = validate_data(self, X, y, ensure_all_finite=False, dtype=None)
         if int(self.n_estimators) < 1:
             raise ValueError("n_estimators must be >= 1")
@@ -150,13 +157,13 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
                 p = weights / weights.sum()
                 for _ in range(MAX_RESAMPLING_ITERATIONS):
                     idx = rng.choice(n, size=n, replace=True, p=p)
-                    est.fit(X[idx], y[idx])
+                    yield from fit_steps(est, X[idx], y[idx])
                     wrong = self._wrong(est, X, y_idx)
                     eps = float(weights[wrong].sum() / weights.sum())
                     if abs(eps) >= _EPS:
                         break
             else:
-                est.fit(X, y, **_weighted_fit_params(est, weights))
+                yield from fit_steps(est, X, y, **_weighted_fit_params(est, weights))
                 wrong = self._wrong(est, X, y_idx)
                 eps = float(weights[wrong].sum() / weights.sum())
             if eps >= 0.5 - _EPS or abs(eps) < _EPS:

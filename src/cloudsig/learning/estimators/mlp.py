@@ -25,6 +25,9 @@ still boosts the network by resampling, as before.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+from contextvars import ContextVar
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -33,7 +36,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
-__all__ = ["SigmoidMLP"]
+__all__ = ["MAX_STACK", "SigmoidMLP", "train_networks"]
 
 _F = np.float32
 
@@ -127,21 +130,40 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
 
     # --------------------------------------------------------------------------------- fit
     def fit(self, X: Any, y: Any, sample_weight: Any = None) -> SigmoidMLP:
-        """Train the network on ``X`` (n_samples, n_features) and labels ``y``."""
+        """Train the network on ``X`` (n_samples, n_features) and labels ``y``.
+
+        Inside :func:`cloudsig.learning.estimators.lockstep.drive` the network is only set up
+        here (scaling, initial weights) and trains with the other networks of its step in one
+        stacked pass (:func:`train_networks`); the weights are the same either way.
+        """
         self._check_params()
         X, y = validate_data(self, X, y, dtype=np.float64, y_numeric=False)
         self.classes_, y_idx = np.unique(y, return_inverse=True)
-        n, d = X.shape
-        k = len(self.classes_)
-        h = int(self.hidden_units)
         rng = np.random.default_rng(self.random_state)
-
         lo, hi = X.min(axis=0), X.max(axis=0)
         span = hi - lo
         self.x_scale_ = np.where(span > 0, 2.0 / np.where(span > 0, span, 1.0), 0.0)
         self.x_offset_ = np.where(span > 0, -lo * self.x_scale_ - 1.0, 0.0)
+        params = self._initial_weights(X.shape[1], len(self.classes_), rng)
+        self._set_weights(params)
+        self.n_iter_ = 0
+        self.__dict__.pop("_untrained", None)
+        if len(self.classes_) < 2:  # one class: nothing to learn
+            return self
+        network = _Network(self, self._scale_augmented(X), _one_hot(y_idx, len(self.classes_)),
+                           _checked_weights(sample_weight, X.shape[0]), params, rng)
+        pending = _DEFERRED.get()
+        if pending is None:
+            train_networks([network])
+        else:
+            self._untrained = True
+            pending.append(network)
+        return self
 
-        # Glorot uniform (scikit-learn's logistic factor 2): weights, then biases, per layer
+    def _initial_weights(self, d: int, k: int, rng: np.random.Generator) -> NDArray[np.float32]:
+        """Glorot-uniform weights then biases per layer (scikit-learn's logistic factor 2),
+        flat: the input-to-hidden block ``(d + 1, h)`` then the hidden-to-output ``(h + 1, k)``."""
+        h = int(self.hidden_units)
         b1 = np.sqrt(2.0 / (d + h))
         b2 = np.sqrt(2.0 / (h + k))
         params = np.empty((d + 1) * h + (h + 1) * k, dtype=_F)
@@ -151,103 +173,22 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
         w1[d] = rng.uniform(-b1, b1, h)
         w2[:h] = rng.uniform(-b2, b2, (h, k))
         w2[h] = rng.uniform(-b2, b2, k)
-        self.w_hidden_, self.w_out_ = w1, w2
-        self.n_iter_ = 0
-        if k < 2:  # one class: nothing to learn
-            return self
+        return params
 
-        if sample_weight is None:
-            sw = None
-        else:
-            sw = np.asarray(sample_weight, dtype=np.float64).reshape(-1)
-            if sw.shape[0] != n or np.any(sw < 0) or not np.all(np.isfinite(sw)):
-                raise ValueError("sample_weight must be finite, non-negative, one per sample")
-
-        Xa = self._scale_augmented(X)
-        Y = np.zeros((n, k), dtype=_F)
-        Y[np.arange(n), y_idx] = 1.0
-        bs = min(int(self.batch_size), n)
-        lr = float(self.learning_rate)
-        mom = _F(self.momentum)
-        one = _F(1.0)
-
-        # preallocated buffers
-        Xs = np.empty_like(Xa)  # shuffled inputs of one epoch
-        Ys = np.empty_like(Y)
-        ws = np.empty(n, dtype=_F) if sw is not None else None
-        H = np.ones((bs, h + 1), dtype=_F)  # hidden activations + constant-1 column
-        Z = np.empty((bs, k), dtype=_F)  # output scores -> probabilities -> deltas
-        zmax = np.empty((bs, 1), dtype=_F)
-        D1 = np.empty((bs, h), dtype=_F)  # hidden deltas
-        T = np.empty((bs, h), dtype=_F)
-        grads = np.empty_like(params)
-        g1 = grads[: (d + 1) * h].reshape(d + 1, h)
-        g2 = grads[(d + 1) * h :].reshape(h + 1, k)
-        vel = np.zeros_like(params)
-        w2h = w2[:h]  # view: output weights without the bias row
-        starts = list(range(0, n, bs))
-        # per-batch gradient scale -lr / batch size (unweighted)
-        scales = [_F(-lr / (min(s + bs, n) - s)) for s in starts]
-
-        # tiny matrices: BLAS threads only add overhead (and oversubscribe parallel folds)
-        with np.errstate(over="ignore"), threadpool_limits(limits=1, user_api="blas"):
-            for _epoch in range(int(self.epochs)):
-                perm = rng.permutation(n)
-                np.take(Xa, perm, axis=0, out=Xs)
-                np.take(Y, perm, axis=0, out=Ys)
-                if sw is not None:
-                    sw_perm = sw[perm]
-                    ws[:] = sw_perm
-                for bi, s in enumerate(starts):
-                    e = min(s + bs, n)
-                    m = e - s
-                    xb = Xs[s:e]
-                    hb = H[:m]
-                    hh = hb[:, :h]
-                    zb = Z[:m]
-                    d1 = D1[:m]
-                    tb = T[:m]
-                    # forward
-                    np.matmul(xb, w1, out=d1)
-                    np.negative(d1, out=d1)  # logistic as 1 / (1 + exp(-z)): faster than expit
-                    np.exp(d1, out=d1)
-                    d1 += one
-                    np.reciprocal(d1, out=hh)
-                    np.matmul(hb, w2, out=zb)
-                    np.max(zb, axis=1, keepdims=True, out=zmax[:m])
-                    zb -= zmax[:m]
-                    np.exp(zb, out=zb)
-                    np.sum(zb, axis=1, keepdims=True, out=zmax[:m])
-                    zb /= zmax[:m]
-                    # output delta, pre-scaled by -lr / (batch weight)
-                    zb -= Ys[s:e]
-                    if ws is None:
-                        zb *= scales[bi]
-                    else:
-                        wb = ws[s:e]
-                        tot = float(sw_perm[s:e].sum())
-                        if tot <= 0:
-                            continue
-                        zb *= (wb * _F(-lr / tot))[:, None]
-                    # backward
-                    np.matmul(hb.T, zb, out=g2)
-                    np.matmul(zb, w2h.T, out=d1)
-                    np.subtract(1.0, hh, out=tb)
-                    tb *= hh
-                    d1 *= tb
-                    np.matmul(xb.T, d1, out=g1)
-                    # momentum step: v = mom * v - lr * grad (grad already scaled); w += v
-                    vel *= mom
-                    vel += grads
-                    params += vel
-                self.n_iter_ += 1
-        self.w_hidden_, self.w_out_ = w1.copy(), w2.copy()  # own arrays, not views of params
-        return self
+    def _set_weights(self, params: NDArray[np.float32]) -> None:
+        """``w_hidden_`` and ``w_out_`` as arrays of their own, from the flat ``params``."""
+        d1h = self.x_scale_.shape[0] + 1
+        h = int(self.hidden_units)
+        self.w_hidden_ = params[: d1h * h].reshape(d1h, h).copy()
+        self.w_out_ = params[d1h * h :].reshape(h + 1, -1).copy()
 
     # ----------------------------------------------------------------------------- predict
     def predict_proba(self, X: Any) -> NDArray[np.float64]:
         """Class probabilities (softmax outputs), one row per instance, columns ``classes_``."""
         check_is_fitted(self, "w_out_")
+        if getattr(self, "_untrained", False):
+            raise RuntimeError("this SigmoidMLP was fitted inside a lockstep step and has not been "
+                               "trained yet: predict after the step's yield")
         X = validate_data(self, X, dtype=np.float64, reset=False)
         k = len(self.classes_)
         if k < 2:
@@ -265,3 +206,183 @@ class SigmoidMLP(ClassifierMixin, BaseEstimator):
     def predict(self, X: Any) -> NDArray:
         """Most probable class of each instance."""
         return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
+
+
+# --------------------------------------------------------------------------------------
+# training: one network alone, or many of one shape in stacked passes
+# --------------------------------------------------------------------------------------
+#: The networks waiting for their step's stacked pass, or None when a fit trains at once.
+#: Set only by :mod:`cloudsig.learning.estimators.lockstep`.
+_DEFERRED: ContextVar[list[_Network] | None] = ContextVar("cloudsig_deferred_networks", default=None)
+
+#: Networks of one shape trained in one stacked pass, at most. On 270 x 204 with 127 hidden
+#: units a network costs 1.09 s alone, 0.75 s in stacks of 4 to 8 and more again from 16 on,
+#: when the stacked arrays outgrow the cache (docs/performance.md).
+MAX_STACK = 8
+
+
+@dataclass(eq=False)
+class _Network:
+    """One network's training problem, set up by :meth:`SigmoidMLP.fit`.
+
+    ``inputs`` are the scaled inputs with a constant-1 column, ``targets`` the one-hot labels,
+    ``weights`` the sample weights (None: unweighted), ``params`` the flat initial weights and
+    ``rng`` the generator after drawing them (it draws the epochs' shuffles next).
+    """
+
+    owner: SigmoidMLP
+    inputs: NDArray[np.float32]
+    targets: NDArray[np.float32]
+    weights: NDArray[np.float64] | None
+    params: NDArray[np.float32]
+    rng: np.random.Generator
+
+    def shape_key(self) -> tuple[Any, ...]:
+        """What networks trained together must share: sizes and training settings."""
+        o = self.owner
+        return (self.inputs.shape, self.targets.shape[1], int(o.hidden_units), int(o.batch_size),
+                float(o.learning_rate), float(o.momentum), int(o.epochs), self.weights is not None)
+
+
+def _one_hot(y_idx: NDArray[np.intp], k: int) -> NDArray[np.float32]:
+    targets = np.zeros((len(y_idx), k), dtype=_F)
+    targets[np.arange(len(y_idx)), y_idx] = 1.0
+    return targets
+
+
+def _checked_weights(sample_weight: Any, n: int) -> NDArray[np.float64] | None:
+    if sample_weight is None:
+        return None
+    sw = np.asarray(sample_weight, dtype=np.float64).reshape(-1)
+    if sw.shape[0] != n or np.any(sw < 0) or not np.all(np.isfinite(sw)):
+        raise ValueError("sample_weight must be finite, non-negative, one per sample")
+    return sw
+
+
+def train_networks(networks: Sequence[_Network], max_stack: int = MAX_STACK,
+                   on_trained: Callable[[int, int], None] | None = None) -> None:
+    """Train set-up networks, those of one shape together in stacks of up to ``max_stack``.
+
+    Each network keeps its own initial weights, shuffles, batches and classes, and ends with
+    the weights it would have trained alone: a stacked matrix product is one BLAS call per
+    network, as alone, and every other step is elementwise or a reduction along one network's
+    row (tests/test_mlp.py checks the bits). After each stack ``on_trained(done, total)``
+    receives the networks trained so far and the count of ``networks``.
+    """
+    if len({id(net.owner) for net in networks}) != len(networks):
+        raise ValueError("a network was set up twice in one step")
+    groups: dict[tuple[Any, ...], list[_Network]] = {}
+    for net in networks:
+        groups.setdefault(net.shape_key(), []).append(net)
+    done = 0
+    for group in groups.values():
+        for start in range(0, len(group), max_stack):
+            stack = group[start : start + max_stack]
+            trained = _train_stack(stack)
+            for net, params in zip(stack, trained):
+                net.owner._set_weights(params)
+                net.owner.n_iter_ = int(net.owner.epochs)
+                net.owner.__dict__.pop("_untrained", None)
+            done += len(stack)
+            if on_trained is not None:
+                on_trained(done, len(networks))
+
+
+def _train_stack(networks: Sequence[_Network]) -> NDArray[np.float32]:
+    """Mini-batch SGD with momentum for ``G`` networks of one shape; their final flat weights.
+
+    The arrays carry the networks on a leading axis; per batch: forward (logistic hidden layer,
+    softmax), output deltas pre-scaled by ``-lr / batch weight``, backward, and the momentum
+    step ``v = momentum * v - lr * grad; w += v`` (scikit-learn's ``SGDOptimizer``).
+    """
+    first = networks[0].owner
+    g = len(networks)
+    n, d1 = networks[0].inputs.shape  # d1: inputs + the constant-1 column
+    k = networks[0].targets.shape[1]
+    h = int(first.hidden_units)
+    bs = min(int(first.batch_size), n)
+    lr = float(first.learning_rate)
+    mom = _F(first.momentum)
+    one = _F(1.0)
+    weighted = networks[0].weights is not None
+
+    inputs = np.stack([net.inputs for net in networks])  # (g, n, d1)
+    targets = np.stack([net.targets for net in networks])
+    params = np.stack([net.params for net in networks])  # (g, P)
+    w1 = params[:, : d1 * h].reshape(g, d1, h)
+    w2 = params[:, d1 * h :].reshape(g, h + 1, k)
+    w2h_t = w2[:, :h].transpose(0, 2, 1)  # output weights without the bias row, transposed
+    shuffled_x = np.empty_like(inputs)
+    shuffled_y = np.empty_like(targets)
+    flat_x, flat_y = inputs.reshape(g * n, d1), targets.reshape(g * n, k)
+    flat_sx, flat_sy = shuffled_x.reshape(g * n, d1), shuffled_y.reshape(g * n, k)
+    offsets = (np.arange(g) * n)[:, None]
+    hidden = np.ones((g, bs, h + 1), dtype=_F)  # hidden activations + constant-1 column
+    scores = np.empty((g, bs, k), dtype=_F)  # output scores -> probabilities -> deltas
+    row_stat = np.empty((g, bs, 1), dtype=_F)
+    delta1 = np.empty((g, bs, h), dtype=_F)  # hidden deltas
+    slope = np.empty((g, bs, h), dtype=_F)
+    grads = np.empty_like(params)
+    g1 = grads[:, : d1 * h].reshape(g, d1, h)
+    g2 = grads[:, d1 * h :].reshape(g, h + 1, k)
+    vel = np.zeros_like(params)
+    batches = []  # per batch: its rows and the views of the buffers it works in
+    for s in range(0, n, bs):
+        e = min(s + bs, n)
+        hb = hidden[:, : e - s]
+        batches.append((s, e, shuffled_x[:, s:e], hb, hb[:, :, :h], scores[:, : e - s],
+                        row_stat[:, : e - s], delta1[:, : e - s], slope[:, : e - s], shuffled_y[:, s:e]))
+    scales = [_F(-lr / (e - s)) for s, e, *_ in batches]  # unweighted: -lr / batch size
+    weights = np.stack([net.weights for net in networks]) if weighted else None
+
+    # tiny matrices: BLAS threads only add overhead (and oversubscribe parallel folds)
+    with np.errstate(over="ignore"), threadpool_limits(limits=1, user_api="blas"):
+        for _epoch in range(int(first.epochs)):
+            perms = np.stack([net.rng.permutation(n) for net in networks])
+            rows = (perms + offsets).reshape(-1)
+            np.take(flat_x, rows, axis=0, out=flat_sx)
+            np.take(flat_y, rows, axis=0, out=flat_sy)
+            if weighted:
+                sw_perm = np.take_along_axis(weights, perms, axis=1)
+                ws = sw_perm.astype(_F)
+            for bi, (s, e, xb, hb, hh, zb, zs, d1b, tb, yb) in enumerate(batches):
+                # forward
+                np.matmul(xb, w1, out=d1b)
+                np.negative(d1b, out=d1b)  # logistic as 1 / (1 + exp(-z)): faster than expit
+                np.exp(d1b, out=d1b)
+                d1b += one
+                np.reciprocal(d1b, out=hh)
+                np.matmul(hb, w2, out=zb)
+                np.max(zb, axis=2, keepdims=True, out=zs)
+                zb -= zs
+                np.exp(zb, out=zb)
+                np.sum(zb, axis=2, keepdims=True, out=zs)
+                zb /= zs
+                # output delta, pre-scaled by -lr / (batch weight)
+                zb -= yb
+                idle = None
+                if not weighted:
+                    zb *= scales[bi]
+                else:
+                    totals = np.array([float(row[s:e].sum()) for row in sw_perm])
+                    live = totals > 0
+                    factor = np.zeros(g, dtype=_F)
+                    factor[live] = (-lr / totals[live]).astype(_F)
+                    zb *= (ws[:, s:e] * factor[:, None])[:, :, None]
+                    if not live.all():  # a batch of zero weight: that network skips the step
+                        idle = ~live
+                        kept = vel[idle].copy(), params[idle].copy()
+                # backward
+                np.matmul(hb.transpose(0, 2, 1), zb, out=g2)
+                np.matmul(zb, w2h_t, out=d1b)
+                np.subtract(1.0, hh, out=tb)
+                tb *= hh
+                d1b *= tb
+                np.matmul(xb.transpose(0, 2, 1), d1b, out=g1)
+                # momentum step: v = mom * v - lr * grad (grad already scaled); w += v
+                vel *= mom
+                vel += grads
+                params += vel
+                if idle is not None:
+                    vel[idle], params[idle] = kept
+    return params

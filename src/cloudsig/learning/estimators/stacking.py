@@ -27,15 +27,16 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from sklearn.base import BaseEstimator, clone
-from sklearn.model_selection import cross_val_predict
 from sklearn.preprocessing import LabelEncoder
 
 from cloudsig.errors import CloudsigError
+from cloudsig.learning.estimators.lockstep import Steps, drive, fit_steps, in_lockstep
 
 __all__ = [
     "FULL_FIT",
     "BaseLayer",
     "base_layer",
+    "base_layer_steps",
     "layers_from_frame",
     "layers_to_frame",
     "meta_fit_predict",
@@ -83,21 +84,48 @@ def base_layer(
     """Fit the stacked ``estimators`` on ``X[train_rows]`` and build the meta inputs (5.2.2).
 
     ``cv`` is the inner cross-validation that gives the meta classifier's training inputs
-    (Weka's ``-X 10``); ``estimators`` are unfitted (they are cloned).
+    (Weka's ``-X 10``); ``estimators`` are unfitted (they are cloned). The networks of the
+    inner folds train together (:func:`base_layer_steps`).
+    """
+    return drive(base_layer_steps(estimators, cv, X, y, train_rows, test_rows))
+
+
+def base_layer_steps(
+    estimators: list[tuple[str, BaseEstimator]],
+    cv: Any,
+    X: NDArray,
+    y: NDArray,
+    train_rows: NDArray[np.int64],
+    test_rows: NDArray[np.int64],
+) -> Steps[BaseLayer]:
+    """:func:`base_layer` as a step generator (:mod:`.lockstep`): every base model of the split
+    and of its inner folds is fitted in one step, so that their networks (and those of other
+    splits driven in lockstep) train in stacked passes.
+
+    The out-of-fold probabilities are ``cross_val_predict``'s with ``method="predict_proba"``:
+    each inner fold's model predicts its test rows, and a class absent from its training rows
+    gets probability 0. ``fit_time_s`` is the time from the first step to the end, which in
+    lockstep includes the other generators' steps.
     """
     t0 = time.perf_counter()
     encoder = LabelEncoder().fit(y[train_rows])
     y_encoded = encoder.transform(y[train_rows])
     X_train, X_test = X[train_rows], X[test_rows]
     n_classes = len(encoder.classes_)
-    fitted = [clone(est).fit(X_train, y_encoded) for _, est in estimators]
-    out_of_fold = [
-        cross_val_predict(clone(est), X_train, y_encoded, cv=cv, method="predict_proba")
-        for _, est in estimators
-    ]
+    inner = list(cv.split(X_train, y_encoded))
+    jobs = [(clone(est), X_train, y_encoded) for _, est in estimators]
+    jobs += [(clone(est), X_train[fit], y_encoded[fit]) for _, est in estimators for fit, _ in inner]
+    fitted = yield from in_lockstep([fit_steps(*job) for job in jobs])
+    full, per_fold = fitted[: len(estimators)], fitted[len(estimators) :]
+    out_of_fold = []
+    for e in range(len(estimators)):
+        proba = np.zeros((len(train_rows), n_classes), dtype=np.float64)
+        for (_, held_out), model in zip(inner, per_fold[e * len(inner) : (e + 1) * len(inner)]):
+            proba[np.ix_(held_out, model.classes_)] = model.predict_proba(X_train[held_out])
+        out_of_fold.append(proba)
     meta_train = _stacked(out_of_fold, n_classes)
     if len(test_rows):  # predict_proba refuses zero rows
-        meta_test = _stacked([est.predict_proba(X_test) for est in fitted], n_classes)
+        meta_test = _stacked([est.predict_proba(X_test) for est in full], n_classes)
     else:
         meta_test = np.zeros((0, meta_train.shape[1]))
     return BaseLayer(

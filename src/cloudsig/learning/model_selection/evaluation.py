@@ -9,9 +9,10 @@ supports a hold-out protocol (the dataset's own train/test split, as ModelNet re
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -35,7 +36,8 @@ from cloudsig.learning.models import (
     stacking_parts,
     too_few_rows_to_learn,
 )
-from cloudsig.learning.estimators.stacking import FULL_FIT, BaseLayer, base_layer, meta_fit_predict
+from cloudsig.learning.estimators.lockstep import Steps, contains_network, drive, fit_together, in_lockstep
+from cloudsig.learning.estimators.stacking import FULL_FIT, BaseLayer, base_layer_steps, meta_fit_predict
 from cloudsig.progress import Progress
 
 __all__ = [
@@ -225,16 +227,54 @@ def compute_base_layers(
     """
     problem = _prepare(df, hyper, evaluation, columns, dtype)
     n_attr, n_cls = len(problem.columns), len(problem.classes)
-    layers: dict[tuple[int, int], BaseLayer] = {}
-    plan = problem.fit_plan()
-    progress = Progress(progress_label, len(plan), "split")
+    full_fit, *fold_fits = problem.fit_plan()
+    progress = Progress(progress_label, 1 + len(fold_fits), "split")
+
+    def layer_steps(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> Steps[BaseLayer]:
+        # the meta classifier's name does not change the stack or the inner CV
+        stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
+        return base_layer_steps(stack, cv, problem.X, problem.y, tr, te)
+
+    def finished(i: int) -> None:
+        key, tr, _, _ = fold_fits[i]
+        progress.step(problem.describe(key, tr))
+
     with threadpool_limits(limits=int(n_threads)):
-        for key, tr, te, s in plan:
-            # the meta classifier's name does not change the stack or the inner CV
-            stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
-            layers[key] = base_layer(stack, cv, problem.X, problem.y, tr, te)
-            progress.step(problem.describe(key, tr))
+        layers = {FULL_FIT: drive(layer_steps(*full_fit), on_trained=_network_note(progress))}
+        progress.step(problem.describe(FULL_FIT, full_fit[1]))
+        t0 = time.perf_counter()
+        folds = drive(in_lockstep([layer_steps(*fit) for fit in fold_fits], finished),
+                      on_trained=_network_note(progress))
+    share = (time.perf_counter() - t0) / max(len(fold_fits), 1)
+    for (key, *_), layer in zip(fold_fits, folds):
+        # the folds' layers were fitted together: each is charged an equal share of the time
+        layers[key] = dataclasses.replace(layer, fit_time_s=share)
     return layers
+
+
+def _network_note(progress: Progress) -> Callable[[int, int], None]:
+    """A callback that notes each stacked pass of networks in ``progress``'s log: the fits of
+    a lockstep step end together, so within a step this is the only sign of work done."""
+    def note(done: int, total: int) -> None:
+        progress.note(f"networks {done}/{total} of this step trained")
+
+    return note
+
+
+def _fit_all(jobs: list[tuple[Any, NDArray, NDArray]], progress: Progress, details: list[str]) -> list[Any]:
+    """Fit independent ``(model, X, y)`` jobs, one progress line each when a job is done.
+
+    Models with networks fit in lockstep (:func:`~cloudsig.learning.estimators.lockstep.fit_together`),
+    so that their networks train in stacked passes; the others one after the other.
+    """
+    if any(contains_network(model) for model, _, _ in jobs):
+        return fit_together(jobs, on_finished=lambda i: progress.step(details[i]),
+                            on_trained=_network_note(progress))
+    fitted = []
+    for (model, X, y), detail in zip(jobs, details):
+        fitted.append(model.fit(X, y))
+        progress.step(detail)
+    return fitted
 
 
 def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> dict[str, Any]:
@@ -405,18 +445,16 @@ def run_model(
     if shared and return_model:
         raise ValueError("a shared base layer gives no single estimator: fit without base_layers")
 
-    def fit_predict(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> tuple[NDArray, Any, float]:
-        """Probabilities of rows ``te`` (columns ``classes``) from a fit on rows ``tr``."""
-        if shared:
-            layer = _layer_for(base_layers, key, tr, te)
-            _, meta, _ = stacking_parts(CATALOG_MODELS[model_name].base, hp, n_attr, n_cls, s)
-            proba, proba_classes, meta_time = meta_fit_predict(meta, layer)
-            return _in_class_order(proba, proba_classes, classes), None, layer.fit_time_s + meta_time
-        t0 = time.perf_counter()
-        model = build_model(model_name, hp, n_attr, n_cls, s).fit(X_all[tr], y_all[tr])
-        fit_time = time.perf_counter() - t0
-        proba = _proba_full(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
-        return proba, model, fit_time
+    def proba_of(model: Any, te: NDArray) -> NDArray:
+        """Probabilities of rows ``te`` (columns ``classes``) from a fitted model."""
+        return _proba_full(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
+
+    def shared_fit_predict(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> tuple[NDArray, float]:
+        """The meta classifier on split ``key``'s shared base layer: probabilities, fit time."""
+        layer = _layer_for(base_layers, key, tr, te)
+        _, meta, _ = stacking_parts(CATALOG_MODELS[model_name].base, hp, n_attr, n_cls, s)
+        proba, proba_classes, meta_time = meta_fit_predict(meta, layer)
+        return _in_class_order(proba, proba_classes, classes), layer.fit_time_s + meta_time
 
     fold_models_n: list[int] = []
     fold_tree_sizes: list[tuple[int, int]] = []
@@ -426,24 +464,41 @@ def run_model(
     if reason is not None:
         warnings.warn(reason, CloudsigWarning, stacklevel=2)
     progress = Progress(progress_label or model_name, 1 + len(fold_fits), "fit")
+    details = [problem.describe(key, tr) for key, tr, _, _ in fold_fits]
+    full_model = None
     with threadpool_limits(limits=int(n_threads)):
-        proba, full_model, build_time = fit_predict(*full_fit)
-        progress.step(problem.describe(full_fit[0], full_fit[1]))
-        t1 = time.perf_counter()
+        if shared:
+            proba, build_time = shared_fit_predict(*full_fit)
+            progress.step(problem.describe(full_fit[0], full_fit[1]))
+            t1 = time.perf_counter()
+            fold_probas = []
+            for fit, detail in zip(fold_fits, details):
+                fold_probas.append(shared_fit_predict(*fit)[0])
+                progress.step(detail)
+            cv_time = time.perf_counter() - t1
+            cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)
+        else:
+            t0 = time.perf_counter()
+            full_model = _fit_all([(build_model(model_name, hp, n_attr, n_cls, full_fit[3]),
+                                    X_all[full_fit[1]], y_all[full_fit[1]])], progress,
+                                  [problem.describe(full_fit[0], full_fit[1])])[0]
+            build_time = time.perf_counter() - t0
+            proba = proba_of(full_model, full_fit[2])
+            t1 = time.perf_counter()
+            fold_models = _fit_all([(build_model(model_name, hp, n_attr, n_cls, s), X_all[tr], y_all[tr])
+                                    for _, tr, _, s in fold_fits], progress, details)
+            fold_probas = [proba_of(m, te) for m, (_, _, te, _) in zip(fold_models, fold_fits)]
+            cv_time = time.perf_counter() - t1
+            for m in fold_models:
+                if isinstance(m, AdaBoostM1):
+                    fold_models_n.append(int(m.n_models_))
+                if model_name == "tree":
+                    fold_tree_sizes.append(j48_tree_size(m))
         if problem.holdout:
             full_test = full_fit[2]
             records.append((0, np.zeros(len(full_test), dtype=np.int64), full_test, proba))
-        for (r, f), tr, te, s in fold_fits:
-            proba, m, _ = fit_predict((r, f), tr, te, s)
-            if isinstance(m, AdaBoostM1):
-                fold_models_n.append(int(m.n_models_))
-            if model_name == "tree":
-                fold_tree_sizes.append(j48_tree_size(m))
-            records.append((r, np.full(len(te), f, dtype=np.int64), te, proba))
-            progress.step(problem.describe((r, f), tr))
-        cv_time = time.perf_counter() - t1
-        if shared:
-            cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)
+        for ((r, f), _, te, _), fold_proba in zip(fold_fits, fold_probas):
+            records.append((r, np.full(len(te), f, dtype=np.int64), te, fold_proba))
 
     # assemble predictions
     frames = []
