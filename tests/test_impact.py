@@ -198,3 +198,35 @@ def test_ranking_and_group_summary():
     assert groups.set_index("group").loc["distance", "n_attributes"] == 2
     by_desc = group_info_gain(ranking, by="descriptor")
     assert set(by_desc["descriptor"]) == {"size_class", "symmetry", "D1", "D2", "poly"}
+
+
+@pytest.mark.parametrize("model", ["tree", "mlp"])
+def test_groups_side_by_side_give_the_tables_of_groups_one_by_one(tmp_path, model):
+    import json
+
+    from cloudsig.learning.study import impact_analysis
+
+    rng = np.random.default_rng(4)
+    columns = ["symmetry", "D1.fourier.a0", "D2.fourier.a0", "A1.fourier.a0", "T1.fourier.a0", "poly.p00"]
+    y = np.repeat(["a", "b", "c"], 10)
+    frame = pd.DataFrame(rng.normal(size=(30, len(columns))) + (y == "a")[:, None], columns=columns)
+    frame.insert(0, "split", "train")
+    frame.insert(0, "label", y)
+    frame.insert(0, "object_id", [f"o{i:02d}" for i in range(30)])
+    frame.to_parquet(tmp_path / "matrix.parquet", index=False)
+    (tmp_path / "best.json").write_text(json.dumps({"best": {"v": {"model": model, "accuracy": 0.5,
+                                                                    "weighted_roc_auc": 0.5}}}))
+    outputs = {}
+    for threads in (1, 2):
+        table, details = tmp_path / f"table{threads}.csv", tmp_path / f"details{threads}.json"
+        impact_analysis(tmp_path / "matrix.parquet", tmp_path / "best.json", "v", "subtraction",
+                        ["symmetry", "distance", "angle", "torsion", "polynomial"], {"mlp": {"epochs": 20}},
+                        {"cv": {"folds": 3}}, 1, threads, table, details)
+        runs = json.loads(details.read_text())["groups"]
+        for metrics in runs.values():
+            for timing in ("build_time_s", "cv_time_s", "n_threads"):
+                metrics.pop(timing)
+        outputs[threads] = (table.read_text(), runs)
+    assert outputs[1] == outputs[2]
+    table = pd.read_csv(tmp_path / "table2.csv")
+    assert list(table["group"]) == ["symmetry", "distance", "angle", "torsion", "polynomial"]

@@ -238,6 +238,31 @@ def change_against_full(metrics: Mapping[str, Any], best: Mapping[str, Any], alp
             "change_ci_high": test.ci_high, "change_p_value": test.p_value}
 
 
+def impact_row(vector: str, analysis: str, group: str, n_attributes: int, metrics: Mapping[str, Any],
+               best: Mapping[str, Any]) -> dict[str, Any]:
+    """One group's row of an impact table: its run's accuracy and ROC area with their
+    uncertainty, and the change against the full vector's best run (:func:`change_against_full`)."""
+    return {
+        "vector": vector,
+        "model": best["model"],
+        "analysis": analysis,
+        "group": group,
+        "n_attributes": n_attributes,
+        "accuracy": metrics["accuracy"],
+        "accuracy_se": metrics["accuracy_se"],
+        "accuracy_ci_low": metrics["accuracy_ci_low"],
+        "accuracy_ci_high": metrics["accuracy_ci_high"],
+        "accuracy_std": metrics.get("accuracy_std"),
+        "weighted_roc_auc": metrics["weighted_roc_auc"],
+        "weighted_roc_auc_std": metrics.get("weighted_roc_auc_std"),
+        "accuracy_change": metrics["accuracy"] - best["accuracy"],
+        "roc_change": metrics["weighted_roc_auc"] - best["weighted_roc_auc"],
+        "full_accuracy": best["accuracy"],
+        "full_weighted_roc_auc": best["weighted_roc_auc"],
+        **change_against_full(metrics, best),
+    }
+
+
 def impact_analysis(
     matrix_path: str | Path,
     best_path: str | Path,
@@ -252,9 +277,16 @@ def impact_analysis(
     details_path: str | Path,
 ) -> None:
     """5.3.2 / 5.3.3: the vector's best model on each group's attribute subset, one row per group,
-    with the change in accuracy and ROC area against the full vector's best run. A progress line
-    follows each group (and each group's fits, :func:`run_model`)."""
+    with the change in accuracy and ROC area against the full vector's best run.
+
+    With ``threads`` above 1 the groups run side by side, one a thread (the fits release the GIL
+    in their compiled parts; each group's run is seeded on its own, so the numbers do not depend
+    on the threads). A progress line follows each group as it ends (and each group's fits,
+    :func:`run_model`)."""
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
     import pandas as pd
+    from threadpoolctl import threadpool_limits
 
     from cloudsig.learning.model_selection.evaluation import run_model
     from cloudsig.learning.models import attribute_columns
@@ -263,38 +295,27 @@ def impact_analysis(
     best = best_model_of(best_path, vector)
     frame = read_matrix(matrix_path)
     columns = attribute_columns(frame)
-    rows, details = [], {}
     label = f"impact_analysis {analysis} {best['model']}@{vector}"
     progress = Progress(label, len(groups), "group")
-    for group in groups:
-        kept = impact_columns(columns, analysis, group)
-        metrics, _ = run_model(
-            frame, best["model"], hyperparameters, evaluation_settings(evaluation, seed), columns=kept,
-            n_threads=threads, progress_label=f"{label} group {group}",
-        )
-        progress.step(f"{group}: accuracy {metrics['accuracy']:.4f}")
-        details[group] = metrics
-        rows.append(
-            {
-                "vector": vector,
-                "model": best["model"],
-                "analysis": analysis,
-                "group": group,
-                "n_attributes": len(kept),
-                "accuracy": metrics["accuracy"],
-                "accuracy_se": metrics["accuracy_se"],
-                "accuracy_ci_low": metrics["accuracy_ci_low"],
-                "accuracy_ci_high": metrics["accuracy_ci_high"],
-                "accuracy_std": metrics.get("accuracy_std"),
-                "weighted_roc_auc": metrics["weighted_roc_auc"],
-                "weighted_roc_auc_std": metrics.get("weighted_roc_auc_std"),
-                "accuracy_change": metrics["accuracy"] - best["accuracy"],
-                "roc_change": metrics["weighted_roc_auc"] - best["weighted_roc_auc"],
-                "full_accuracy": best["accuracy"],
-                "full_weighted_roc_auc": best["weighted_roc_auc"],
-                **change_against_full(metrics, best),
-            }
-        )
+    workers = max(1, min(int(threads), len(groups)))
+
+    def group_run(group: str) -> dict[str, Any]:
+        return run_model(frame, best["model"], hyperparameters, evaluation_settings(evaluation, seed),
+                         columns=impact_columns(columns, analysis, group),
+                         n_threads=threads if workers == 1 else 1,
+                         progress_label=f"{label} group {group}")[0]
+
+    details: dict[str, Any] = {}
+    # one BLAS thread a group, set once: threadpoolctl's limits are process-wide
+    with threadpool_limits(limits=int(threads) if workers == 1 else 1), \
+            ThreadPoolExecutor(max_workers=workers) as pool:
+        runs = {pool.submit(group_run, group): group for group in groups}
+        for done in as_completed(runs):
+            details[runs[done]] = done.result()
+            progress.step(f"{runs[done]}: accuracy {details[runs[done]]['accuracy']:.4f}")
+    details = {group: details[group] for group in groups}
+    rows = [impact_row(vector, analysis, group, len(impact_columns(columns, analysis, group)), metrics, best)
+            for group, metrics in details.items()]
     _write_json(details_path, {"vector": vector, "analysis": analysis, "model": best["model"],
                                "groups": details, "code": code_version()})
     atomic_write_text(table_path, pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"))
