@@ -12,6 +12,7 @@ runs of the best models) on ``--cores`` cores.
     .venv/bin/python benchmarks/bench_learning.py --epochs 200    # cheaper MLP setting
     .venv/bin/python benchmarks/bench_learning.py --profile --vector fourier --json before.json
     .venv/bin/python benchmarks/bench_learning.py --profile --vector fourier --compare before.json
+    .venv/bin/python benchmarks/bench_learning.py --speed --json speed.json
 
 ``--profile`` says where the time goes instead of running the CV. For each model (default
 :data:`PROFILE_MODELS`: the three primitives, their bagging and boosting, and one stacking,
@@ -40,6 +41,11 @@ forest (:func:`forest_split_timing`) ``perf_counter`` around the split search
 against the whole fit (the rest is the tree-building loop). ``--json`` saves the profile with
 the git commit, the machine, the load average and the method; ``--compare BEFORE.json``
 prints a saved profile beside the new one.
+
+``--speed`` measures what docs/performance.md's targets name, on the first CV fold's rows and
+one core: network fits a second with Weka's settings, alone and trained together
+(:func:`network_speed`, weights checked bit for bit), and a forest of 10 trees, this
+project's RandomTree against scikit-learn's forest with the same K (:func:`forest_speed`).
 """
 
 from __future__ import annotations
@@ -382,6 +388,94 @@ def forest_split_timing(vector: str, model: str, hyper: dict) -> dict[str, Any]:
             "tree_loop_share": 1.0 - spent["split search"] / total}
 
 
+def network_speed(vector: str, hyper: dict, count: int = 16, repeats: int = 3) -> dict[str, Any]:
+    """``--speed``: network fits a second on the first CV fold's rows, one core, alone and
+    trained together (:func:`~cloudsig.learning.estimators.lockstep.fit_together`, stacks of
+    ``MAX_STACK``), alternating ``repeats`` times; the weights are checked bit for bit."""
+    from threadpoolctl import threadpool_limits
+
+    from cloudsig.learning.estimators.lockstep import fit_together
+    from cloudsig.learning.estimators.mlp import MAX_STACK, SigmoidMLP
+    from cloudsig.learning.models import mlp_hidden_units, resolve_hyperparameters
+
+    hp = resolve_hyperparameters(hyper)["mlp"]
+    X, y, tr, _, n_attr = _profile_problem(vector)
+    X, y = X[tr].astype(np.float64), y[tr]
+    hidden = mlp_hidden_units(hp["hidden"], n_attr, len(np.unique(y)))
+
+    def networks() -> list:
+        return [SigmoidMLP(hidden_units=hidden, learning_rate=float(hp["learning_rate"]),
+                           momentum=float(hp["momentum"]), epochs=int(hp["epochs"]),
+                           batch_size=int(hp["batch_size"]), random_state=seed) for seed in range(count)]
+
+    alone_s, together_s, same = [], [], True
+    with threadpool_limits(limits=1):
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            alone = [net.fit(X, y) for net in networks()]
+            alone_s.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            together = fit_together([(net, X, y) for net in networks()])
+            together_s.append(time.perf_counter() - t0)
+            same &= all(np.array_equal(a.w_hidden_, b.w_hidden_) and np.array_equal(a.w_out_, b.w_out_)
+                        for a, b in zip(alone, together))
+    return {"vector": vector, "rows": int(len(tr)), "inputs": n_attr + 1, "hidden": hidden,
+            "networks": count, "stack": MAX_STACK,
+            "alone_fits_per_s": count / float(np.median(alone_s)),
+            "together_fits_per_s": count / float(np.median(together_s)),
+            "same_weights": bool(same)}
+
+
+def forest_speed(vector: str, fits: int = 20) -> dict[str, Any]:
+    """``--speed``: a forest of 10 trees on the first CV fold's rows, one core: Weka's
+    RandomTree (this project) and scikit-learn's forest with the same K, fits alternating."""
+    from sklearn.ensemble import RandomForestClassifier
+    from threadpoolctl import threadpool_limits
+
+    from cloudsig.learning.estimators.random_forest import WekaRandomForest
+    from cloudsig.learning.models import _max_features
+
+    X, y, tr, _, n_attr = _profile_problem(vector)
+    X, y = X[tr], y[tr]
+    k = _max_features("log2+1", n_attr)
+    makers = {
+        "weka_random_tree_s": lambda seed: WekaRandomForest(n_estimators=10, max_features=k, random_state=seed),
+        "sklearn_s": lambda seed: RandomForestClassifier(n_estimators=10, max_features=k, criterion="entropy",
+                                                         n_jobs=1, random_state=seed),
+    }
+    times: dict[str, list[float]] = {name: [] for name in makers}
+    with threadpool_limits(limits=1):
+        for seed in range(fits):
+            for name, make in makers.items():
+                t0 = time.perf_counter()
+                make(seed).fit(X, y)
+                times[name].append(time.perf_counter() - t0)
+    row: dict[str, Any] = {"vector": vector, "rows": int(len(tr)), "attributes": n_attr, "k": k, "fits": fits}
+    for name, values in times.items():
+        row[name.replace("_s", "_median_s")] = float(np.median(values))
+        row[name.replace("_s", "_min_s")] = float(np.min(values))
+    return row
+
+
+def run_speed(args: argparse.Namespace, hyper: dict[str, dict[str, Any]]) -> None:
+    """``--speed``: the network and forest measures of docs/performance.md, printed and saved."""
+    import os
+
+    vectors = ["fourier", "gsp"] if args.vector == "both" else [args.vector]
+    report: dict[str, Any] = {"commit": _git_commit(), "loadavg": list(os.getloadavg()),
+                              "machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs",
+                              "overrides": hyper, "networks": [], "forest": []}
+    for v in vectors:
+        report["networks"].append(network_speed(v, hyper))
+        print(json.dumps(report["networks"][-1]), flush=True)
+        report["forest"].append(forest_speed(v))
+        print(json.dumps(report["forest"][-1]), flush=True)
+    report["loadavg_end"] = list(os.getloadavg())
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as handle:
+            json.dump(report, handle, indent=1)
+
+
 def _git_commit() -> str:
     import subprocess
 
@@ -491,6 +585,8 @@ def main() -> None:
                         help="where one fold's fit spends its time, per model (see the module doc)")
     parser.add_argument("--profile-repeats", type=int, default=2,
                         help="unprofiled timings of each fit (the best is reported)")
+    parser.add_argument("--speed", action="store_true",
+                        help="network fits a second alone and together, and the forest against scikit-learn's")
     parser.add_argument("--compare", default=None,
                         help="with --profile: a --json profile to print beside this one")
     args = parser.parse_args()
@@ -505,6 +601,9 @@ def main() -> None:
         hyper.setdefault("mlp", {})["batch_size"] = args.batch_size
     if args.profile:
         run_profile(args, hyper)
+        return
+    if args.speed:
+        run_speed(args, hyper)
         return
     vectors = ["fourier", "gsp"] if args.vector == "both" else [args.vector]
     tasks = [(v, m, hyper, args.folds, args.threads) for v in vectors for m in args.models]

@@ -4,7 +4,10 @@
 - :mod:`.random_tree`, :mod:`.random_forest`: Weka 3.6's RandomTree and RandomForest, with
   :mod:`.tree_inputs` (their checked inputs), :mod:`.contingency` (Weka's entropies of a
   split, also the information gain's ``x ln x``) and ``_split_search`` (the tree's split search);
-- :mod:`.mlp`: the MultilayerPerceptron's one-hidden-layer sigmoid network;
+- :mod:`.mlp`: the MultilayerPerceptron's one-hidden-layer sigmoid network, trained alone or
+  with others of its shape in stacked passes;
+- :mod:`.lockstep`: independent fits stepped together, so that their networks train in those
+  stacked passes (CV folds, bags, boosting rounds, stacking's inner CV);
 - :mod:`.boosting`: Weka's AdaBoost.M1;
 - :mod:`.stacking`: stacking's base layer, shared by the three stacking models;
 - :mod:`.weka_folds`: Java's generator and Weka's stratified folds (Stacking's ``-X``).

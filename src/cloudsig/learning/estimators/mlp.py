@@ -17,6 +17,14 @@ overhead, which was ~85 % of a fit on the dissertation's 270 x 203 matrices:
 - float32 arithmetic; biases are folded into the weight matrices (a constant-1 input column),
   and every batch is a few in-place numpy operations on preallocated buffers.
 
+:func:`train_networks` trains networks of one shape side by side, on a leading axis of every
+buffer: their initial weights, shuffles, batches and classes stay their own, and so do their
+final weights, bit for bit (a stacked ``matmul`` is one BLAS call per network, every other step
+is elementwise or a reduction within one network's row). It pays numpy's per-call cost once
+per stack instead of once per network. A network fitted inside
+:func:`cloudsig.learning.estimators.lockstep.drive` waits for its step's stacked pass; anywhere
+else ``fit`` trains it at once, as a stack of one.
+
 ``sample_weight`` weights each instance's loss as scikit-learn >= 1.7 does (a batch's gradient
 is ``sum(w_i g_i) / sum(w_i)``). The ``mlp`` model wraps this estimator in a ``Pipeline``
 (mean imputation first), whose ``fit`` takes no ``sample_weight``, so AdaBoostM1 ``"auto"``
