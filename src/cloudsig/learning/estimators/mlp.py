@@ -284,8 +284,7 @@ def train_networks(networks: Sequence[_Network], max_stack: int = MAX_STACK,
         groups.setdefault(net.shape_key(), []).append(net)
     done = 0
     for group in groups.values():
-        for start in range(0, len(group), max_stack):
-            stack = group[start : start + max_stack]
+        for stack in _even_stacks(group, max_stack):
             trained = _train_stack(stack)
             for net, params in zip(stack, trained):
                 net.owner._set_weights(params)
@@ -294,6 +293,14 @@ def train_networks(networks: Sequence[_Network], max_stack: int = MAX_STACK,
             done += len(stack)
             if on_trained is not None:
                 on_trained(done, len(networks))
+
+
+def _even_stacks(group: list[_Network], max_stack: int) -> list[list[_Network]]:
+    """``group`` cut into the fewest stacks of at most ``max_stack``, their sizes within one of
+    each other (10 networks in stacks of 8 go as 5 + 5, not 8 + 2)."""
+    count = -(-len(group) // max(int(max_stack), 1))
+    bounds = [len(group) * i // count for i in range(count + 1)]
+    return [group[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
 
 
 def _train_stack(networks: Sequence[_Network]) -> NDArray[np.float32]:
