@@ -49,6 +49,15 @@ def test_tick_counts_without_reporting():
     assert lines == []
 
 
+def test_a_note_reports_work_inside_a_unit_without_counting_it():
+    lines: list[str] = []
+    progress = Progress("model_run mlp@v", 2, "fit", report=lines.append, clock=fake_clock(0.0, 75.0, 80.0))
+    assert progress.note("networks 8/10 of this step trained") == (
+        "model_run mlp@v: networks 8/10 of this step trained, 1 min 15 s elapsed")
+    progress.step()
+    assert progress.done == 1 and lines[-1] == "model_run mlp@v: fit 1/2 done, 1 min 20 s elapsed, ~1 min 20 s left"
+
+
 def test_the_line_format():
     tick = Tick(done=3, total=10, elapsed_s=41.2, left_s=55.4)
     assert progress_text("model_run boosting_mlp@fourier_polynomial", "fold", tick) == (
