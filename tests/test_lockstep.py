@@ -18,7 +18,7 @@ from sklearn.pipeline import Pipeline
 from cloudsig.learning.estimators.boosting import AdaBoostM1
 from cloudsig.learning.estimators.lockstep import drive, fit_steps, fit_together
 from cloudsig.learning.estimators.mlp import SigmoidMLP
-from cloudsig.learning.estimators.stacking import base_layer
+from cloudsig.learning.estimators.stacking import base_layer_steps
 from cloudsig.learning.estimators.weka_folds import WekaStratifiedKFold
 
 F = np.float32
@@ -167,7 +167,7 @@ def test_the_base_layer_in_lockstep_is_the_stacking_classifiers():
     stack = [("mlp", pipeline(2)), ("mlp2", pipeline(3))]
     cv = WekaStratifiedKFold(n_splits=3, random_state=1)
     rows = np.arange(48)
-    layer = base_layer(stack, cv, X, y, rows, np.arange(48, 60))
+    layer = drive(base_layer_steps(stack, cv, X, y, rows, np.arange(48, 60)))
     reference = StackingClassifier(stack, final_estimator=None, cv=cv, stack_method="predict_proba")
     reference.fit(X[rows], y[rows])
     assert np.array_equal(layer.meta_test, reference.transform(X[48:]))

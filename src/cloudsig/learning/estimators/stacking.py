@@ -8,7 +8,7 @@ training rows, plus an inner 10-fold cross-validation of each), so the workflow 
 per vector (:func:`compute_base_layers`, rule ``stacking_base_layer``) and each stacking run only
 fits its meta classifier on it (:func:`meta_fit_predict`).
 
-:func:`base_layer` reproduces exactly what ``sklearn.ensemble.StackingClassifier`` (as
+:func:`base_layer_steps` reproduces exactly what ``sklearn.ensemble.StackingClassifier`` (as
 :func:`cloudsig.learning.models.build_model` builds it) does in ``fit`` and ``predict_proba``:
 labels encoded in sorted order; each base model fitted on all training rows; its out-of-fold
 class probabilities from the inner cross-validation as the meta classifier's training input;
@@ -30,12 +30,11 @@ from sklearn.base import BaseEstimator, clone
 from sklearn.preprocessing import LabelEncoder
 
 from cloudsig.errors import CloudsigError
-from cloudsig.learning.estimators.lockstep import Steps, drive, fit_steps, in_lockstep
+from cloudsig.learning.estimators.lockstep import Steps, fit_steps, in_lockstep
 
 __all__ = [
     "FULL_FIT",
     "BaseLayer",
-    "base_layer",
     "base_layer_steps",
     "layers_from_frame",
     "layers_to_frame",
@@ -73,23 +72,6 @@ def _stacked(predictions: list[NDArray], n_classes: int) -> NDArray[np.float64]:
     return np.hstack(predictions)
 
 
-def base_layer(
-    estimators: list[tuple[str, BaseEstimator]],
-    cv: Any,
-    X: NDArray,
-    y: NDArray,
-    train_rows: NDArray[np.int64],
-    test_rows: NDArray[np.int64],
-) -> BaseLayer:
-    """Fit the stacked ``estimators`` on ``X[train_rows]`` and build the meta inputs (5.2.2).
-
-    ``cv`` is the inner cross-validation that gives the meta classifier's training inputs
-    (Weka's ``-X 10``); ``estimators`` are unfitted (they are cloned). The networks of the
-    inner folds train together (:func:`base_layer_steps`).
-    """
-    return drive(base_layer_steps(estimators, cv, X, y, train_rows, test_rows))
-
-
 def base_layer_steps(
     estimators: list[tuple[str, BaseEstimator]],
     cv: Any,
@@ -98,9 +80,13 @@ def base_layer_steps(
     train_rows: NDArray[np.int64],
     test_rows: NDArray[np.int64],
 ) -> Steps[BaseLayer]:
-    """:func:`base_layer` as a step generator (:mod:`.lockstep`): every base model of the split
-    and of its inner folds is fitted in one step, so that their networks (and those of other
-    splits driven in lockstep) train in stacked passes.
+    """Fit the stacked ``estimators`` on ``X[train_rows]`` and build the meta inputs (5.2.2), as
+    a step generator (:mod:`.lockstep`; ``drive(base_layer_steps(...))`` runs it alone).
+
+    ``cv`` is the inner cross-validation that gives the meta classifier's training inputs
+    (Weka's ``-X 10``); ``estimators`` are unfitted (they are cloned). Every base model of the
+    split and of its inner folds is fitted in one step, so that their networks (and those of
+    other splits driven in lockstep) train in stacked passes.
 
     The out-of-fold probabilities are ``cross_val_predict``'s with ``method="predict_proba"``:
     each inner fold's model predicts its test rows, and a class absent from its training rows
