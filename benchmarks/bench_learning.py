@@ -205,7 +205,9 @@ def _short(key: tuple[str, int, str]) -> str:
 
 
 #: Primitive fit functions: (file suffix, function name) -> family.
-_FAMILY_FITS = {("estimators/j48.py", "fit"): "tree", ("estimators/mlp.py", "fit"): "mlp",
+#: The function whose cumulative time is a family's fits. A network trains in ``train_networks``,
+#: inside its own ``fit`` when alone, after its lockstep step when trained together.
+_FAMILY_FITS = {("estimators/j48.py", "fit"): "tree", ("estimators/mlp.py", "train_networks"): "mlp",
                 ("estimators/random_forest.py", "fit"): "forest"}
 
 

@@ -368,10 +368,10 @@ def _train_stack(networks: Sequence[_Network]) -> NDArray[np.float32]:
                 d1b += one
                 np.reciprocal(d1b, out=hh)
                 np.matmul(hb, w2, out=zb)
-                np.max(zb, axis=2, keepdims=True, out=zs)
+                np.maximum.reduce(zb, axis=2, keepdims=True, out=zs)  # np.max without its wrapper
                 zb -= zs
                 np.exp(zb, out=zb)
-                np.sum(zb, axis=2, keepdims=True, out=zs)
+                np.add.reduce(zb, axis=2, keepdims=True, out=zs)
                 zb /= zs
                 # output delta, pre-scaled by -lr / (batch weight)
                 zb -= yb
