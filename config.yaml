@@ -137,7 +137,7 @@ evaluation:
 
 verdicts:                 # how results/report/summary.md judges each claim (docs/deviations.md, "Verdicts by evidence")
   alpha: 0.05             # significance level of every test
-  margin_pp: 5.0          # accuracies within this many points count as the same (numeric and "similar" claims)
+  margin_pp: 5.0          # equivalence margin for accuracies: "the same" holds when the 90 % interval lies inside +-5 points (TOST)
   margin_roc: 0.02        # the same for weighted ROC areas
   margin_relative: 0.10   # the same for counts (the tree's leaves and nodes), as a share of the published count
 

@@ -22,8 +22,10 @@ from cloudsig.reproduction.evidence import (
     VerdictSettings,
     against_published,
     combine,
+    equivalence,
+    holm,
+    paired_equivalence,
     rank_verdict,
-    sameness,
     superiority,
 )
 from cloudsig.learning.models import MODEL_NAMES
@@ -57,23 +59,73 @@ def test_superiority_within_noise_is_inconclusive():
     assert superiority(corrected_resampled_ttest(a, b, RATIO)).verdict == INCONCLUSIVE
 
 
-def test_sameness_bands():
-    # not significant and small: holds; significant and large: contradicted; otherwise inconclusive
-    assert sameness(0.01, 0.02, 0.6, (-0.03, 0.05), 0.05, 0.05).verdict == HOLDS
-    assert sameness(0.12, 0.02, 0.001, (0.08, 0.16), 0.05, 0.05).verdict == CONTRADICTED
-    assert sameness(0.08, 0.06, 0.2, (-0.04, 0.20), 0.05, 0.05).verdict == INCONCLUSIVE
-    assert sameness(0.03, 0.01, 0.003, (0.01, 0.05), 0.05, 0.05).verdict == INCONCLUSIVE
-    assert sameness(0.0, math.nan, math.nan, (math.nan, math.nan), 0.05, 0.05).verdict == INCONCLUSIVE
+def test_equivalence_by_two_one_sided_tests_by_hand():
+    # difference 0.01, se 0.02, margin 0.05, alpha 0.05, normal: z = 1.644854
+    c = equivalence(0.01, 0.02, 0.05, 0.05)
+    assert (c.ci_low, c.ci_high) == pytest.approx((0.01 - 1.644854 * 0.02, 0.01 + 1.644854 * 0.02), rel=1e-6)
+    # the two one-sided p: P(Z > (0.01 + 0.05) / 0.02) and P(Z > (0.05 - 0.01) / 0.02); TOST p is the larger
+    p_tost = max(stats.norm.sf(3.0), stats.norm.sf(2.0))
+    assert c.p_value == pytest.approx(p_tost) and c.verdict == HOLDS  # [-0.0229, 0.0429] inside +-0.05
+    # beyond the margin: 0.12 +- 1.645 * 0.02 = [0.087, 0.153] lies above +0.05
+    far = equivalence(0.12, 0.02, 0.05, 0.05)
+    assert far.verdict == CONTRADICTED and far.p_value == pytest.approx(stats.norm.sf((0.12 - 0.05) / 0.02))
+    # with t: 9 degrees of freedom, t = 1.833113
+    t = equivalence(-0.02, 0.01, 0.05, 0.05, degrees_of_freedom=9)
+    assert t.ci_low == pytest.approx(-0.02 - 1.833113 * 0.01, rel=1e-6)
+    assert t.p_value == pytest.approx(max(stats.t.sf(3.0, 9), stats.t.sf(7.0, 9)))
+    assert t.verdict == HOLDS
+    assert equivalence(0.0, math.nan, 0.05, 0.05).verdict == INCONCLUSIVE
+
+
+def test_the_same_point_estimate_holds_with_a_tight_interval_and_not_with_a_wide_one():
+    # the old rule ("not significant and within the margin") called both of these "the same"
+    assert equivalence(0.02, 0.01, 0.05, 0.05).verdict == HOLDS  # 90 %: [0.0036, 0.0364]
+    wide = equivalence(0.02, 0.05, 0.05, 0.05)  # 90 %: [-0.062, 0.102], not significant either
+    assert wide.verdict == INCONCLUSIVE and not wide.decidable  # 2 x 1.645 x 0.05 > 2 x 0.05
+    assert equivalence(0.02, 0.02, 0.05, 0.05).decidable  # 1.645 x 0.02 < 0.05
+    # a significant but small difference is the same within the margin
+    assert equivalence(0.03, 0.005, 0.05, 0.05).verdict == HOLDS  # [0.0218, 0.0382]
+
+
+def test_equivalence_of_a_paired_test_uses_its_corrected_se_and_degrees_of_freedom():
+    a = np.array([0.70, 0.72, 0.69, 0.71, 0.70, 0.73, 0.68, 0.71, 0.70, 0.72])
+    b = a - np.array([0.01, 0.00, 0.02, 0.01, 0.00, 0.01, 0.02, 0.01, 0.00, 0.01])
+    test = corrected_resampled_ttest(a, b, RATIO)
+    c = paired_equivalence(test, 0.05)
+    half = stats.t.ppf(0.95, 9) * test.standard_error
+    assert (c.ci_low, c.ci_high) == pytest.approx((test.mean_difference - half, test.mean_difference + half))
+    assert c.verdict == HOLDS
+
+
+def test_holm_by_hand():
+    # m = 4: sorted 0.01, 0.02, 0.03, 0.5 -> 4 x 0.01, max(0.04, 3 x 0.02), max(0.06, 2 x 0.03), max(0.06, 0.5)
+    assert holm([0.03, 0.01, 0.5, 0.02]) == pytest.approx([0.06, 0.04, 0.5, 0.06])
+    assert holm([0.3, 0.4]) == pytest.approx([0.6, 0.6])  # kept monotone: max(2 x 0.3, 1 x 0.4)
+    adjusted = holm([0.001, math.nan, 0.9])
+    assert adjusted[0] == pytest.approx(0.002) and math.isnan(adjusted[1]) and adjusted[2] == pytest.approx(0.9)
+    assert holm([0.6, 0.7]) == pytest.approx([1.0, 1.0])
+
+
+def test_what_a_test_can_detect_by_hand():
+    # superiority, t with 9 df: (t_0.975 + t_0.80) x se
+    a = np.array([0.80, 0.70, 0.90, 0.75, 0.85, 0.80, 0.70, 0.90, 0.75, 0.85])
+    test = corrected_resampled_ttest(a, a - 0.02 + np.tile([0.01, -0.01], 5), RATIO)
+    expected = (stats.t.ppf(0.975, 9) + stats.t.ppf(0.80, 9)) * test.standard_error
+    assert superiority(test).detectable == pytest.approx(expected)
+    # equivalence, normal: (z_0.95 + z_0.90) x se, the smallest margin shown with 80 % power at 0
+    assert equivalence(0.0, 0.02, 0.05, 0.05).detectable == pytest.approx((1.644854 + 1.281552) * 0.02, rel=1e-6)
 
 
 def test_against_published_combines_both_uncertainties():
-    # ours 0.71 +- 0.03, published 0.75 at n = 300: se = sqrt(0.75 * 0.25 / 300) = 0.025
-    pub_se = math.sqrt(0.75 * 0.25 / 300)
-    c = against_published(0.71, 0.03, 0.75, pub_se, 0.05, 0.05)
-    z = -0.04 / math.hypot(0.03, pub_se)
-    assert c.p_value == pytest.approx(2 * stats.norm.sf(abs(z)))
-    assert c.ci_low == pytest.approx(-0.04 - 1.959964 * math.hypot(0.03, pub_se), rel=1e-5)
-    assert c.verdict == HOLDS  # |z| = 1.02: not significant, and |Δ| = 4 pp is within the margin
+    # ours 0.715 +- 0.005, published 0.72 at n = 300: se = sqrt(0.72 * 0.28 / 300) = 0.02592
+    pub_se = math.sqrt(0.72 * 0.28 / 300)
+    combined = math.hypot(0.005, pub_se)  # 0.02640
+    c = against_published(0.715, 0.005, 0.72, pub_se, 0.05, 0.05)
+    assert c.ci_low == pytest.approx(-0.005 - 1.644854 * combined, rel=1e-5)
+    assert c.p_value == pytest.approx(max(stats.norm.sf(0.045 / combined), stats.norm.sf(0.055 / combined)))
+    assert c.verdict == HOLDS  # 90 %: [-0.0484, +0.0384], inside +-5 pp
+    # the dissertation's own SE alone (2.6 pp) leaves a 4-point difference undecided
+    assert against_published(0.68, 0.005, 0.72, pub_se, 0.05, 0.05).verdict == INCONCLUSIVE
     assert against_published(0.55, 0.03, 0.75, pub_se, 0.05, 0.05).verdict == CONTRADICTED
 
 
@@ -221,13 +273,15 @@ def test_a_clean_difference_holds_and_a_noisy_one_is_inconclusive(tmp_path):
 
 def test_numeric_claims_use_both_uncertainties(tmp_path):
     frame = _summary(tmp_path, noise=0.005)
-    # the GSP tree: 0.76 + difficulty against the published 76 %: the same within the noise
-    assert frame.at[f"tree.accuracy.{GSP}", "verdict"] == HOLDS
-    assert frame.at[f"tree.accuracy.{GSP}", "interval"].startswith("Δ = ")
-    # singleton symmetry on FP: 12 % against 11.33 %
+    # the GSP tree: 75.2 % +- 1.0 against the published 76 % +- 2.5 (binomial at n = 300): the 90 %
+    # interval of the 0.8-point difference, [-5.2, +3.6], reaches past -5 pp: not shown to be the same
+    gsp_tree = frame.loc[f"tree.accuracy.{GSP}"]
+    assert gsp_tree["verdict"] == INCONCLUSIVE and gsp_tree["interval"] == "Δ = -0.8 [-5.2, +3.6] pp"
+    assert gsp_tree["decidable"] == "yes"  # half-width 4.4 pp < 5 pp: a closer value could hold
+    # singleton symmetry on FP: 11.42 % against 11.33 %, the 90 % interval [-3.7, +3.9] inside +-5 pp
     assert frame.at[f"singleton.symmetry.{FP}", "verdict"] == HOLDS
-    # the tree's size: 50 leaves (fold trees 48-52) against 54: within 10 %, not significant
-    assert frame.at[f"tree.n_leaves.{FP}", "verdict"] == HOLDS
+    # the tree's size: 50 leaves (fold trees 50 +- 2.1) against 54: [-7.5, -0.5] crosses -5.4 (10 %)
+    assert frame.at[f"tree.n_leaves.{FP}", "verdict"] == INCONCLUSIVE
     assert frame.at["vector.nominal", "verdict"] == HOLDS
     assert frame.at[f"mlp.hidden.{GSP}", "verdict"] == HOLDS
 
@@ -238,7 +292,14 @@ def test_summary_markdown_counts_the_verdicts(tmp_path):
     frame = _summary(tmp_path, noise=0.005).reset_index()
     text = summary_markdown(frame)
     counts = frame["verdict"].value_counts()
-    assert f"{len(frame)} claims: {counts.get(HOLDS, 0)} holds, {counts.get(CONTRADICTED, 0)} contradicted" in text
+    assert (f"{len(frame)} claims, per claim at α = 0.05: {counts.get(HOLDS, 0)} holds, "
+            f"{counts.get(CONTRADICTED, 0)} contradicted") in text
+    holm_counts = frame["verdict_holm"].value_counts()
+    tested = int((frame["p_holm"] != "").sum())
+    assert (f"Family-wise (Holm over the {tested} claims with a test): {holm_counts.get(HOLDS, 0)} holds, "
+            f"{holm_counts.get(CONTRADICTED, 0)} contradicted") in text
+    undecidable = int((frame["decidable"] == "no").sum())
+    assert f"{undecidable} of the {tested} tested claims cannot hold at this run's size" in text
 
 
 def test_runs_without_folds_are_not_tested(tmp_path):
@@ -253,3 +314,43 @@ def test_runs_without_folds_are_not_tested(tmp_path):
     assert frame.at["primitive.forest_fp_beats_gsp", "verdict"] == "not tested"
     assert "per-fold" in frame.at["primitive.forest_fp_beats_gsp", "rule"]
     assert MODEL_FAMILIES["primitive"]  # the catalog the crafted run follows
+
+
+def test_a_family_difference_prints_one_sign_and_its_interval_in_order(tmp_path):
+    import re
+
+    frame = _summary(tmp_path, noise=0.005)
+    text = frame.at["stacking_worst_family", "this_run"]
+    parts = text.split("; ")
+    assert parts and "−+" not in text and "−-" not in text
+    for part in parts:
+        found = re.fullmatch(r"(FP|GSP) stacking − (bagging|boosting): ([+-]\d+\.\d) \[([+-]\d+\.\d), ([+-]\d+\.\d)\] pp",
+                             part)
+        assert found, part
+        difference, low, high = map(float, found.groups()[2:])
+        assert low <= difference <= high and difference < 0  # stacking below: "stacking minus other" < 0
+
+
+def test_a_verdict_holm_changes_is_marked_and_counted():
+    from cloudsig.reproduction import summary_markdown
+    from cloudsig.reproduction.report import COLUMNS, family_wise_verdict
+
+    assert family_wise_verdict(HOLDS, 0.04, 0.05) == HOLDS
+    assert family_wise_verdict(CONTRADICTED, 0.2, 0.05) == INCONCLUSIVE
+    assert family_wise_verdict(INCONCLUSIVE, 0.9, 0.05) == INCONCLUSIVE
+    rows = []
+    for i, (verdict, p) in enumerate([(HOLDS, 0.01), (HOLDS, 0.03), (CONTRADICTED, 0.001)]):
+        rows.append({c: "" for c in COLUMNS} | {"id": f"c{i}", "claim": f"claim {i}", "verdict": verdict,
+                                                 "p_value": f"{p:.3f}", "decidable": "yes"})
+    adjusted = holm([0.01, 0.03, 0.001])  # 0.02, 0.03, 0.003
+    for row, p in zip(rows, adjusted):
+        row["p_holm"] = f"{p:.3f}"
+        row["verdict_holm"] = family_wise_verdict(row["verdict"], p, 0.05)
+    text = summary_markdown(pd.DataFrame(rows, columns=list(COLUMNS)))
+    assert "3 holds" not in text and "2 holds, 1 contradicted" in text
+    assert "0 verdicts change under Holm" in text and "(*changed*)" not in text
+    rows[1]["p_value"], rows[1]["p_holm"] = "0.040", "0.080"
+    rows[1]["verdict_holm"] = family_wise_verdict(HOLDS, 0.08, 0.05)
+    text = summary_markdown(pd.DataFrame(rows, columns=list(COLUMNS)))
+    assert "1 verdict change under Holm" in text
+    assert "| holds | 0.040 | 0.080 | inconclusive (*changed*) |" in text

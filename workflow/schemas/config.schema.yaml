@@ -373,9 +373,9 @@ properties:
     default: {}
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: Significance level of every test in the reproduction summary.}
-      margin_pp: {type: number, minimum: 0, default: 5.0, description: Accuracies within this many percentage points count as the same.}
-      margin_roc: {type: number, minimum: 0, default: 0.02, description: Weighted ROC areas within this much count as the same.}
-      margin_relative: {type: number, minimum: 0, default: 0.10, description: Counts within this share of the published count are the same.}
+      margin_pp: {type: number, minimum: 0, default: 5.0, description: Equivalence margin for accuracies in percentage points; a sameness claim holds when the 1 - 2 alpha interval lies inside it (two one-sided tests).}
+      margin_roc: {type: number, minimum: 0, default: 0.02, description: Equivalence margin for weighted ROC areas.}
+      margin_relative: {type: number, minimum: 0, default: 0.10, description: Equivalence margin for counts, as a share of the published count.}
   impact:
     type: object
     additionalProperties: false

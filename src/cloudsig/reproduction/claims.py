@@ -36,7 +36,7 @@ from .evidence import (
 )
 from .inputs import VECTORS, Missing, RunResults
 
-__all__ = ["BASES", "RULES", "Outcome", "rule"]
+__all__ = ["BASES", "PP", "RULES", "Outcome", "equivalence_rule", "rule", "tested"]
 
 #: What a verdict rests on (the ``basis`` column).
 BASES = {
@@ -50,7 +50,11 @@ BASES = {
 
 
 class Outcome(NamedTuple):
-    """A claim's verdict: this run's value, the verdict, the rule, and the test behind it."""
+    """A claim's verdict: this run's value, the verdict, the rule, and the test behind it.
+
+    ``detectable`` is what the tests can resolve, as text in their units
+    (:attr:`~.evidence.Comparison.detectable`, the largest of the parts); ``decidable`` is
+    False when no outcome of this run's size could make the claim hold."""
 
     this_run: str
     verdict: str
@@ -58,6 +62,8 @@ class Outcome(NamedTuple):
     p_value: float | None = None
     interval: str = ""
     basis: str = "descriptive"
+    detectable: str = ""
+    decidable: bool = True
 
 
 Rule = Callable[[Mapping[str, Any], RunResults, VerdictSettings], Outcome]
@@ -115,6 +121,29 @@ def _test_text(comparison: Comparison, scale: float = 100.0, unit: str = "pp", d
     return f"Δ = {comparison.interval(scale, digits)} {unit}".rstrip()
 
 
+#: How a difference is shown: scale, unit, digits (accuracies as percentage points).
+Unit = tuple[float, str, int]
+PP: Unit = (100.0, "pp", 1)
+
+
+def tested(this_run: str, rule_text: str, parts: Sequence[Comparison], basis: str,
+           units: Unit | Sequence[Unit] = PP, interval: str | None = None) -> Outcome:
+    """The outcome of a claim decided by the tests ``parts``: their combined verdict and p
+    (:func:`verdict_of`, :func:`p_of`), a lone test's interval (unless ``interval`` is given),
+    and what the tests can resolve, the largest detectable difference per unit."""
+    per_part = [units] * len(parts) if isinstance(units[0], (int, float)) else list(units)
+    if interval is None:
+        interval = _test_text(parts[0], *per_part[0]) if len(parts) == 1 else ""
+    largest: dict[tuple[float, str, int], float] = {}
+    for c, unit in zip(parts, per_part):
+        if math.isfinite(c.detectable):
+            largest[unit] = max(largest.get(unit, 0.0), c.detectable)
+    detectable = "; ".join(f"{scale * value:.{digits}f} {name}".rstrip()
+                           for (scale, name, digits), value in largest.items())
+    return Outcome(this_run, verdict_of(parts), rule_text, p_of(parts), interval, basis, detectable,
+                   all(c.decidable for c in parts))
+
+
 # --------------------------------------------------------------------------- paired tests
 def paired(r: RunResults, a: tuple[str, str], b: tuple[str, str], settings: VerdictSettings,
            metric: str = "accuracy") -> tuple[PairedTest, str]:
@@ -155,14 +184,19 @@ def published_accuracy(measured: float, standard_error: float, published_percent
     c = against_published(measured, standard_error, pub, binomial_standard_error_at(pub),
                           settings.margin_pp / 100.0, settings.alpha)
     text = f"{_pct(100 * measured)} ± {100 * standard_error:.1f}" if math.isfinite(standard_error) else _pct(100 * measured)
-    return Outcome(text, c.verdict, _published_rule(settings, "pp", settings.margin_pp),
-                   c.p_value, _test_text(c), "published")
+    return tested(text, _published_rule(settings, "pp", settings.margin_pp), [c], "published")
+
+
+def equivalence_rule(settings: VerdictSettings, margin: str) -> str:
+    """How an equivalence claim is judged (TOST at ``alpha`` with ``margin``, as text)."""
+    level = 100 * (1 - 2 * settings.alpha)
+    return (f"equivalence by two one-sided tests at α = {settings.alpha:g}: holds if the {level:g} % interval "
+            f"of Δ lies inside ±{margin}; contradicted if it lies wholly beyond ±{margin}; else inconclusive")
 
 
 def _published_rule(settings: VerdictSettings, unit: str, margin: float) -> str:
-    return (f"this run (± its SE) against the published value (± its binomial SE at n = 300); holds: not "
-            f"significant at α = {settings.alpha:g} and |Δ| ≤ {margin:g} {unit}; contradicted: significant "
-            f"and |Δ| > {margin:g} {unit}")
+    return ("this run (± its SE) against the published value (± its binomial SE at n = 300); "
+            + equivalence_rule(settings, f"{margin:g} {unit}".rstrip()))
 
 
 def fold_means(r: RunResults, vector: str, models: Sequence[str], metric: str = "accuracy") -> np.ndarray:
@@ -177,7 +211,13 @@ def verdict_of(parts: Sequence[Comparison]) -> str:
 
 
 def p_of(parts: Sequence[Comparison]) -> float | None:
-    """The largest p-value of the parts (the weakest link of a claim made on several)."""
+    """The p-value behind a claim made on several parts: for a contradicted claim the smallest
+    p of its contradicted parts (one suffices), otherwise the largest p of the parts (a claim
+    that holds needs every part: the weakest link)."""
+    if verdict_of(parts) == CONTRADICTED:
+        parts = [c for c in parts if c.verdict == CONTRADICTED]
+        ps = [c.p_value for c in parts if math.isfinite(c.p_value)]
+        return min(ps) if ps else None
     ps = [c.p_value for c in parts if math.isfinite(c.p_value)]
     return max(ps) if ps else None
 

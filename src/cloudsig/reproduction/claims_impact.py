@@ -14,7 +14,7 @@ from typing import Any
 
 from cloudsig.catalog.figures import VECTOR_SHORT
 
-from .claims import Outcome, _both_vectors, _descriptive, _pct, _published_rule, _tail, _test_text, p_of, rule, verdict_of
+from .claims import Outcome, _both_vectors, _descriptive, _pct, _published_rule, _tail, rule, tested
 from .evidence import (
     CONTRADICTED,
     HOLDS,
@@ -98,9 +98,9 @@ def _subtraction(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) ->
     change = float(t.at[extreme, metric]) - float(t.at[extreme, f"full_{metric}"])
     shown = f"{extreme} ({100 * change:+.2f} pp)" if metric == "accuracy" else f"{extreme} ({change:+.3f})"
     scale, unit, digits = (100.0, "pp", 1) if metric == "accuracy" else (1.0, "", 3)
-    return Outcome(f"largest drop: {shown}; claimed vs {other}", c.verdict,
-                   _rank_rule("removing the claimed group lowers the metric most", s), c.p_value,
-                   _test_text(c, scale, unit, digits), "paired")
+    return tested(f"largest drop: {shown}; claimed vs {other}",
+                  _rank_rule("removing the claimed group lowers the metric most", s), [c], "paired",
+                  (scale, unit, digits))
 
 
 @rule(f"subtraction.torsion_drop.{GSP}")
@@ -121,7 +121,7 @@ def _torsion_drop(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -
     c = against_published(change, se, published, pub_se, s.margin_pp / 100.0, s.alpha)
     p_change = row.get("change_p_value", math.nan)
     text = f"{100 * change:+.2f} pp" + (f" ± {100 * se:.1f} (vs the full run: p {float(p_change):.3f})" if math.isfinite(se) else "")
-    return Outcome(text, c.verdict, _published_rule(s, "pp", s.margin_pp), c.p_value, _test_text(c), "published")
+    return tested(text, _published_rule(s, "pp", s.margin_pp), [c], "published")
 
 
 @rule(f"singleton.distance.{FP}", f"singleton.torsion.{GSP}", f"singleton.symmetry.{FP}", f"singleton.symmetry.{GSP}")
@@ -141,16 +141,17 @@ def _singleton_value(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings
 @rule(f"singleton.strongest.{FP}", f"singleton.strongest.{GSP}")
 def _singleton_strongest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     vector = _tail(claim)[0]
-    parts, texts = [], []
+    parts, texts, units = [], [], []
     for metric in ("accuracy", "weighted_roc_auc"):
         extreme, other, c = _group_rank(r, vector, "singleton", metric, str(claim["value"]), True, s)
         parts.append(c)
         scale, unit, digits = (100.0, "pp", 1) if metric == "accuracy" else (1.0, "", 3)
+        units.append((scale, unit, digits))
         texts.append(f"{'accuracy' if metric == 'accuracy' else 'ROC'}: {extreme} strongest; claimed vs {other} "
                      f"{c.interval(scale, digits)} {unit}".rstrip())
-    return Outcome("; ".join(texts), verdict_of(parts),
-                   _rank_rule("the claimed group alone is the strongest, by accuracy and by ROC area", s),
-                   p_of(parts), "", "paired")
+    return tested("; ".join(texts),
+                  _rank_rule("the claimed group alone is the strongest, by accuracy and by ROC area", s),
+                  parts, "paired", units, interval="")
 
 
 @rule("singleton.weakest")
@@ -167,6 +168,6 @@ def _singleton_weakest(claim: Mapping[str, Any], r: RunResults, s: VerdictSettin
                      f"{c.interval(100)} pp")
     if not parts:
         raise Missing("singleton tables")
-    return Outcome("; ".join(texts), verdict_of(parts),
-                   _rank_rule("the claimed group alone is the weakest by accuracy on every vector", s),
-                   p_of(parts), "", "paired")
+    return tested("; ".join(texts),
+                  _rank_rule("the claimed group alone is the weakest by accuracy on every vector", s),
+                  parts, "paired", interval="")

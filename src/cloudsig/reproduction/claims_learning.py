@@ -26,13 +26,13 @@ from .claims import (
     _pct,
     _published_rule,
     _tail,
-    _test_text,
+    PP,
+    equivalence_rule,
     fold_means,
-    p_of,
     paired,
     published_accuracy,
     rule,
-    verdict_of,
+    tested,
 )
 from .evidence import (
     CONTRADICTED,
@@ -44,7 +44,7 @@ from .evidence import (
     binomial_standard_error_at,
     fold_test,
     format_p,
-    paired_sameness,
+    paired_equivalence,
     rank_verdict,
     superiority,
 )
@@ -83,8 +83,7 @@ def _tree_counts(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) ->
     pub_se = binomial_standard_error_at(published / 300.0) * 300.0
     margin = s.margin_pp / 100.0 * n
     c = against_published(value, se, published, pub_se, margin, s.alpha)
-    return Outcome(f"{value:g} of {n}", c.verdict, _published_rule(s, "objects", margin), c.p_value,
-                   _test_text(c, 1.0, "objects", 1), "published")
+    return tested(f"{value:g} of {n}", _published_rule(s, "objects", margin), [c], "published", (1.0, "objects", 1))
 
 
 @rule(*[f"tree.{k}.{v}" for k in ("n_leaves", "n_nodes") for v in VECTORS])
@@ -101,10 +100,9 @@ def _tree_size(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> O
     margin = s.margin_relative * published
     c = against_published(value, se, published, 0.0, margin, s.alpha)
     text = f"{value:g}" + (f" (fold trees {np.mean(per_fold):.0f} ± {se:.1f})" if math.isfinite(se) else "")
-    rule_text = (f"the tree on all objects against Table 5.1, with the fold trees' spread as its SE; holds: not "
-                 f"significant at α = {s.alpha:g} and within {100 * s.margin_relative:.0f} %; contradicted: "
-                 f"significant and beyond")
-    return Outcome(text, c.verdict, rule_text, c.p_value, _test_text(c, 1.0, "", 1), "published")
+    rule_text = ("the tree on all objects against Table 5.1, with the fold trees' spread as its SE; "
+                 + equivalence_rule(s, f"{100 * s.margin_relative:.0f} % ({margin:g})"))
+    return tested(text, rule_text, [c], "published", (1.0, "", 1))
 
 
 def _roc_against_published(metrics: Mapping[str, Any], published: float, s: VerdictSettings) -> Outcome:
@@ -114,10 +112,9 @@ def _roc_against_published(metrics: Mapping[str, Any], published: float, s: Verd
     se = mean_estimate(folds, float(metrics["test_train_ratio"]), s.alpha).standard_error
     value = float(metrics["weighted_roc_auc"])
     c = against_published(value, se, published, 0.0, s.margin_roc, s.alpha)
-    rule_text = (f"this run's weighted ROC area (± its corrected SE over the folds) against the published value; "
-                 f"holds: not significant at α = {s.alpha:g} and |Δ| ≤ {s.margin_roc:g}; contradicted: "
-                 f"significant and |Δ| > {s.margin_roc:g}")
-    return Outcome(f"{value:.3f} ± {se:.3f}", c.verdict, rule_text, c.p_value, _test_text(c, 1.0, "", 3), "published")
+    rule_text = ("this run's weighted ROC area (± its corrected SE over the folds) against the published value; "
+                 + equivalence_rule(s, f"{s.margin_roc:g}"))
+    return tested(f"{value:.3f} ± {se:.3f}", rule_text, [c], "published", (1.0, "", 3))
 
 
 @rule(f"tree.weighted_roc_auc.{FP}", f"tree.weighted_roc_auc.{GSP}")
@@ -212,7 +209,7 @@ def _rank_outcome(r: RunResults, runs: Sequence[tuple[str, str]], claimed: tuple
                  f"({versus}); corrected t-test at α = {s.alpha:g}: holds if the claimed model is significantly "
                  f"{'ahead' if best else 'behind'}, contradicted if significantly {'behind' if best else 'ahead'}"
                  + (f"; {mc}" if mc else ""))
-    return Outcome(f"{word}: {shown}", c.verdict, rule_text, c.p_value, _test_text(c, scale, unit, digits), "paired")
+    return tested(f"{word}: {shown}", rule_text, [c], "paired", (scale, unit, digits))
 
 
 def _runs(vector: str, models: Sequence[str] | None, r: RunResults) -> list[tuple[str, str]]:
@@ -236,9 +233,8 @@ def _fp_beats_gsp(model: str, r: RunResults, s: VerdictSettings) -> Outcome:
     test, mc = paired(r, (FP, model), (GSP, model), s)
     c = superiority(test)
     fp, gsp = r.model_value(FP, model, "accuracy"), r.model_value(GSP, model, "accuracy")
-    return Outcome(f"FP {_pct(100 * fp)}, GSP {_pct(100 * gsp)}", c.verdict,
-                   _superiority_rule(s, "FP accuracy > GSP accuracy") + (f"; {mc}" if mc else ""),
-                   c.p_value, _test_text(c), "paired")
+    return tested(f"FP {_pct(100 * fp)}, GSP {_pct(100 * gsp)}",
+                  _superiority_rule(s, "FP accuracy > GSP accuracy") + (f"; {mc}" if mc else ""), [c], "paired")
 
 
 @rule("primitive.forest_fp_beats_gsp")
@@ -266,9 +262,10 @@ def _roc_vs_acc(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> 
                      f"ROC {b.interval(1, 3)} above (p {format_p(b.p_value)})")
     if not parts:
         raise Missing("mlp or forest")
-    return Outcome("; ".join(texts), verdict_of(parts),
-                   _superiority_rule(s, "each of net and forest: lower accuracy and higher ROC area than the tree "
-                                        "(every part must hold)"), p_of(parts), "", "paired")
+    return tested("; ".join(texts),
+                  _superiority_rule(s, "each of net and forest: lower accuracy and higher ROC area than the tree "
+                                       "(every part must hold)"), parts, "paired",
+                  [PP, (1.0, "", 3)] * (len(parts) // 2), interval="")
 
 
 def _consistency(r: RunResults, names: Sequence[str] | None, s: VerdictSettings) -> Outcome:
@@ -284,9 +281,9 @@ def _consistency(r: RunResults, names: Sequence[str] | None, s: VerdictSettings)
         texts.append(f"{_short(v)} {100 * float(r.models(v, names)['accuracy'].std(ddof=0)):.2f} pp")
     test = fold_test(spreads[GSP], spreads[FP], r.test_train_ratio(FP, models[0]), s.alpha)
     c = superiority(test)
-    return Outcome("std of accuracy across models: " + ", ".join(texts), c.verdict,
-                   _superiority_rule(s, "FP's spread of accuracy across the models is lower (per fold, the models' sd; "
-                                        "GSP minus FP)"), c.p_value, _test_text(c), "paired")
+    return tested("std of accuracy across models: " + ", ".join(texts),
+                  _superiority_rule(s, "FP's spread of accuracy across the models is lower (per fold, the models' sd; "
+                                       "GSP minus FP)"), [c], "paired")
 
 
 @rule("primitive.fp_consistent")
@@ -356,9 +353,8 @@ def _ensembles(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> O
                      f"{_model_text(str(pri['model']), float(pri['accuracy']))}, Δ {c.interval(100)} pp")
     if not parts:
         raise Missing("ensemble and primitive models")
-    return Outcome("; ".join(texts), verdict_of(parts),
-                   _superiority_rule(s, "the best ensemble beats the best primitive model on every vector"),
-                   p_of(parts), "", "paired")
+    return tested("; ".join(texts), _superiority_rule(s, "the best ensemble beats the best primitive model on every vector"),
+                  parts, "paired", interval="")
 
 
 def _family_extreme(r: RunResults, family: str, worst: bool, s: VerdictSettings) -> Outcome:
@@ -382,14 +378,15 @@ def _family_extreme(r: RunResults, family: str, worst: bool, s: VerdictSettings)
             a, b = (means[other], means[family]) if worst else (means[family], means[other])
             c = superiority(fold_test(a, b, ratio, s.alpha))
             parts.append(c)
-            texts.append(f"{_short(v)} {family} − {other}: {('−' if worst else '')}{c.interval(100)} pp")
+            shown = c.negated() if worst else c  # the text reads "family minus other" either way
+            texts.append(f"{_short(v)} {family} − {other}: {shown.interval(100)} pp")
     if not parts:
         raise Missing(f"{family} and another ensemble family")
     word = "lowest" if worst else "highest"
-    return Outcome("; ".join(texts), verdict_of(parts),
-                   _superiority_rule(s, f"{family}'s mean accuracy over its models is the {word} of the ensemble "
-                                        "families, against each other family on every vector"),
-                   p_of(parts), "", "paired")
+    return tested("; ".join(texts),
+                  _superiority_rule(s, f"{family}'s mean accuracy over its models is the {word} of the ensemble "
+                                       "families, against each other family on every vector"),
+                  parts, "paired", interval="")
 
 
 @rule("bagging_best_family")
@@ -412,13 +409,12 @@ def _fp_consistent(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) 
 def _similar(claim: Mapping[str, Any], r: RunResults, s: VerdictSettings) -> Outcome:
     best = {v: r.models(v).sort_values("accuracy", ascending=False, kind="stable").iloc[0] for v in VECTORS}
     test, mc = paired(r, (FP, str(best[FP]["model"])), (GSP, str(best[GSP]["model"])), s)
-    c = paired_sameness(test, s.margin_pp / 100.0)
+    c = paired_equivalence(test, s.margin_pp / 100.0)
     text = (f"best FP {_model_text(str(best[FP]['model']), float(best[FP]['accuracy']))}, "
             f"best GSP {_model_text(str(best[GSP]['model']), float(best[GSP]['accuracy']))}")
-    rule_text = (f"best FP minus best GSP, paired on the same folds; holds: not significant at α = {s.alpha:g} and "
-                 f"|Δ| ≤ {s.margin_pp:g} pp; contradicted: significant and |Δ| > {s.margin_pp:g} pp"
-                 + (f"; {mc}" if mc else ""))
-    return Outcome(text, c.verdict, rule_text, c.p_value, _test_text(c), "paired")
+    rule_text = ("best FP minus best GSP, paired on the same folds (corrected SE); "
+                 + equivalence_rule(s, f"{s.margin_pp:g} pp") + (f"; {mc}" if mc else ""))
+    return tested(text, rule_text, [c], "paired")
 
 
 @rule("learnable")

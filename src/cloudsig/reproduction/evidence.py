@@ -12,13 +12,20 @@ Three kinds of comparison decide the comparative and numeric claims:
 * :func:`superiority` ("A beats B"): the corrected resampled t-test (Nadeau and Bengio; Weka
   Experimenter's ``PairedCorrectedTTester``) on the per-fold differences of the same folds;
   holds when A is significantly better, contradicted when significantly worse.
-* :func:`sameness` ("A equals the published value", "the two vectors are similar"): the
-  difference, its interval and p-value; holds when it is not significant *and* no larger than a
-  stated margin, contradicted when it is significant *and* larger than the margin. The two
-  conditions leave a band between them, so a verdict moves from holds to contradicted only when
-  the difference moves by more than its noise.
+* :func:`equivalence` ("A equals the published value", "the two vectors are similar"): two
+  one-sided tests (TOST) against a stated margin. It holds when the ``1 - 2 alpha`` interval of
+  the difference lies inside ``(-margin, +margin)``, is contradicted when that interval lies
+  wholly beyond the margin on one side, and is inconclusive otherwise: a difference lost in its
+  noise is not evidence of sameness.
 * :func:`rank_verdict` ("X is the best / worst of these"): X against the observed best (or the
   runner-up when X is the best), by :func:`superiority`.
+
+Every comparison also says what this run can resolve (:attr:`Comparison.detectable`): for a
+superiority test the smallest true difference it detects at ``alpha`` with 80 % power,
+``(t[1 - alpha/2] + t[0.80]) se``; for an equivalence test the smallest margin it could confirm
+with 80 % power when the true difference is 0, ``(t[1 - alpha] + t[0.90]) se``, and whether the
+claim can hold at all at this n (:attr:`Comparison.decidable`: the ``1 - 2 alpha`` interval is
+narrower than the margin band). :func:`holm` adjusts the p-values of a family of claims.
 
 A numeric claim against a dissertation figure combines both uncertainties: this run's standard
 error and the dissertation's own binomial standard error at its n (:func:`against_published`).
@@ -28,7 +35,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -50,8 +57,9 @@ __all__ = [
     "against_published",
     "combine",
     "fold_test",
+    "equivalence",
+    "holm",
     "rank_verdict",
-    "sameness",
     "superiority",
 ]
 
@@ -60,6 +68,9 @@ VERDICTS = (HOLDS, CONTRADICTED, INCONCLUSIVE, NOT_TESTED)
 
 #: The dissertation's sample: every accuracy it prints is over its 300 objects (3.5).
 DISSERTATION_N = 300
+
+#: The power at which :attr:`Comparison.detectable` is stated.
+POWER = 0.80
 
 
 @dataclass(frozen=True)
@@ -90,13 +101,23 @@ DEFAULT_SETTINGS = VerdictSettings()
 
 @dataclass(frozen=True)
 class Comparison:
-    """One tested difference: its size, interval, p-value and the verdict it gives."""
+    """One tested difference: its size, interval, p-value and the verdict it gives.
+
+    ``ci_low``/``ci_high`` are the interval the verdict reads: ``1 - alpha`` for a superiority
+    test, ``1 - 2 alpha`` for an equivalence test. ``p_value`` is that of the test behind the
+    verdict (for an equivalence test the smaller of the TOST p and the p of "beyond the margin",
+    so that it is below ``alpha`` exactly when the claim holds or is contradicted).
+    ``detectable`` is what the run can resolve (module doc), in the difference's unit;
+    ``decidable`` is False when no outcome of this run's size could make the claim hold.
+    """
 
     difference: float
     ci_low: float
     ci_high: float
     p_value: float
     verdict: str
+    detectable: float = math.nan
+    decidable: bool = True
 
     def interval(self, scale: float = 1.0, digits: int = 1) -> str:
         """The difference and its interval as text, e.g. ``+2.3 [-1.0, +5.6]``."""
@@ -104,6 +125,15 @@ class Comparison:
             return f"{scale * self.difference:+.{digits}f}"
         return (f"{scale * self.difference:+.{digits}f} "
                 f"[{scale * self.ci_low:+.{digits}f}, {scale * self.ci_high:+.{digits}f}]")
+
+    def negated(self) -> Comparison:
+        """The same test read the other way round (``b - a``): the verdict stays."""
+        return replace(self, difference=-self.difference, ci_low=-self.ci_high, ci_high=-self.ci_low)
+
+
+def _quantile(q: float, df: float) -> float:
+    """The ``q`` quantile of Student's t with ``df`` degrees of freedom (normal for inf)."""
+    return float(stats.norm.ppf(q)) if not math.isfinite(df) else float(stats.t.ppf(q, df))
 
 
 def superiority(test: PairedTest) -> Comparison:
@@ -113,47 +143,77 @@ def superiority(test: PairedTest) -> Comparison:
         verdict = HOLDS if test.mean_difference > 0 else CONTRADICTED
     else:
         verdict = INCONCLUSIVE
-    return Comparison(test.mean_difference, test.ci_low, test.ci_high, test.p_value, verdict)
+    df = float(getattr(test, "degrees_of_freedom", math.inf) or math.inf)
+    detectable = (_quantile(1 - test.alpha / 2, df) + _quantile(POWER, df)) * test.standard_error
+    return Comparison(test.mean_difference, test.ci_low, test.ci_high, test.p_value, verdict,
+                      float(detectable), bool(math.isfinite(detectable)))
 
 
-def sameness(difference: float, standard_error: float, p_value: float, ci: tuple[float, float],
-             margin: float, alpha: float) -> Comparison:
-    """The claim "these two values are the same": holds when the difference is not significant
-    at ``alpha`` and at most ``margin``; contradicted when it is significant and larger than
-    ``margin``; inconclusive in between (a large difference within the noise, or a small one
-    beyond it). Without a finite standard error the claim is inconclusive."""
-    if not math.isfinite(standard_error) or not math.isfinite(p_value):
-        verdict = INCONCLUSIVE
-    elif p_value >= alpha and abs(difference) <= margin:
+def equivalence(difference: float, standard_error: float, margin: float, alpha: float,
+                degrees_of_freedom: float = math.inf) -> Comparison:
+    """The claim "these two values are the same within ``margin``", by two one-sided tests.
+
+    With ``t`` the ``1 - alpha`` quantile (``degrees_of_freedom``; normal when infinite), the
+    ``1 - 2 alpha`` interval is ``difference -/+ t se``. Holds when it lies inside
+    ``(-margin, +margin)`` (both one-sided tests reject at ``alpha``: TOST); contradicted when
+    it lies wholly above ``+margin`` or below ``-margin`` (the difference is significantly
+    beyond the margin); inconclusive otherwise, or without a finite standard error.
+    """
+    if not (math.isfinite(standard_error) and math.isfinite(difference)):
+        return Comparison(difference, math.nan, math.nan, math.nan, INCONCLUSIVE, math.nan, False)
+    t = _quantile(1 - alpha, degrees_of_freedom)
+    low, high = difference - t * standard_error, difference + t * standard_error
+    if standard_error > 0:
+        def upper_tail(x: float) -> float:
+            return float(stats.norm.sf(x) if not math.isfinite(degrees_of_freedom) else stats.t.sf(x, degrees_of_freedom))
+
+        p_same = max(upper_tail((difference + margin) / standard_error), upper_tail((margin - difference) / standard_error))
+        p_beyond = upper_tail((abs(difference) - margin) / standard_error)
+    else:  # no spread: the difference is known exactly
+        p_same = 0.0 if abs(difference) < margin else 1.0
+        p_beyond = 0.0 if abs(difference) > margin else 1.0
+    if -margin < low and high < margin:
         verdict = HOLDS
-    elif p_value < alpha and abs(difference) > margin:
+    elif low > margin or high < -margin:
         verdict = CONTRADICTED
     else:
         verdict = INCONCLUSIVE
-    return Comparison(difference, ci[0], ci[1], p_value, verdict)
+    detectable = (t + _quantile(1 - (1 - POWER) / 2, degrees_of_freedom)) * standard_error
+    return Comparison(difference, low, high, min(p_same, p_beyond), verdict, float(detectable),
+                      bool(t * standard_error < margin))
 
 
 def against_published(measured: float, standard_error: float, published: float,
                       published_standard_error: float, margin: float, alpha: float) -> Comparison:
-    """A run's value against a dissertation figure, with both uncertainties (normal approximation):
-    ``z = (measured - published) / sqrt(se^2 + se_published^2)``, judged by :func:`sameness`."""
-    difference = measured - published
+    """A run's value against a dissertation figure, with both uncertainties (normal
+    approximation, ``se = sqrt(se^2 + se_published^2)``), judged by :func:`equivalence`."""
     combined = math.sqrt(standard_error ** 2 + published_standard_error ** 2) if math.isfinite(standard_error) else math.nan
-    if not math.isfinite(combined):
-        return sameness(difference, math.nan, math.nan, (math.nan, math.nan), margin, alpha)
-    if combined == 0.0:
-        p = 1.0 if difference == 0 else 0.0
-        return sameness(difference, 0.0, p, (difference, difference), margin, alpha)
-    z = difference / combined
-    p = float(2.0 * stats.norm.sf(abs(z)))
-    half = float(stats.norm.ppf(1.0 - alpha / 2.0)) * combined
-    return sameness(difference, combined, p, (difference - half, difference + half), margin, alpha)
+    return equivalence(measured - published, combined, margin, alpha)
 
 
-def paired_sameness(test: PairedTest, margin: float) -> Comparison:
-    """:func:`sameness` of a paired test's mean difference (e.g. "the two vectors are similar")."""
-    return sameness(test.mean_difference, test.standard_error, test.p_value, (test.ci_low, test.ci_high),
-                    margin, test.alpha)
+def paired_equivalence(test: PairedTest, margin: float) -> Comparison:
+    """:func:`equivalence` of a paired test's mean difference (e.g. "the two vectors are
+    similar"), with the test's corrected standard error and degrees of freedom."""
+    df = float(getattr(test, "degrees_of_freedom", math.inf) or math.inf)
+    return equivalence(test.mean_difference, test.standard_error, margin, test.alpha, df)
+
+
+def holm(p_values: Iterable[float]) -> list[float]:
+    """Holm's step-down adjustment of a family of p-values (in their order; NaN stays NaN).
+
+    The ``i``-th smallest of the ``m`` finite p-values becomes
+    ``max over j <= i of min(1, (m - j + 1) p_(j))``: the family-wise error stays at most
+    ``alpha`` when every claim whose adjusted p is below ``alpha`` is kept.
+    """
+    values = [float(p) for p in p_values]
+    finite = sorted((p, i) for i, p in enumerate(values) if math.isfinite(p))
+    m = len(finite)
+    out = [math.nan] * len(values)
+    running = 0.0
+    for rank, (p, i) in enumerate(finite):
+        running = max(running, min(1.0, (m - rank) * p))
+        out[i] = running
+    return out
 
 
 def fold_test(a: Any, b: Any, ratio: float, alpha: float) -> PairedTest:

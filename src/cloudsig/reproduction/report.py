@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -10,11 +11,22 @@ from typing import Any
 from cloudsig.catalog.figures import MODEL_LABELS, describe
 
 from .claims import BASES, RULES, Outcome
-from .evidence import DEFAULT_SETTINGS, VERDICTS, VerdictSettings, format_p
+from .evidence import (
+    CONTRADICTED,
+    DEFAULT_SETTINGS,
+    HOLDS,
+    INCONCLUSIVE,
+    NOT_TESTED,
+    VERDICTS,
+    VerdictSettings,
+    format_p,
+    holm,
+)
 from .inputs import Missing, RunResults, load_dissertation_numbers
 
 #: Columns of ``summary.csv`` / ``summary.md``.
-COLUMNS = ("section", "claim", "dissertation", "this_run", "verdict", "p_value", "interval", "basis", "rule", "id")
+COLUMNS = ("section", "claim", "dissertation", "this_run", "verdict", "p_value", "p_holm", "verdict_holm",
+           "interval", "detectable", "decidable", "basis", "rule", "id")
 
 HEADER = (
     "# Reproduction summary\n\n"
@@ -26,9 +38,18 @@ HEADER = (
     "Comparisons between runs use the corrected resampled t-test on the same folds (Nadeau and "
     "Bengio; Weka Experimenter's PairedCorrectedTTester), with McNemar's test on the same objects "
     "as a second opinion; a figure against the dissertation's uses this run's standard error and "
-    "the dissertation's own binomial standard error at its n = 300. `p_value` and `interval` (the "
-    "difference and its interval) belong to the test the rule names; the basis column says what "
-    "the verdict rests on.\n\n"
+    "the dissertation's own binomial standard error at its n = 300. A claim that two values are "
+    "the same is judged by equivalence (two one-sided tests): it holds only when the 1 − 2α "
+    "interval of the difference lies inside ± the margin, so a difference lost in its noise is "
+    "inconclusive, not the same. `p_value` and `interval` (the difference and its interval) belong "
+    "to the test the rule names; `p_holm` is that p adjusted by Holm's method over every tested "
+    "claim of this summary, and `verdict_holm` the verdict it gives (a holds or contradicted whose "
+    "adjusted p is not below α becomes inconclusive; marked *changed*). `detectable` is what the "
+    "test can resolve: for a test of a difference, the smallest true difference it detects at α "
+    "with 80 % power; for an equivalence test, the smallest margin it could confirm with 80 % "
+    "power. `decidable` is no when no outcome at this run's size could make the claim hold (the "
+    "1 − 2α interval is wider than the margin band). The basis column says what the verdict rests "
+    "on.\n\n"
 )
 SYNTHETIC_NOTE = (
     "**Note:** this run uses the embedded *synthetic stand-in* dataset (procedurally generated "
@@ -64,7 +85,7 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
     claims = load_dissertation_numbers() if claims is None else claims
     results = RunResults(paths)
     holdout = results.holdout()
-    rows = []
+    rows, p_values = [], []
     for claim in claims:
         fn = RULES.get(claim["id"])
         if fn is None:
@@ -73,14 +94,29 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
             out = fn(claim, results, settings)
         except Missing as missing:
             out = Outcome("not in this run", "not tested", f"input missing: {missing}", basis="")
+        tested_claim = out.verdict != NOT_TESTED and out.p_value is not None and math.isfinite(out.p_value)
+        p_values.append(float(out.p_value) if tested_claim else math.nan)
         rows.append({"section": claim["section"], "claim": claim["claim"], "dissertation": _published(claim),
                      "this_run": out.this_run, "verdict": out.verdict, "p_value": format_p(out.p_value),
-                     "interval": out.interval, "rule": out.rule,
+                     "interval": out.interval, "detectable": out.detectable,
+                     "decidable": ("yes" if out.decidable else "no") if tested_claim else "",
+                     "rule": out.rule,
                      "basis": BASES.get("paired_holdout" if holdout and out.basis == "paired" else out.basis, out.basis),
                      "id": claim["id"]})
+    for row, p_raw, p_adjusted in zip(rows, p_values, holm(p_values)):
+        row["p_holm"] = format_p(p_adjusted)
+        row["verdict_holm"] = family_wise_verdict(row["verdict"], p_adjusted, settings.alpha) if math.isfinite(p_raw) else row["verdict"]
     frame = pd.DataFrame(rows, columns=list(COLUMNS))
     frame.attrs["verdict_settings"] = settings
     return frame
+
+
+def family_wise_verdict(verdict: str, p_adjusted: float, alpha: float) -> str:
+    """The verdict after Holm's adjustment: a holds or contradicted stands only when its
+    adjusted p is below ``alpha``; otherwise the claim is inconclusive family-wise."""
+    if verdict in (HOLDS, CONTRADICTED) and not p_adjusted < alpha:
+        return INCONCLUSIVE
+    return verdict
 
 
 def run_facts(paths: Mapping[str, Any]) -> str:
@@ -102,11 +138,29 @@ def run_facts(paths: Mapping[str, Any]) -> str:
 
 def _tally(frame: Any) -> str:
     settings = frame.attrs.get("verdict_settings", DEFAULT_SETTINGS)
-    counts = frame["verdict"].value_counts()
-    parts = [f"{counts.get(k, 0)} {k}" for k in VERDICTS]
-    return (f"{len(frame)} claims: " + ", ".join(parts) + f" (α = {settings.alpha:g}; the same within "
-            f"{settings.margin_pp:g} pp for accuracies, {settings.margin_roc:g} for ROC areas, "
-            f"{100 * settings.margin_relative:g} % for counts).\n\n")
+
+    def counted(column: str) -> str:
+        counts = frame[column].value_counts()
+        return ", ".join(f"{counts.get(k, 0)} {k}" for k in VERDICTS)
+
+    n_tested = int((frame["p_holm"] != "").sum())
+    changed = int((frame["verdict"] != frame["verdict_holm"]).sum())
+    undecidable = int((frame["decidable"] == "no").sum())
+    return (f"{len(frame)} claims, per claim at α = {settings.alpha:g}: " + counted("verdict")
+            + f". Family-wise (Holm over the {n_tested} claims with a test): " + counted("verdict_holm")
+            + f"; {changed} verdict{'s' if changed != 1 else ''} change under Holm. "
+            + f"{undecidable} of the {n_tested} tested claims cannot hold at this run's size, whatever the truth "
+            "(their 1 − 2α interval is wider than the margin band). "
+            + f"The same within {settings.margin_pp:g} pp for accuracies, {settings.margin_roc:g} for ROC areas, "
+            f"{100 * settings.margin_relative:g} % for counts.\n\n")
+
+
+def _shown(frame: Any) -> Any:
+    """The table as the Markdown and HTML pages show it: a verdict Holm changes is marked."""
+    shown = frame.drop(columns=["id"]).copy()
+    moved = shown["verdict"] != shown["verdict_holm"]
+    shown.loc[moved, "verdict_holm"] = shown.loc[moved, "verdict_holm"] + " (*changed*)"
+    return shown
 
 
 def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str:
@@ -114,7 +168,7 @@ def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str
     from cloudsig.tabular import to_markdown
 
     body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + facts + _tally(frame)
-    return body + to_markdown(frame.drop(columns=["id"]))
+    return body + to_markdown(_shown(frame))
 
 
 def summary_html(frame: Any, synthetic: bool = True, facts: str = "") -> str:
@@ -124,7 +178,7 @@ def summary_html(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     colors = {"holds": "#d4edda", "inconclusive": "#fff3cd", "contradicted": "#f8d7da", "not tested": "#e2e3e5"}
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS if c != "id")
     body = []
-    for row in frame.itertuples(index=False):
+    for row in _shown(frame).itertuples(index=False):
         cells = "".join(
             f"<td style='background:{colors.get(row.verdict, '')}'>{html.escape(str(getattr(row, c)))}</td>"
             if c == "verdict" else f"<td>{html.escape(str(getattr(row, c)))}</td>"
