@@ -300,6 +300,12 @@ def test_summary_markdown_counts_the_verdicts(tmp_path):
             f"{holm_counts.get(CONTRADICTED, 0)} contradicted") in text
     undecidable = int((frame["decidable"] == "no").sum())
     assert f"{undecidable} of the {tested} tested claims cannot hold at this run's size" in text
+    method = frame[frame["scope"] == "method"]
+    objects = frame[frame["scope"] == "objects"]
+    assert len(method) + len(objects) == len(frame) and len(method) > 20 and len(objects) > 20
+    assert f"which any dataset can test, {len(method)}: {int((method['verdict'] == HOLDS).sum())} holds" in text
+    assert set(objects["id"]) >= {"bbox.boot", "size_class.clip", "tree.accuracy.fourier_polynomial"}
+    assert "vectors_similar" in set(method["id"])
 
 
 def test_runs_without_folds_are_not_tested(tmp_path):
@@ -354,3 +360,46 @@ def test_a_verdict_holm_changes_is_marked_and_counted():
     text = summary_markdown(pd.DataFrame(rows, columns=list(COLUMNS)))
     assert "1 verdict change under Holm" in text
     assert "| holds | 0.040 | 0.080 | inconclusive (*changed*) |" in text
+
+
+def test_claims_across_datasets_join_the_method_claims_of_two_runs(tmp_path):
+    from cloudsig.cli import main
+    from cloudsig.reproduction.across import claims_across, read_summary
+
+    paths = {}
+    for name, noise in (("clean", 0.005), ("noisy", 0.15)):
+        frame = _summary(tmp_path / name, noise=noise).reset_index()
+        paths[name] = tmp_path / f"{name}.csv"
+        frame.to_csv(paths[name], index=False)
+    summaries = {name: read_summary(path) for name, path in paths.items()}
+    table = claims_across(summaries).set_index("id")
+    clean = summaries["clean"].set_index("id")
+    method = clean.index[clean["scope"] == "method"]
+    assert list(table.index) == list(method) and not any(i.startswith(("bbox.", "size_class.")) for i in table.index)
+    # FP's forest leads GSP's by 8 points: holds on the clean run, inconclusive in the noise
+    row = table.loc["primitive.forest_fp_beats_gsp"]
+    assert (row["clean verdict"], row["noisy verdict"], row["agreement"]) == (HOLDS, INCONCLUSIVE, "differs")
+    assert table.at["vector.nominal", "agreement"] == "all holds"
+    everything = claims_across(summaries, scope=None)
+    assert len(everything) == len(clean)
+    # the command: a Markdown table, or a clear error naming the file or the argument
+    out = tmp_path / "across.md"
+    assert main(["claims-across", f"clean={paths['clean']}", f"noisy={paths['noisy']}", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith("# The dissertation's claims across datasets") and "| differs |" in text
+    old = tmp_path / "old.csv"
+    summaries["clean"].drop(columns=["scope"]).to_csv(old, index=False)
+    assert main(["claims-across", f"a={old}", f"b={paths['noisy']}"]) == 1
+    assert main(["claims-across", f"a={paths['clean']}", f"a={paths['noisy']}"]) == 1
+    assert main(["claims-across", str(paths["clean"]), f"b={paths['noisy']}"]) == 1
+
+
+def test_claims_across_reports_a_bad_summary_by_name(tmp_path, capsys):
+    from cloudsig.cli import main
+
+    bad = tmp_path / "summary.csv"
+    bad.write_text("id,verdict\nx,holds\n")
+    assert main(["claims-across", f"a={bad}", f"b={tmp_path / 'missing.csv'}"]) == 1
+    assert f"{bad}: lacks the columns" in capsys.readouterr().err
+    assert main(["claims-across", f"a={tmp_path / 'missing.csv'}", f"b={bad}"]) == 1
+    assert "missing.csv: no such summary" in capsys.readouterr().err

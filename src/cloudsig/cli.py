@@ -257,12 +257,41 @@ def _weka_parity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _claims_across(args: argparse.Namespace) -> int:
+    from cloudsig.atomic import atomic_write_text
+    from cloudsig.errors import CloudsigError
+    from cloudsig.reproduction.across import across_markdown, claims_across, read_summary
+
+    try:
+        summaries = {}
+        for item in args.runs:
+            name, sep, path = item.partition("=")
+            if not sep or not name or not path:
+                raise CloudsigError(f"{item!r} is not NAME=SUMMARY.csv")
+            if name in summaries:
+                raise CloudsigError(f"the name {name!r} is given twice")
+            summaries[name] = read_summary(path)
+        table = claims_across(summaries, scope=None if args.all else "method")
+    except CloudsigError as error:
+        print(_printable(f"cloudsig claims-across: {error}"), file=sys.stderr)
+        return 1
+    text = across_markdown(table, list(summaries))
+    if args.output:
+        atomic_write_text(args.output, text)
+        if args.csv:
+            atomic_write_text(args.csv, table.to_csv(index=False))
+    else:
+        print(text, end="")
+    return 0
+
+
 EXAMPLES = """examples:
   cloudsig info results/models/fourier_polynomial.skops
   cloudsig predict results/models/fourier_polynomial.skops scans/ --recursive -j 2 --csv > predictions.csv
   cloudsig features mug.obj --units mm -o mug.json
   cloudsig features mug.obj --model results/models/fourier_polynomial.skops -o mug.json
   cloudsig plot-distributions mug.json -o mug.png
+  cloudsig claims-across embedded=results/report/summary.csv modelnet10=../mn10/results/report/summary.csv
 """
 
 
@@ -350,6 +379,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-j", "--jobs", type=_positive, default=2, help="settings computed at once (default: %(default)s)")
     p.add_argument("--json", default=None, help="also write the report here as JSON")
     p.set_defaults(func=_check_determinism)
+
+    p = sub.add_parser("claims-across", help="the dissertation's claims side by side across datasets' runs",
+                       description="Join two or more runs' reproduction summaries: for each claim about "
+                                   "the method, its verdict and interval on each dataset, and whether they agree.")
+    p.add_argument("runs", nargs="+", metavar="NAME=SUMMARY.csv",
+                   help="a dataset's name and its run's results/report/summary.csv")
+    p.add_argument("--all", action="store_true", help="also the claims about the dissertation's own objects")
+    p.add_argument("-o", "--output", default=None, help="write the Markdown table here instead of stdout")
+    p.add_argument("--csv", default=None, help="with --output, also write the table as CSV here")
+    p.set_defaults(func=_claims_across)
 
     p = sub.add_parser("weka-parity", help="the models run by real Weka (3.6) beside cloudsig's, same data")
     p.add_argument("--jar", default="/usr/share/java/weka.jar", help="Weka's jar (default: Debian's, %(default)s)")

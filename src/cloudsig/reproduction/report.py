@@ -26,7 +26,22 @@ from .inputs import Missing, RunResults, load_dissertation_numbers
 
 #: Columns of ``summary.csv`` / ``summary.md``.
 COLUMNS = ("section", "claim", "dissertation", "this_run", "verdict", "p_value", "p_holm", "verdict_holm",
-           "interval", "detectable", "decidable", "basis", "rule", "id")
+           "interval", "detectable", "decidable", "scope", "basis", "rule", "id")
+
+#: A claim about the dissertation's own objects: a figure it printed for its runs (accuracies,
+#: counts, ROC areas, timings), the boxes and size classes of named objects, its dataset's counts,
+#: and the attributes of its fitted trees. Any other dataset can only compare, not decide, them.
+OBJECT_KINDS = frozenset({"percent", "count", "roc", "bbox", "seconds"})
+OBJECT_PREFIXES = ("dataset.", "size_class.", "tree.first_level")
+
+
+def claim_scope(claim: Mapping[str, Any]) -> str:
+    """``"objects"`` for a claim about the dissertation's own objects (:data:`OBJECT_KINDS`,
+    :data:`OBJECT_PREFIXES`), ``"method"`` for one about the method (a comparison of models,
+    vectors or attribute groups, a property of the features), which any dataset can test."""
+    if claim["kind"] in OBJECT_KINDS or str(claim["id"]).startswith(OBJECT_PREFIXES):
+        return "objects"
+    return "method"
 
 HEADER = (
     "# Reproduction summary\n\n"
@@ -100,7 +115,7 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
                      "this_run": out.this_run, "verdict": out.verdict, "p_value": format_p(out.p_value),
                      "interval": out.interval, "detectable": out.detectable,
                      "decidable": ("yes" if out.decidable else "no") if tested_claim else "",
-                     "rule": out.rule,
+                     "scope": claim_scope(claim), "rule": out.rule,
                      "basis": BASES.get("paired_holdout" if holdout and out.basis == "paired" else out.basis, out.basis),
                      "id": claim["id"]})
     for row, p_raw, p_adjusted in zip(rows, p_values, holm(p_values)):
@@ -146,11 +161,21 @@ def _tally(frame: Any) -> str:
     n_tested = int((frame["p_holm"] != "").sum())
     changed = int((frame["verdict"] != frame["verdict_holm"]).sum())
     undecidable = int((frame["decidable"] == "no").sum())
+    def by_scope(scope: str) -> str:
+        part = frame[frame["scope"] == scope]
+        counts = part["verdict"].value_counts()
+        return f"{len(part)}: " + ", ".join(f"{counts.get(k, 0)} {k}" for k in VERDICTS)
+
+    scopes = (f"About the method (comparisons of models, vectors and attribute groups; properties of the "
+              f"features), which any dataset can test, {by_scope('method')}. About the dissertation's own "
+              f"objects (its printed accuracies, counts and ROC areas, its objects' boxes and size classes, "
+              f"its fitted trees; another dataset can compare but not decide them), {by_scope('objects')}. ")
     return (f"{len(frame)} claims, per claim at α = {settings.alpha:g}: " + counted("verdict")
             + f". Family-wise (Holm over the {n_tested} claims with a test): " + counted("verdict_holm")
             + f"; {changed} verdict{'s' if changed != 1 else ''} change under Holm. "
             + f"{undecidable} of the {n_tested} tested claims cannot hold at this run's size, whatever the truth "
             "(their 1 − 2α interval is wider than the margin band). "
+            + scopes
             + f"The same within {settings.margin_pp:g} pp for accuracies, {settings.margin_roc:g} for ROC areas, "
             f"{100 * settings.margin_relative:g} % for counts.\n\n")
 
