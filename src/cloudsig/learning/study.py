@@ -238,7 +238,7 @@ def change_against_full(metrics: Mapping[str, Any], best: Mapping[str, Any], alp
             "change_ci_high": test.ci_high, "change_p_value": test.p_value}
 
 
-def impact_row(vector: str, analysis: str, group: str, n_attributes: int, metrics: Mapping[str, Any],
+def impact_row(vector: str, analysis: str, group: str, metrics: Mapping[str, Any],
                best: Mapping[str, Any]) -> dict[str, Any]:
     """One group's row of an impact table: its run's accuracy and ROC area with their
     uncertainty, and the change against the full vector's best run (:func:`change_against_full`)."""
@@ -247,7 +247,7 @@ def impact_row(vector: str, analysis: str, group: str, n_attributes: int, metric
         "model": best["model"],
         "analysis": analysis,
         "group": group,
-        "n_attributes": n_attributes,
+        "n_attributes": metrics["n_attributes"],
         "accuracy": metrics["accuracy"],
         "accuracy_se": metrics["accuracy_se"],
         "accuracy_ci_low": metrics["accuracy_ci_low"],
@@ -314,7 +314,7 @@ def impact_analysis(
             details[runs[done]] = done.result()
             progress.step(f"{runs[done]}: accuracy {details[runs[done]]['accuracy']:.4f}")
     details = {group: details[group] for group in groups}
-    rows = [impact_row(vector, analysis, group, len(impact_columns(columns, analysis, group)), metrics, best)
+    rows = [impact_row(vector, analysis, group, metrics, best)
             for group, metrics in details.items()]
     _write_json(details_path, {"vector": vector, "analysis": analysis, "model": best["model"],
                                "groups": details, "code": code_version()})

@@ -56,8 +56,6 @@ def claims_across(summaries: Mapping[str, Any], scope: str | None = "method") ->
     ``agreement`` says whether the datasets that tested the claim agree: ``all <verdict>``, or
     ``differs``; ``not tested anywhere`` when none did.
     """
-    import pandas as pd
-
     if len(summaries) < 2:
         raise CloudsigError("claims across datasets needs two or more runs' summaries")
     names = list(summaries)
@@ -70,7 +68,7 @@ def claims_across(summaries: Mapping[str, Any], scope: str | None = "method") ->
         table[f"{name} interval"] = [frame.at[i, "interval"] if i in frame.index else "" for i in table["id"]]
     verdicts = table[[f"{name} verdict" for name in names]]
     table["agreement"] = [_agreement(list(row)) for row in verdicts.itertuples(index=False)]
-    return pd.DataFrame(table).reset_index(drop=True)
+    return table.reset_index(drop=True)
 
 
 def _agreement(verdicts: list[str]) -> str:

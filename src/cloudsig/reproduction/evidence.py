@@ -136,6 +136,16 @@ def _quantile(q: float, df: float) -> float:
     return float(stats.norm.ppf(q)) if not math.isfinite(df) else float(stats.t.ppf(q, df))
 
 
+def _upper_tail(x: float, df: float) -> float:
+    """``P(T > x)`` for Student's t with ``df`` degrees of freedom (normal for inf)."""
+    return float(stats.norm.sf(x)) if not math.isfinite(df) else float(stats.t.sf(x, df))
+
+
+def _degrees_of_freedom(test: PairedTest) -> float:
+    """A paired test's degrees of freedom, infinite (normal quantiles) when it has none."""
+    return float(test.degrees_of_freedom or math.inf)
+
+
 def superiority(test: PairedTest) -> Comparison:
     """The claim "a beats b" judged by the paired test of ``a - b``: holds when significantly
     positive, contradicted when significantly negative, inconclusive otherwise."""
@@ -143,7 +153,7 @@ def superiority(test: PairedTest) -> Comparison:
         verdict = HOLDS if test.mean_difference > 0 else CONTRADICTED
     else:
         verdict = INCONCLUSIVE
-    df = float(getattr(test, "degrees_of_freedom", math.inf) or math.inf)
+    df = _degrees_of_freedom(test)
     detectable = (_quantile(1 - test.alpha / 2, df) + _quantile(POWER, df)) * test.standard_error
     return Comparison(test.mean_difference, test.ci_low, test.ci_high, test.p_value, verdict,
                       float(detectable), bool(math.isfinite(detectable)))
@@ -164,11 +174,9 @@ def equivalence(difference: float, standard_error: float, margin: float, alpha: 
     t = _quantile(1 - alpha, degrees_of_freedom)
     low, high = difference - t * standard_error, difference + t * standard_error
     if standard_error > 0:
-        def upper_tail(x: float) -> float:
-            return float(stats.norm.sf(x) if not math.isfinite(degrees_of_freedom) else stats.t.sf(x, degrees_of_freedom))
-
-        p_same = max(upper_tail((difference + margin) / standard_error), upper_tail((margin - difference) / standard_error))
-        p_beyond = upper_tail((abs(difference) - margin) / standard_error)
+        p_same = max(_upper_tail((difference + margin) / standard_error, degrees_of_freedom),
+                     _upper_tail((margin - difference) / standard_error, degrees_of_freedom))
+        p_beyond = _upper_tail((abs(difference) - margin) / standard_error, degrees_of_freedom)
     else:  # no spread: the difference is known exactly
         p_same = 0.0 if abs(difference) < margin else 1.0
         p_beyond = 0.0 if abs(difference) > margin else 1.0
@@ -194,8 +202,7 @@ def against_published(measured: float, standard_error: float, published: float,
 def paired_equivalence(test: PairedTest, margin: float) -> Comparison:
     """:func:`equivalence` of a paired test's mean difference (e.g. "the two vectors are
     similar"), with the test's corrected standard error and degrees of freedom."""
-    df = float(getattr(test, "degrees_of_freedom", math.inf) or math.inf)
-    return equivalence(test.mean_difference, test.standard_error, margin, test.alpha, df)
+    return equivalence(test.mean_difference, test.standard_error, margin, test.alpha, _degrees_of_freedom(test))
 
 
 def holm(p_values: Iterable[float]) -> list[float]:

@@ -154,24 +154,24 @@ def run_facts(paths: Mapping[str, Any]) -> str:
 def _tally(frame: Any) -> str:
     settings = frame.attrs.get("verdict_settings", DEFAULT_SETTINGS)
 
-    def counted(column: str) -> str:
-        counts = frame[column].value_counts()
+    def counted(verdicts: Any) -> str:
+        counts = verdicts.value_counts()
         return ", ".join(f"{counts.get(k, 0)} {k}" for k in VERDICTS)
 
     n_tested = int((frame["p_holm"] != "").sum())
     changed = int((frame["verdict"] != frame["verdict_holm"]).sum())
     undecidable = int((frame["decidable"] == "no").sum())
+
     def by_scope(scope: str) -> str:
-        part = frame[frame["scope"] == scope]
-        counts = part["verdict"].value_counts()
-        return f"{len(part)}: " + ", ".join(f"{counts.get(k, 0)} {k}" for k in VERDICTS)
+        part = frame.loc[frame["scope"] == scope, "verdict"]
+        return f"{len(part)}: " + counted(part)
 
     scopes = (f"About the method (comparisons of models, vectors and attribute groups; properties of the "
               f"features), which any dataset can test, {by_scope('method')}. About the dissertation's own "
               f"objects (its printed accuracies, counts and ROC areas, its objects' boxes and size classes, "
               f"its fitted trees; another dataset can compare but not decide them), {by_scope('objects')}. ")
-    return (f"{len(frame)} claims, per claim at α = {settings.alpha:g}: " + counted("verdict")
-            + f". Family-wise (Holm over the {n_tested} claims with a test): " + counted("verdict_holm")
+    return (f"{len(frame)} claims, per claim at α = {settings.alpha:g}: " + counted(frame["verdict"])
+            + f". Family-wise (Holm over the {n_tested} claims with a test): " + counted(frame["verdict_holm"])
             + f"; {changed} verdict{'s' if changed != 1 else ''} change under Holm. "
             + f"{undecidable} of the {n_tested} tested claims cannot hold at this run's size, whatever the truth "
             "(their 1 − 2α interval is wider than the margin band). "

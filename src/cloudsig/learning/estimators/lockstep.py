@@ -20,7 +20,7 @@ Outside :func:`drive` nothing is deferred: ``fit`` trains at once, as always.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator, Iterable, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, TypeVar
 
@@ -87,7 +87,7 @@ def in_lockstep(all_steps: Sequence[Steps[Any]],
 
 
 @contextmanager
-def training_at_once() -> Iterable[None]:
+def training_at_once() -> Iterator[None]:
     """Within the block every network trains in its own ``fit``, even inside :func:`drive`:
     for code that predicts from a network it has just fitted without yielding first."""
     token = _DEFERRED.set(None)
