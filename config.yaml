@@ -131,6 +131,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
 evaluation:
   protocol: cv            # cv (10-fold, the dissertation) | holdout (the dataset's train/test split)
   seed: null              # seed of the CV folds and the learners (Weka's -s); null = the global seed
+  train_cv: true          # holdout only: also k-fold CV on the train split (the summary's paired claims); ~k+1 times the fits
   cv:
     folds: 10
     repeats: 1

@@ -427,6 +427,36 @@ def test_run_model_repeats_holdout_and_columns(small):
         run_model(small, "tree", None, {"protocol": "bootstrap"})
 
 
+def test_training_split_cv_is_the_cv_of_the_training_rows_alone(small):
+    """Under holdout, ``train_cv`` cross-validates the train split as a ``cv`` run on those
+    rows alone would, and leaves the test split's numbers as they were."""
+    holdout = {"protocol": "holdout", "folds": 3, "seed": 2}
+    plain, plain_pred = run_model(small, "tree", None, holdout)
+    both, both_pred = run_model(small, "tree", None, {**holdout, "train_cv": True})
+    assert "train_cv" not in plain
+    pd.testing.assert_frame_equal(both_pred, plain_pred)
+    assert both["accuracy"] == plain["accuracy"] and both["accuracy_se"] == plain["accuracy_se"]
+    train = small[small["split"] == "train"].reset_index(drop=True)
+    alone, _ = run_model(train.drop(columns="split"), "tree", None, {"folds": 3, "seed": 2})
+    cv = both["train_cv"]
+    assert cv["n_objects"] == len(train) == sum(cv["fold_sizes"][0])
+    for key in ("accuracy", "accuracy_se", "fold_accuracies", "fold_sizes", "test_train_ratio",
+                "weighted_roc_auc", "fold_weighted_roc_auc"):
+        assert cv[key] == alone[key], key
+
+
+def test_training_split_cv_never_reads_a_test_row(small):
+    shifted = small.copy()
+    test = shifted["split"] == "test"
+    columns = list(shifted.select_dtypes("number").columns)
+    shifted.loc[test, columns] = shifted.loc[test, columns].to_numpy()[::-1] * 3.0 + 1.0
+    evaluation = {"protocol": "holdout", "folds": 3, "seed": 2, "train_cv": True}
+    original, _ = run_model(small, "forest", None, evaluation)
+    changed, _ = run_model(shifted, "forest", None, evaluation)
+    assert changed["train_cv"] == {**original["train_cv"], "cv_time_s": changed["train_cv"]["cv_time_s"]}
+    assert changed["accuracy"] != original["accuracy"] or changed["weighted_roc_auc"] != original["weighted_roc_auc"]
+
+
 def test_stacking_handles_classes_smaller_than_its_folds(small):
     # 10 internal folds with ~6-7 objects per class in each training set (Weka's -X 10)
     model = build_model("stacking_forest", {"mlp": {"epochs": 5}}, 5, 8, 0)

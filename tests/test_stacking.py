@@ -20,6 +20,7 @@ def small() -> pd.DataFrame:
 
 
 @pytest.mark.parametrize("evaluation", [{"folds": 4, "seed": 3}, {"protocol": "holdout"},
+                                        {"protocol": "holdout", "folds": 3, "train_cv": True},
                                         {"folds": 3, "repeats": 2, "seed": 0}])
 def test_shared_base_layer_gives_the_stacking_classifiers_predictions(small, evaluation):
     layers = compute_base_layers(small, FAST, evaluation)
@@ -29,6 +30,8 @@ def test_shared_base_layer_gives_the_stacking_classifiers_predictions(small, eva
         pd.testing.assert_frame_equal(shared, expected)
         assert shared_metrics["accuracy"] == metrics["accuracy"]
         assert shared_metrics["weighted_roc_auc"] == metrics["weighted_roc_auc"]
+        if "train_cv" in metrics:
+            assert shared_metrics["train_cv"]["fold_accuracies"] == metrics["train_cv"]["fold_accuracies"]
         assert shared_metrics["stacking_cv_folds"] == metrics["stacking_cv_folds"] == 3
 
 

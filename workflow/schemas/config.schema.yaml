@@ -361,6 +361,10 @@ properties:
         type: [integer, "null"]
         default: null
         description: Seed of the CV folds and the learners (Weka's -s); null = the global seed. Changing it changes the folds, not the data.
+      train_cv:
+        type: boolean
+        default: true
+        description: Holdout only. Also cross-validate the train split with the cv section's folds and repeats (learned on training rows only); the reproduction summary pairs its fold-based claims on these folds. About folds+1 times the learning stage's fits.
       cv:
         type: object
         additionalProperties: false

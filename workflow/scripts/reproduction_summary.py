@@ -15,7 +15,8 @@ def main(snakemake):
         elif "." in key:
             vector, what = key.split(".", 1)
             paths["vectors"].setdefault(vector, {})[what] = value
-    frame = build_summary(paths, settings=VerdictSettings.from_mapping(snakemake.params.verdicts))
+    frame = build_summary(paths, settings=VerdictSettings.from_mapping(snakemake.params.verdicts),
+                          stand_in=snakemake.params.synthetic)
     out = snakemake.output
     write_summary(frame, out.md, out.csv, out.html, synthetic=snakemake.params.synthetic, facts=run_facts(paths))
 

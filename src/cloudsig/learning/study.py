@@ -150,7 +150,7 @@ def write_summary(run_paths: Sequence[str | Path], summary_path: str | Path) -> 
 
 
 #: What the impact analyses pair with: the best run's folds and their uncertainty.
-_BEST_RUN_KEYS = ("accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "accuracy_se_method",
+BEST_RUN_KEYS = ("accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "accuracy_se_method",
                   "fold_accuracies", "fold_sizes", "test_train_ratio")
 
 
@@ -179,7 +179,7 @@ def write_best_models(summary_path: str | Path, best_path: str | Path, rule: str
             "model": model,
             "accuracy": float(row["accuracy"]),
             "weighted_roc_auc": float(row["weighted_roc_auc"]),
-            **{key: runs[(vector, model)][key] for key in _BEST_RUN_KEYS if (vector, model) in runs},
+            **{key: runs[(vector, model)][key] for key in BEST_RUN_KEYS if (vector, model) in runs},
         }
     payload["code"] = code_version()
     _write_json(best_path, payload)

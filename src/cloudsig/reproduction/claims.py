@@ -42,6 +42,7 @@ __all__ = ["BASES", "PP", "RULES", "Outcome", "equivalence_rule", "rule", "teste
 BASES = {
     "paired": "corrected resampled t-test on the same folds",
     "paired_holdout": "paired by object on the one hold-out split (McNemar's exact test)",
+    "paired_train_cv": "corrected resampled t-test on the same folds of a CV of the training split (learned on training rows only)",
     "published": "against the published figure, with both uncertainties",
     "exact": "an exact property of the run",
     "descriptive": "a description of the fitted models (no sampling uncertainty measured)",

@@ -66,6 +66,20 @@ def _fold_array(metrics: Mapping[str, Any], metric: str, what: str) -> Any:
     return np.asarray([v for repeat in values for v in repeat], dtype=np.float64)
 
 
+#: The summary columns a run's training-split CV replaces (:func:`as_judged`).
+_CV_SUMMARY_COLUMNS = ("accuracy", "accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "accuracy_std",
+                       "weighted_roc_auc", "weighted_roc_auc_ci_low", "weighted_roc_auc_ci_high",
+                       "n_correct", "n_incorrect", "n_objects")
+
+
+def as_judged(metrics: Mapping[str, Any]) -> Mapping[str, Any]:
+    """A run's metrics as the summary judges them: on a dataset with its own split, the
+    cross-validation of the training rows (``train_cv``) in place of the test split's numbers,
+    so that every fold-based claim is paired on folds learned from training rows only."""
+    cv = metrics.get("train_cv")
+    return {**metrics, **cv} if cv else metrics
+
+
 def _exists(path: Any, what: str = "") -> Path:
     if path is None:
         raise Missing(f"{what or 'file'} not in this run")
@@ -76,7 +90,12 @@ def _exists(path: Any, what: str = "") -> Path:
 
 @dataclass
 class RunResults:
-    """Lazy access to one run's result files (see :func:`default_paths`)."""
+    """Lazy access to one run's result files (see :func:`default_paths`).
+
+    On a hold-out run with a training-split CV (:attr:`training_cv`), every accuracy, ROC area
+    and fold it serves is that CV's (:func:`as_judged`): the summary, the runs, the best models
+    and the impact tables alike. The test split's numbers stay in the learning stage's files.
+    """
 
     paths: Mapping[str, Any]
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
@@ -103,7 +122,25 @@ class RunResults:
 
     @cached_property
     def summary(self) -> Any:
-        return self.csv(_exists(self.paths.get("summary"), "summary"))
+        table = self.csv(_exists(self.paths.get("summary"), "summary"))
+        if not self.training_cv:
+            return table
+        judged = table.copy()
+        for i, row in table.iterrows():
+            metrics = self.run(str(row["vector"]), str(row["model"]))
+            for column in _CV_SUMMARY_COLUMNS:
+                judged.at[i, column] = metrics.get(column, float("nan"))
+        return judged
+
+    @cached_property
+    def training_cv(self) -> bool:
+        """Whether the runs were held out with a CV of their training rows (``evaluation.train_cv``):
+        the summary then judges that CV, not the one test split."""
+        try:
+            first = self.csv(_exists(self.paths.get("summary"), "summary")).iloc[0]
+            return "train_cv" in self._raw_run(str(first["vector"]), str(first["model"]))
+        except (Missing, IndexError):
+            return False
 
     def model_value(self, vector: str, model: str, metric: str) -> float:
         s = self.summary
@@ -128,10 +165,19 @@ class RunResults:
         best = self.json(_exists(self.paths.get("best_models"), "best_models"))["best"]
         if vector not in best:
             raise Missing(vector)
-        return best[vector]
+        if not self.training_cv:
+            return best[vector]
+        from cloudsig.learning.study import BEST_RUN_KEYS
+
+        judged = self.run(vector, str(best[vector]["model"]))
+        return {**best[vector], **{key: judged[key] for key in ("accuracy", "weighted_roc_auc", *BEST_RUN_KEYS)}}
+
+    def _raw_run(self, vector: str, model: str) -> Mapping[str, Any]:
+        return self.json(self._vector_path(vector, model))
 
     def run(self, vector: str, model: str) -> Mapping[str, Any]:
-        return self.json(self._vector_path(vector, model))
+        """A run's metrics as judged (:func:`as_judged`)."""
+        return as_judged(self._raw_run(vector, model))
 
     def folds(self, vector: str, model: str, metric: str = "accuracy") -> Any:
         """A run's per-fold values of ``metric`` (``accuracy`` or ``weighted_roc_auc``), all
@@ -141,8 +187,8 @@ class RunResults:
     def holdout(self) -> bool:
         """Whether the runs were evaluated on one hold-out split (``evaluation.protocol: holdout``)."""
         try:
-            first = self.summary.iloc[0]
-            return self.run(str(first["vector"]), str(first["model"])).get("protocol") == "holdout"
+            first = self.csv(_exists(self.paths.get("summary"), "summary")).iloc[0]
+            return self._raw_run(str(first["vector"]), str(first["model"])).get("protocol") == "holdout"
         except (Missing, IndexError):
             return False
 
@@ -153,7 +199,11 @@ class RunResults:
         return float(ratio)
 
     def correct(self, vector: str, model: str) -> Any:
-        """Per (repeat, object), whether the run classified it correctly (its predictions file)."""
+        """Per (repeat, object), whether the run classified it correctly (its predictions file;
+        Missing when the claims are judged on a training-split CV, whose predictions it lacks)."""
+        if self.training_cv:
+            raise Missing("the predictions file holds the test split, not the training-split CV the claims pair")
+
         def load() -> Any:
             import pandas as pd
 
@@ -165,7 +215,10 @@ class RunResults:
         return self._load(f"correct:{vector}:{model}", load)
 
     def impact_details(self, vector: str, analysis: str) -> Mapping[str, Any]:
-        return self.json(self._vector_path(vector, f"{analysis}_details"))
+        details = self.json(self._vector_path(vector, f"{analysis}_details"))
+        if not self.training_cv:
+            return details
+        return {**details, "groups": {g: as_judged(m) for g, m in details.get("groups", {}).items()}}
 
     def impact_folds(self, vector: str, analysis: str, group: str, metric: str = "accuracy") -> Any:
         """The per-fold values of one impact run (a group removed or used alone)."""
@@ -181,7 +234,17 @@ class RunResults:
         return self.csv(self._vector_path(vector, "info_gain"))
 
     def impact(self, vector: str, analysis: str) -> Any:
-        return self.csv(self._vector_path(vector, analysis))
+        """An impact table (5.3.2); on a training-split CV, its rows remade from that CV
+        (:func:`cloudsig.learning.study.impact_row`)."""
+        table = self.csv(self._vector_path(vector, analysis))
+        if not self.training_cv:
+            return table
+        import pandas as pd
+
+        from cloudsig.learning.study import impact_row
+
+        groups, best = self.impact_details(vector, analysis)["groups"], self.best(vector)
+        return pd.DataFrame([impact_row(vector, analysis, str(g), groups[str(g)], best) for g in table["group"]])
 
     def invariance(self) -> Any:
         return self.csv(_exists(self.paths.get("invariance"), "invariance"))

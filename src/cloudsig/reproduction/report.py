@@ -91,15 +91,25 @@ def _published(claim: Mapping[str, Any]) -> str:
     return str(value)
 
 
+#: Why a claim about the dissertation's own objects is not judged on another dataset.
+NOT_THE_TEXTS_OBJECTS = ("about the dissertation's own objects, which this dataset does not stand in for: "
+                         "its value is shown, not judged")
+
+
 def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] | None = None,
-                  settings: VerdictSettings = DEFAULT_SETTINGS) -> Any:
+                  settings: VerdictSettings = DEFAULT_SETTINGS, stand_in: bool = True) -> Any:
     """One row per claim (a DataFrame of :data:`COLUMNS`), each judged by its rule under
-    ``settings`` (the significance level and the margins of sameness)."""
+    ``settings`` (the significance level and the margins of sameness).
+
+    ``stand_in``: whether the dataset stands in for the dissertation's objects (the embedded
+    data, built from Table 3.1). On any other dataset a claim about those objects
+    (:func:`claim_scope`) is shown, not judged: only the claims about the method are tested.
+    """
     import pandas as pd
 
     claims = load_dissertation_numbers() if claims is None else claims
     results = RunResults(paths)
-    holdout = results.holdout()
+    basis_of = _bases(results)
     rows, p_values = [], []
     for claim in claims:
         fn = RULES.get(claim["id"])
@@ -109,6 +119,8 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
             out = fn(claim, results, settings)
         except Missing as missing:
             out = Outcome("not in this run", "not tested", f"input missing: {missing}", basis="")
+        if not stand_in and claim_scope(claim) == "objects":
+            out = Outcome(out.this_run, NOT_TESTED, NOT_THE_TEXTS_OBJECTS, basis="")
         tested_claim = out.verdict != NOT_TESTED and out.p_value is not None and math.isfinite(out.p_value)
         p_values.append(float(out.p_value) if tested_claim else math.nan)
         rows.append({"section": claim["section"], "claim": claim["claim"], "dissertation": _published(claim),
@@ -116,14 +128,43 @@ def build_summary(paths: Mapping[str, Any], claims: Sequence[Mapping[str, Any]] 
                      "interval": out.interval, "detectable": out.detectable,
                      "decidable": ("yes" if out.decidable else "no") if tested_claim else "",
                      "scope": claim_scope(claim), "rule": out.rule,
-                     "basis": BASES.get("paired_holdout" if holdout and out.basis == "paired" else out.basis, out.basis),
+                     "basis": basis_of(out.basis),
                      "id": claim["id"]})
     for row, p_raw, p_adjusted in zip(rows, p_values, holm(p_values)):
         row["p_holm"] = format_p(p_adjusted)
         row["verdict_holm"] = family_wise_verdict(row["verdict"], p_adjusted, settings.alpha) if math.isfinite(p_raw) else row["verdict"]
     frame = pd.DataFrame(rows, columns=list(COLUMNS))
     frame.attrs["verdict_settings"] = settings
+    frame.attrs["note"] = _dataset_note(results, stand_in)
     return frame
+
+
+def _dataset_note(results: RunResults, stand_in: bool) -> str:
+    """What the verdicts of a run on a dataset other than the stand-in rest on (empty for the stand-in)."""
+    notes = []
+    if results.training_cv:
+        notes.append("this dataset has its own train/test split. Every accuracy, ROC area and fold a claim "
+                     "uses comes from the cross-validation of the training split alone (the same folds for "
+                     "every model, learned on training rows only, the corrected t-test); the test split's "
+                     "accuracies are in the learning summary.")
+    elif results.holdout():
+        notes.append("this dataset has its own train/test split and no CV of its training split "
+                     "(`evaluation.train_cv: false`): comparisons pair the test objects, and claims that "
+                     "need folds are not tested.")
+    if not stand_in:
+        notes.append("it is not the embedded stand-in, so the claims about the dissertation's own objects "
+                     "are shown, not judged; the claims about the method are tested.")
+    return ("**Note:** " + " Also, ".join(notes) + "\n\n") if notes else ""
+
+
+def _bases(results: RunResults) -> Any:
+    """How the basis column names a rule's basis in this run: a paired test on a hold-out run
+    pairs the training split's CV folds (``train_cv``) or, without them, the test objects."""
+    def basis_of(basis: str) -> str:
+        if basis == "paired" and results.holdout():
+            basis = "paired_train_cv" if results.training_cv else "paired_holdout"
+        return BASES.get(basis, basis)
+    return basis_of
 
 
 def family_wise_verdict(verdict: str, p_adjusted: float, alpha: float) -> str:
@@ -192,7 +233,7 @@ def summary_markdown(frame: Any, synthetic: bool = True, facts: str = "") -> str
     """The summary as Markdown (header, tally, one table row per claim)."""
     from cloudsig.tabular import to_markdown
 
-    body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + facts + _tally(frame)
+    body = HEADER + (SYNTHETIC_NOTE if synthetic else "") + frame.attrs.get("note", "") + facts + _tally(frame)
     return body + to_markdown(_shown(frame))
 
 
@@ -215,7 +256,8 @@ def summary_html(frame: Any, synthetic: bool = True, facts: str = "") -> str:
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>Reproduction summary</title>"
             "<style>body{font-family:sans-serif;font-size:13px}table{border-collapse:collapse}"
             "td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top}th{background:#eee}</style>"
-            f"</head><body><h1>Reproduction summary</h1>{note}<p>{html.escape(facts.strip())}</p>"
+            f"</head><body><h1>Reproduction summary</h1>{note}"
+            f"<p>{html.escape(frame.attrs.get('note', '').replace('**', '').strip())}</p><p>{html.escape(facts.strip())}</p>"
             f"<p>{html.escape(_tally(frame).strip())}</p>"
             f"<table><tr>{head}</tr>{''.join(body)}</table></body></html>\n")
 

@@ -60,6 +60,7 @@ DEFAULT_EVALUATION: dict[str, Any] = {
     "seed": 1,
     "stratification": "weka",
     "min_class_policy": "error",
+    "train_cv": False,
 }
 
 
@@ -77,6 +78,8 @@ def _resolve_evaluation(evaluation: Mapping[str, Any] | None) -> dict[str, Any]:
     for key in ("folds", "repeats", "seed"):
         if isinstance(ev[key], bool) or not isinstance(ev[key], (int, np.integer)):
             raise ConfigError(f"evaluation.{key}", "must be an integer")
+    if not isinstance(ev["train_cv"], bool):
+        raise ConfigError("evaluation.train_cv", "must be true or false")
     return ev
 
 
@@ -100,31 +103,47 @@ def evaluation_splits(
     """The rows a model is fitted on, the rows it is tested on, and the CV folds (5.2).
 
     ``cv``: every row, and :func:`make_folds` (the same folds for every model). ``holdout``:
-    the ``train`` rows and the ``test`` rows of the matrix's ``split`` column, as one split.
+    the ``train`` rows and the ``test`` rows of the matrix's ``split`` column, as one split
+    (the CV on the training rows, ``train_cv``, is :func:`training_folds`).
     """
     ev = _resolve_evaluation(evaluation)
     if ev["protocol"] == "holdout":
-        if "split" not in df.columns:
-            raise CloudsigError("holdout protocol needs a 'split' column")
-        split = df["split"].astype(str).to_numpy()
-        fit_rows = np.flatnonzero(split == "train")
-        test_rows = np.flatnonzero(split == "test")
-        if len(fit_rows) == 0 or len(test_rows) == 0:
-            raise CloudsigError(
-                f"holdout protocol needs train and test rows; found {len(fit_rows)} train "
-                f"and {len(test_rows)} test"
-            )
+        fit_rows, test_rows = _holdout_rows(df)
         return fit_rows, test_rows, [[(fit_rows, test_rows)]]
     rows = np.arange(len(df))
-    folds = make_folds(
-        df["label"].astype(str).to_numpy(),
-        int(ev["folds"]),
-        int(ev["repeats"]),
-        int(ev["seed"]),
-        stratification=ev["stratification"],
-        min_class_policy=ev["min_class_policy"],
-    )
-    return rows, rows, folds
+    return rows, rows, _folds_of(df["label"].astype(str).to_numpy(), ev)
+
+
+def training_folds(df: pd.DataFrame, evaluation: Mapping[str, Any] | None) -> Folds:
+    """Under ``holdout`` with ``train_cv``, the k-fold CV of the ``train`` rows alone, as row
+    numbers of ``df``: the folds of the study's protocol, made without ever seeing a test row,
+    so that paired fold tests (5.2) can run on a dataset with its own split. Empty otherwise."""
+    ev = _resolve_evaluation(evaluation)
+    if ev["protocol"] != "holdout" or not ev["train_cv"]:
+        return []
+    fit_rows, _ = _holdout_rows(df)
+    folds = _folds_of(df["label"].astype(str).to_numpy()[fit_rows], ev)
+    return [[(fit_rows[tr], fit_rows[te]) for tr, te in repeat] for repeat in folds]
+
+
+def _holdout_rows(df: pd.DataFrame) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The ``train`` and the ``test`` rows of a matrix's ``split`` column."""
+    if "split" not in df.columns:
+        raise CloudsigError("holdout protocol needs a 'split' column")
+    split = df["split"].astype(str).to_numpy()
+    fit_rows = np.flatnonzero(split == "train")
+    test_rows = np.flatnonzero(split == "test")
+    if len(fit_rows) == 0 or len(test_rows) == 0:
+        raise CloudsigError(
+            f"holdout protocol needs train and test rows; found {len(fit_rows)} train "
+            f"and {len(test_rows)} test"
+        )
+    return fit_rows, test_rows
+
+
+def _folds_of(labels: NDArray, ev: Mapping[str, Any]) -> Folds:
+    return make_folds(labels, int(ev["folds"]), int(ev["repeats"]), int(ev["seed"]),
+                      stratification=ev["stratification"], min_class_policy=ev["min_class_policy"])
 
 
 def _layer_for(
@@ -153,6 +172,7 @@ class _Problem:
     fit_rows: NDArray[np.int64]
     test_rows: NDArray[np.int64]
     splits: Folds
+    train_folds: Folds
 
     @property
     def seed(self) -> int:
@@ -166,17 +186,21 @@ class _Problem:
     def classes(self) -> NDArray:
         return np.unique(self.y[self.fit_rows])
 
+    @property
+    def cv_folds(self) -> Folds:
+        """The folds a run cross-validates: the protocol's under ``cv``, the training rows'
+        under ``holdout`` (none without ``train_cv``)."""
+        return self.train_folds if self.holdout else self.splits
+
     def fit_plan(self) -> list[tuple[tuple[int, int], NDArray[np.int64], NDArray[np.int64], int]]:
         """Every fit of a run as ``(key, train rows, test rows, seed)``: first
         :data:`~cloudsig.learning.estimators.stacking.FULL_FIT` on all fit rows (tested on the test rows
-        under ``holdout``, on none under ``cv``) with ``seed``, then each CV fold ``(repeat,
-        fold)`` with ``seed + repeat``."""
+        under ``holdout``, on none under ``cv``) with ``seed``, then each fold ``(repeat, fold)`` of
+        :attr:`cv_folds` with ``seed + repeat``."""
         full_test = self.test_rows if self.holdout else self.test_rows[:0]
-        plan = [(FULL_FIT, self.fit_rows, full_test, self.seed)]
-        if not self.holdout:
-            plan += [((r, f), tr, te, self.seed + r)
-                     for r, rep in enumerate(self.splits) for f, (tr, te) in enumerate(rep)]
-        return plan
+        return [(FULL_FIT, self.fit_rows, full_test, self.seed)] + [
+            ((r, f), tr, te, self.seed + r)
+            for r, rep in enumerate(self.cv_folds) for f, (tr, te) in enumerate(rep)]
 
     def describe(self, key: tuple[int, int], train_rows: NDArray) -> str:
         """A fit of :meth:`fit_plan` as a progress line says it: ``"fold 3/10"`` (``"repeat 2
@@ -184,8 +208,9 @@ class _Problem:
         if key == FULL_FIT:
             return f"all {len(train_rows)} training rows"
         repeat, fold = key
-        where = f"fold {fold + 1}/{len(self.splits[repeat])}"
-        return f"repeat {repeat + 1} {where}" if len(self.splits) > 1 else where
+        where = f"fold {fold + 1}/{len(self.cv_folds[repeat])}"
+        where = f"repeat {repeat + 1} {where}" if len(self.cv_folds) > 1 else where
+        return f"training-split CV {where}" if self.holdout else where
 
 
 def _prepare(
@@ -206,7 +231,8 @@ def _prepare(
         raise CloudsigError("no attribute columns to learn from")
     fit_rows, test_rows, splits = evaluation_splits(df, ev)
     return _Problem(ev, hp, cols, encode_features(df, cols, dtype=dtype),
-                    df["label"].astype(str).to_numpy(), fit_rows, test_rows, splits)
+                    df["label"].astype(str).to_numpy(), fit_rows, test_rows, splits,
+                    training_folds(df, ev))
 
 
 def compute_base_layers(
@@ -277,6 +303,60 @@ def _fit_all(jobs: list[tuple[Any, NDArray, NDArray]], progress: Progress, detai
     return fitted
 
 
+def _predictions_frame(records: Sequence[tuple[int, NDArray, NDArray, NDArray]], object_ids: NDArray,
+                       y: NDArray, classes: NDArray) -> pd.DataFrame:
+    """One row per ``(repeat, fold ids, test rows, probabilities)`` record's object, in repeat
+    and fold order: ``object_id``, ``repeat``, ``fold``, ``true``, ``predicted`` (the most
+    probable class) and ``proba.<class>``."""
+    frames = []
+    for r, fold_ids, te, proba in records:
+        frame = pd.DataFrame({
+            "object_id": object_ids[te],
+            "repeat": np.full(len(te), r, dtype=np.int64),
+            "fold": fold_ids,
+            "true": y[te],
+            "predicted": classes[np.argmax(proba, axis=1)],
+        })
+        probs = pd.DataFrame(proba, columns=[f"proba.{c}" for c in classes])
+        frames.append(pd.concat([frame, probs], axis=1))
+    predictions = pd.concat(frames, ignore_index=True)
+    return predictions.sort_values(["repeat", "fold"], kind="stable").reset_index(drop=True)
+
+
+def _training_cv_metrics(predictions: pd.DataFrame, problem: _Problem, cv_time: float) -> dict[str, Any]:
+    """The cross-validation of the training rows under ``holdout`` (``train_cv``), with the
+    keys a ``cv`` run has at its top level: what the reproduction summary pairs on a dataset
+    with its own split, learned from training rows only."""
+    classes = problem.classes
+    n_rep = len(problem.train_folds)
+    proba_cols = [f"proba.{c}" for c in classes]
+    accs, aucs = [], []
+    for r in range(n_rep):
+        sub = predictions[predictions["repeat"] == r]
+        accs.append(float(np.mean(sub["true"].to_numpy() == sub["predicted"].to_numpy())))
+        aucs.append(weighted_roc_auc(sub["true"].to_numpy(), sub[proba_cols].to_numpy(), classes))
+    fold_accs, fold_sizes, fold_rocs = _fold_metrics(predictions, n_rep, classes)
+    uncertainty = cv_uncertainty(fold_accs, problem.train_folds, float(np.mean(accs)))
+    n_correct = int((predictions["true"] == predictions["predicted"]).sum())
+    return {
+        "protocol": "cv",
+        "folds": int(problem.evaluation["folds"]),
+        "repeats": n_rep,
+        "n_objects": int(len(problem.fit_rows)),
+        "accuracy": float(np.mean(accs)),
+        "accuracy_std": float(np.std(accs, ddof=1)) if n_rep > 1 else 0.0,
+        **uncertainty,
+        "fold_accuracies": fold_accs,
+        "fold_sizes": fold_sizes,
+        "fold_weighted_roc_auc": fold_rocs,
+        "n_correct": n_correct,
+        "n_incorrect": len(predictions) - n_correct,
+        "weighted_roc_auc": float(np.mean(aucs)),
+        **roc_interval(fold_rocs, uncertainty["test_train_ratio"], float(np.mean(aucs)), False),
+        "cv_time_s": float(cv_time),
+    }
+
+
 def _model_details(name: str, model: Any, n_attr: int, n_cls: int, hp: dict) -> dict[str, Any]:
     info: dict[str, Any] = {}
     if name == "tree":
@@ -328,11 +408,7 @@ def accuracy_uncertainty(
     Hold-out: the binomial standard error over the test objects (one split gives no spread of
     folds) and the normal interval, clipped to [0, 1].
     """
-    from cloudsig.learning.metrics.uncertainty import (
-        binomial_standard_error,
-        clipped_interval,
-        mean_estimate,
-    )
+    from cloudsig.learning.metrics.uncertainty import binomial_standard_error, clipped_interval
 
     if problem.holdout:
         n_test = int(sum(sum(s) for s in fold_sizes))
@@ -342,8 +418,17 @@ def accuracy_uncertainty(
                 "accuracy_alpha": alpha,
                 "accuracy_se_method": f"binomial over the {n_test} test objects",
                 "test_train_ratio": n_test / max(len(problem.fit_rows), 1)}
-    n_test = sum(len(te) for rep in problem.splits for _, te in rep)
-    n_train = sum(len(tr) for rep in problem.splits for tr, _ in rep)
+    return cv_uncertainty(fold_accuracies, problem.splits, accuracy, alpha)
+
+
+def cv_uncertainty(fold_accuracies: Sequence[Sequence[float]], folds: Folds, accuracy: float,
+                   alpha: float = 0.05) -> dict[str, Any]:
+    """The corrected (Nadeau-Bengio) standard error and t interval of a cross-validated
+    accuracy over ``folds`` (the cross-validation case of :func:`accuracy_uncertainty`)."""
+    from cloudsig.learning.metrics.uncertainty import clipped_interval, mean_estimate
+
+    n_test = sum(len(te) for rep in folds for _, te in rep)
+    n_train = sum(len(tr) for rep in folds for tr, _ in rep)
     ratio = n_test / n_train
     values = [a for rep in fold_accuracies for a in rep]
     se = mean_estimate(values, ratio, alpha).standard_error
@@ -494,31 +579,16 @@ def run_model(
                     fold_models_n.append(int(m.n_models_))
                 if model_name == "tree":
                     fold_tree_sizes.append(j48_tree_size(m))
+        cv_records = [(r, np.full(len(te), f, dtype=np.int64), te, fold_proba)
+                      for ((r, f), _, te, _), fold_proba in zip(fold_fits, fold_probas)]
         if problem.holdout:
             full_test = full_fit[2]
             records.append((0, np.zeros(len(full_test), dtype=np.int64), full_test, proba))
-        for ((r, f), _, te, _), fold_proba in zip(fold_fits, fold_probas):
-            records.append((r, np.full(len(te), f, dtype=np.int64), te, fold_proba))
+        else:
+            records = cv_records
 
-    # assemble predictions
-    frames = []
     object_ids = df["object_id"].astype(str).to_numpy()
-    for r, fold_ids, te, proba in records:
-        pred = classes[np.argmax(proba, axis=1)]
-        frame = pd.DataFrame(
-            {
-                "object_id": object_ids[te],
-                "repeat": np.full(len(te), r, dtype=np.int64),
-                "fold": fold_ids,
-                "true": y_all[te],
-                "predicted": pred,
-            }
-        )
-        probs = pd.DataFrame(proba, columns=[f"proba.{c}" for c in classes])
-        frames.append(pd.concat([frame, probs], axis=1))
-    predictions = pd.concat(frames, ignore_index=True)
-    predictions = predictions.sort_values(["repeat", "fold"], kind="stable").reset_index(drop=True)
-
+    predictions = _predictions_frame(records, object_ids, y_all, classes)
     # metrics
     proba_cols = [f"proba.{c}" for c in classes]
     n_rep = int(predictions["repeat"].max()) + 1
@@ -572,6 +642,9 @@ def run_model(
         "per_class": per_class,
         "confusion_matrix": {"labels": [str(c) for c in label_order], "matrix": cm.tolist()},
     }
+    if problem.holdout and problem.train_folds:
+        metrics["train_cv"] = _training_cv_metrics(
+            _predictions_frame(cv_records, object_ids, y_all, classes), problem, cv_time)
     metrics.update(_model_details(model_name, full_model, n_attr, n_cls, hp))
     if fold_models_n:
         metrics["n_models_per_fold"] = fold_models_n

@@ -20,11 +20,13 @@ def learning_seed(evaluation: Mapping[str, Any], seed: int) -> int:
 
 def evaluation_settings(evaluation: Mapping[str, Any], seed: int) -> dict[str, Any]:
     """The evaluation section of a configuration and the seed, as :func:`run_model` takes them
-    (the seed by :func:`learning_seed`)."""
+    (the seed by :func:`learning_seed`). Under ``holdout``, ``train_cv`` (default on) also
+    cross-validates the training rows with the ``cv`` section's folds and repeats."""
     cv = evaluation.get("cv", {})
     return {
         "protocol": evaluation.get("protocol", "cv"),
         "folds": int(cv.get("folds", 10)),
         "repeats": int(cv.get("repeats", 1)),
         "seed": learning_seed(evaluation, seed),
+        "train_cv": bool(evaluation.get("train_cv", True)),
     }
