@@ -403,3 +403,87 @@ def test_claims_across_reports_a_bad_summary_by_name(tmp_path, capsys):
     assert f"{bad}: lacks the columns" in capsys.readouterr().err
     assert main(["claims-across", f"a={tmp_path / 'missing.csv'}", f"b={bad}"]) == 1
     assert "missing.csv: no such summary" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------------- a dataset with its own split
+_CV_KEYS = ("accuracy", "accuracy_se", "accuracy_ci_low", "accuracy_ci_high", "weighted_roc_auc",
+            "fold_accuracies", "fold_weighted_roc_auc", "fold_sizes", "test_train_ratio")
+
+
+def _held_out(metrics: dict, test_accuracy: float) -> dict:
+    """A crafted run's CV moved into ``train_cv`` under a one-split hold-out run of another accuracy."""
+    return {**metrics, "protocol": "holdout", "train_cv": {k: metrics[k] for k in _CV_KEYS if k in metrics},
+            "accuracy": test_accuracy, "accuracy_se": 0.02, "weighted_roc_auc": 0.5,
+            "fold_accuracies": [[test_accuracy]], "fold_weighted_roc_auc": [[0.5]], "fold_sizes": [[100]],
+            "test_train_ratio": 0.25, "n_attributes": metrics.get("n_attributes", 12)}
+
+
+def _as_holdout(results: Path) -> None:
+    """Turn a crafted CV run into a hold-out run whose CV of the training split is the crafted CV,
+    and whose test-split numbers are all the same (so that nothing can be read from them)."""
+    for path in (results / "learning/runs").glob("*/*.json"):
+        path.write_text(json.dumps(_held_out(json.loads(path.read_text()), 0.5)))
+    summary = pd.read_csv(results / "learning/summary.csv")
+    summary["accuracy"], summary["weighted_roc_auc"] = 0.5, 0.5
+    summary.to_csv(results / "learning/summary.csv", index=False)
+    for path in (results / "impact").glob("*/s*ton.json"):
+        details = json.loads(path.read_text())
+        details["groups"] = {g: _held_out(m, 0.5) for g, m in details["groups"].items()}
+        path.write_text(json.dumps(details))
+    for path in (results / "impact").glob("*/subtraction.json"):
+        details = json.loads(path.read_text())
+        details["groups"] = {g: _held_out(m, 0.5) for g, m in details["groups"].items()}
+        path.write_text(json.dumps(details))
+    for path in (results / "impact").glob("*/s*.csv"):
+        table = pd.read_csv(path)
+        table["accuracy"] = table["weighted_roc_auc"] = 0.5
+        table.to_csv(path, index=False)
+
+
+def test_a_held_out_dataset_judges_its_claims_on_the_cv_of_its_training_split(tmp_path):
+    from cloudsig.reproduction import build_summary, default_paths, summary_markdown
+
+    cv = _summary(tmp_path / "cv", noise=0.005)
+    results = _crafted(tmp_path / "holdout", noise=0.005)
+    _as_holdout(results)
+    paths = default_paths(results, VECTORS, {c: f"{c}_000" for c in EXAMPLES})
+    held = build_summary(paths).set_index("id")
+    method = [i for i in cv.index if cv.at[i, "scope"] == "method"]
+    fold_based = [i for i in method if cv.at[i, "basis"].startswith("corrected")]
+    assert len(fold_based) >= 15
+    for claim in fold_based:
+        assert held.at[claim, "verdict"] == cv.at[claim, "verdict"], claim
+        assert held.at[claim, "interval"] == cv.at[claim, "interval"], claim
+        assert "training split" in held.at[claim, "basis"], claim
+    assert "cross-validation of the training split" in summary_markdown(held.reset_index())
+
+
+def test_a_held_out_dataset_without_its_training_cv_cannot_pair_folds(tmp_path):
+    from cloudsig.reproduction import build_summary, default_paths
+
+    results = _crafted(tmp_path, noise=0.005)
+    _as_holdout(results)
+    for path in (results / "learning/runs").glob("*/*.json"):
+        run = json.loads(path.read_text())
+        del run["train_cv"]
+        path.write_text(json.dumps(run))
+    frame = build_summary(default_paths(results, VECTORS, {})).set_index("id")
+    assert frame.at["fp_more_consistent", "verdict"] == "not tested"  # a spread of folds needs folds
+
+
+def test_another_dataset_shows_the_claims_about_the_texts_objects_without_judging_them(tmp_path):
+    from cloudsig.reproduction import build_summary, default_paths, summary_markdown
+    from cloudsig.reproduction.report import NOT_THE_TEXTS_OBJECTS
+
+    results = _crafted(tmp_path, noise=0.005)
+    paths = default_paths(results, VECTORS, {c: f"{c}_000" for c in EXAMPLES})
+    stand_in = build_summary(paths).set_index("id")
+    other = build_summary(paths, stand_in=False).set_index("id")
+    objects = stand_in.index[stand_in["scope"] == "objects"]
+    assert (stand_in.loc[objects, "verdict"] != "not tested").sum() > 10
+    assert (other.loc[objects, "verdict"] == "not tested").all()
+    assert (other.loc[objects, "rule"] == NOT_THE_TEXTS_OBJECTS).all()
+    assert (other.loc[objects, "this_run"] == stand_in.loc[objects, "this_run"]).all()  # shown, not judged
+    method = stand_in.index[stand_in["scope"] == "method"]
+    assert (other.loc[method, "verdict"] == stand_in.loc[method, "verdict"]).all()
+    assert "shown, not judged" in summary_markdown(other.reset_index())

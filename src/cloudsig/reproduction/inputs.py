@@ -125,12 +125,9 @@ class RunResults:
         table = self.csv(_exists(self.paths.get("summary"), "summary"))
         if not self.training_cv:
             return table
-        judged = table.copy()
-        for i, row in table.iterrows():
-            metrics = self.run(str(row["vector"]), str(row["model"]))
-            for column in _CV_SUMMARY_COLUMNS:
-                judged.at[i, column] = metrics.get(column, float("nan"))
-        return judged
+        runs = [self._run_or_nothing(str(v), str(m)) for v, m in zip(table["vector"], table["model"])]
+        return table.assign(**{column: [run.get(column, float("nan")) for run in runs]
+                               for column in _CV_SUMMARY_COLUMNS})
 
     @cached_property
     def training_cv(self) -> bool:
@@ -170,7 +167,8 @@ class RunResults:
         from cloudsig.learning.study import BEST_RUN_KEYS
 
         judged = self.run(vector, str(best[vector]["model"]))
-        return {**best[vector], **{key: judged[key] for key in ("accuracy", "weighted_roc_auc", *BEST_RUN_KEYS)}}
+        return {**best[vector], **{key: judged[key] for key in ("accuracy", "weighted_roc_auc", *BEST_RUN_KEYS)
+                                     if key in judged}}
 
     def _raw_run(self, vector: str, model: str) -> Mapping[str, Any]:
         return self.json(self._vector_path(vector, model))
@@ -178,6 +176,13 @@ class RunResults:
     def run(self, vector: str, model: str) -> Mapping[str, Any]:
         """A run's metrics as judged (:func:`as_judged`)."""
         return as_judged(self._raw_run(vector, model))
+
+    def _run_or_nothing(self, vector: str, model: str) -> Mapping[str, Any]:
+        """:meth:`run`, or no metrics (NaN in the judged summary) when its file is not an input."""
+        try:
+            return self.run(vector, model)
+        except Missing:
+            return {}
 
     def folds(self, vector: str, model: str, metric: str = "accuracy") -> Any:
         """A run's per-fold values of ``metric`` (``accuracy`` or ``weighted_roc_auc``), all
