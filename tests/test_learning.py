@@ -555,3 +555,26 @@ def test_values_beyond_float32_are_clipped_with_a_warning_instead_of_becoming_in
         warnings.simplefilter("error")
         narrow = encode_features(frame.assign(**{"D1.gauss.a1": [3.0, -2.0]}), columns, dtype=np.float32)
     assert narrow.dtype == np.float32 and narrow[0, 1] == 3.0
+
+
+def test_the_forest_splits_size_class_one_branch_per_value_as_weka_reads_it(small):
+    """Column types reach the model builder: Weka's forest takes ``size_class`` as the nominal
+    attribute of the ARFF header (five values), in every model that contains a forest."""
+    from cloudsig.learning.columns import nominal_attributes
+    from cloudsig.learning.estimators.random_forest import WekaRandomForest
+
+    columns = attribute_columns(small)
+    where = columns.index("size_class")
+    assert nominal_attributes(columns) == {where: 5}
+    assert nominal_attributes(["symmetry", "poly.p00"]) == {}
+    _, _, forest = run_model(small, "forest", None, {"folds": 3}, return_model=True)
+    assert forest.nominal_features == [where] and forest.nominal_values == [5]
+    assert all(tree.nominal_features == [where] for tree in forest.estimators_)
+    _, _, bagged = run_model(small, "bagging_forest", FAST, {"folds": 3}, return_model=True)
+    assert all(member.nominal_features == [where] for member in bagged.estimators_)
+    _, _, stacked = run_model(small, "stacking_tree", FAST, {"folds": 3}, return_model=True)
+    stacked_forest = dict(stacked.named_estimators_)["forest"]
+    assert isinstance(stacked_forest, WekaRandomForest) and stacked_forest.nominal_features == [where]
+    _, _, numeric = run_model(small, "forest", None, {"folds": 3}, columns=["symmetry", "D1.fourier.a0"],
+                              return_model=True)
+    assert numeric.nominal_features is None

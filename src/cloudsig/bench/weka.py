@@ -256,6 +256,7 @@ def per_fold(
     :func:`weka_folds` checks against Weka's): per test fold, Weka's and cloudsig's accuracy (%)
     of ``model`` trained on the other folds. What is left of a difference is the learners'."""
     from cloudsig.features.matrices import write_arff
+    from cloudsig.learning.columns import nominal_attributes
     from cloudsig.learning.models import (
         attribute_columns,
         build_model,
@@ -274,7 +275,8 @@ def per_fold(
             for part, path in zip((train, test), paths):
                 write_arff(part, path, "fold", labels=labels)
             weka = run_weka_split(jar, paths[0], paths[1], model, hyperparameters, seed)
-            estimator = build_model(model, hyperparameters, len(columns), len(labels), seed)
+            estimator = build_model(model, hyperparameters, len(columns), len(labels), seed,
+                                    nominal_attributes(columns))
             estimator.fit(encode_features(train, columns), train["label"].to_numpy())
             ours = float(np.mean(estimator.predict(encode_features(test, columns)) == test["label"].to_numpy()))
             rows.append({"model": model, "fold": k + 1, "n_test": len(test),

@@ -37,6 +37,14 @@ SIZE_CLASS_ORDER: tuple[str, ...] = SIZE_CLASSES
 # --------------------------------------------------------------------------------------
 # features
 # --------------------------------------------------------------------------------------
+def nominal_attributes(columns: Sequence[str]) -> dict[int, int]:
+    """The nominal attributes among ``columns`` as ``{column index: number of values}``, as
+    Weka reads them from an ARFF header: ``size_class`` with the five classes of Table 4.2,
+    whatever values a training set shows. The learners that can split one branch per value
+    (Weka's RandomTree in the forest) take it from :func:`cloudsig.learning.models.build_model`."""
+    return {j: len(SIZE_CLASS_ORDER) for j, column in enumerate(columns) if column in NOMINAL_COLUMNS}
+
+
 def attribute_columns(df: pd.DataFrame) -> list[str]:
     """Return the attribute columns of a feature matrix: every column but object_id/label/split.
 

@@ -191,7 +191,8 @@ def _max_features(rule: Any, n_attributes: int) -> Any:
     return rule
 
 
-def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int, seed: int):
+def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int, seed: int,
+               nominal: Mapping[int, int] | None = None):
     if name == "tree":
         t = hp["tree"]
         return J48Tree(
@@ -263,8 +264,10 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
             if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
                 raise ConfigError("learning.hyperparameters.forest.max_features",
                                   "implementation 'weka' takes 'log2+1' or a positive integer")
+            nominal = dict(nominal or {})
             return WekaRandomForest(n_estimators=int(f["n_estimators"]), max_features=int(k),
-                                    random_state=seed)
+                                    nominal_features=list(nominal) or None,
+                                    nominal_values=list(nominal.values()) or None, random_state=seed)
         if impl != "sklearn":
             raise ConfigError("learning.hyperparameters.forest.implementation", "'weka' or 'sklearn'")
         return RandomForestClassifier(
@@ -295,6 +298,7 @@ def build_model(
     n_attributes: int,
     n_classes: int,
     seed: int,
+    nominal: Mapping[int, int] | None = None,
 ) -> BaseEstimator:
     """Build one of the twelve models of Section 5.2, or ``gradient_boosting``, as an unfitted estimator.
 
@@ -314,6 +318,11 @@ def build_model(
         and the forest's features per split).
     seed : int
         Seed of every random step in the model.
+    nominal : mapping or None
+        The nominal attributes, ``{column index: number of values}``
+        (:func:`cloudsig.learning.columns.nominal_attributes`). Weka's forest splits them one
+        branch per value, as Weka does with an ARFF's nominal attribute; the other learners
+        take their ordinal codes (docs/deviations.md). None: every attribute is numeric.
     """
     if name not in MODEL_NAMES:
         raise ConfigError("learning.models", f"unknown model '{name}'; use {MODEL_NAMES}")
@@ -324,11 +333,11 @@ def build_model(
     entry = CATALOG_MODELS[name]
     kind, base_name = entry.family, entry.base
     if kind in ("primitive", "beyond"):
-        return _primitive(name, hp, n_attributes, n_classes, seed)
+        return _primitive(name, hp, n_attributes, n_classes, seed, nominal)
     if kind == "bagging":
         b = hp["bagging"]
         return BaggingClassifier(
-            estimator=_primitive(base_name, hp, n_attributes, n_classes, seed),
+            estimator=_primitive(base_name, hp, n_attributes, n_classes, seed, nominal),
             n_estimators=int(b["n_estimators"]),
             max_samples=float(b["max_samples"]),
             bootstrap=True,
@@ -338,13 +347,13 @@ def build_model(
     if kind == "boosting":
         b = hp["boosting"]
         return AdaBoostM1(
-            estimator=_primitive(base_name, hp, n_attributes, n_classes, seed),
+            estimator=_primitive(base_name, hp, n_attributes, n_classes, seed, nominal),
             n_estimators=int(b["n_estimators"]),
             use_resampling=b["use_resampling"],
             random_state=seed,
         )
     if kind == "stacking":
-        stack, meta, cv = stacking_parts(base_name, hp, n_attributes, n_classes, seed)
+        stack, meta, cv = stacking_parts(base_name, hp, n_attributes, n_classes, seed, nominal)
         return StackingClassifier(
             estimators=stack,
             final_estimator=meta,
@@ -379,14 +388,16 @@ def stacking_parts(
     n_attributes: int,
     n_classes: int,
     seed: int,
+    nominal: Mapping[int, int] | None = None,
 ) -> tuple[list[tuple[str, BaseEstimator]], BaseEstimator, WekaStratifiedKFold]:
     """The parts of ``stacking_<meta_name>`` (5.2.2): the stack, the meta classifier, the inner CV.
 
-    The stack is tree (bottom), forest and mlp (top); the meta classifier sees their class
-    probabilities (``3 * n_classes`` attributes); the inner CV is Weka's ``-X`` folds.
+    The stack is tree (bottom), forest and mlp (top), built with ``nominal`` as
+    :func:`build_model`; the meta classifier sees their class probabilities (``3 * n_classes``
+    numeric attributes); the inner CV is Weka's ``-X`` folds.
     """
     hp = resolve_hyperparameters(hyper)
-    stack = [(m, _primitive(m, hp, n_attributes, n_classes, seed)) for m in _STACK_ORDER]
+    stack = [(m, _primitive(m, hp, n_attributes, n_classes, seed, nominal)) for m in _STACK_ORDER]
     meta_attributes = len(_STACK_ORDER) * n_classes  # base class-probability vectors
     meta = _primitive(meta_name, hp, meta_attributes, n_classes, seed)
     cv = WekaStratifiedKFold(n_splits=int(hp["stacking"]["cv_folds"]), random_state=seed)

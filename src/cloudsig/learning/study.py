@@ -38,11 +38,12 @@ def fit_on_all_objects(
 ) -> tuple[Any, list[str]]:
     """``model`` built (:func:`cloudsig.learning.models.build_model`) and fitted on every row of
     a feature matrix, with the attribute columns it was fitted on (5.3.1 and the final model)."""
+    from cloudsig.learning.columns import nominal_attributes
     from cloudsig.learning.models import attribute_columns, build_model, encode_features
 
     columns = attribute_columns(frame)
     y = frame["label"].to_numpy()
-    estimator = build_model(model, hyperparameters, len(columns), len(set(y)), seed)
+    estimator = build_model(model, hyperparameters, len(columns), len(set(y)), seed, nominal_attributes(columns))
     return estimator.fit(encode_features(frame, columns), y), columns
 
 

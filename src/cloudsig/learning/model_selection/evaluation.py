@@ -25,7 +25,7 @@ from cloudsig.catalog.models import MODELS as CATALOG_MODELS
 from cloudsig.caveats import CloudsigWarning
 from cloudsig.errors import CloudsigError, ConfigError
 from cloudsig.learning.estimators.boosting import AdaBoostM1
-from cloudsig.learning.columns import attribute_columns, encode_features
+from cloudsig.learning.columns import attribute_columns, encode_features, nominal_attributes
 from cloudsig.learning.model_selection.folds import Folds, make_folds
 from cloudsig.learning.metrics.weka import _per_class, j48_tree_size, per_class_roc_auc, weighted_roc_auc
 from cloudsig.learning.models import (
@@ -187,6 +187,11 @@ class _Problem:
         return np.unique(self.y[self.fit_rows])
 
     @property
+    def nominal(self) -> dict[int, int]:
+        """The nominal attributes among the columns (:func:`nominal_attributes`)."""
+        return nominal_attributes(self.columns)
+
+    @property
     def cv_folds(self) -> Folds:
         """The folds a run cross-validates: the protocol's under ``cv``, the training rows'
         under ``holdout`` (none without ``train_cv``)."""
@@ -258,7 +263,7 @@ def compute_base_layers(
 
     def layer_steps(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> Steps[BaseLayer]:
         # the meta classifier's name does not change the stack or the inner CV
-        stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s)
+        stack, _, cv = stacking_parts("tree", problem.hyper, n_attr, n_cls, s, problem.nominal)
         return base_layer_steps(stack, cv, problem.X, problem.y, tr, te)
 
     def finished(i: int) -> None:
@@ -564,13 +569,13 @@ def run_model(
             cv_time += sum(layer.fit_time_s for key, layer in base_layers.items() if key != FULL_FIT)
         else:
             t0 = time.perf_counter()
-            full_model = _fit_all([(build_model(model_name, hp, n_attr, n_cls, full_fit[3]),
+            full_model = _fit_all([(build_model(model_name, hp, n_attr, n_cls, full_fit[3], problem.nominal),
                                     X_all[full_fit[1]], y_all[full_fit[1]])], progress,
                                   [problem.describe(full_fit[0], full_fit[1])])[0]
             build_time = time.perf_counter() - t0
             proba = proba_of(full_model, full_fit[2])
             t1 = time.perf_counter()
-            fold_models = _fit_all([(build_model(model_name, hp, n_attr, n_cls, s), X_all[tr], y_all[tr])
+            fold_models = _fit_all([(build_model(model_name, hp, n_attr, n_cls, s, problem.nominal), X_all[tr], y_all[tr])
                                     for _, tr, _, s in fold_fits], progress, details)
             fold_probas = [proba_of(m, te) for m, (_, _, te, _) in zip(fold_models, fold_fits)]
             cv_time = time.perf_counter() - t1
