@@ -14,6 +14,7 @@ cloud:
   resample_point_clouds: false
 evaluation:
   protocol: holdout
+  train_cv: true          # also 10-fold CV of the train split: the summary's claims (about 11x the learning fits; max_per_class: 30 runs at the study's size)
 invariance:
   n_objects: 10
   n_trials: 1
