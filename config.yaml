@@ -127,6 +127,11 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
     finalists: 3          # candidates of the last round, on every row; the one-SE rule picks among them
     min_rows_per_class: 10   # the first round has at least this many rows a class
   threads: 2              # worker processes for the folds (the choice does not depend on them)
+  confidence:             # calibrated probabilities and an "unknown" answer, from out-of-fold predictions of the training rows
+    folds: 5              # CV of the chosen model on the training rows (its out-of-fold probabilities)
+    keep_correct: 0.95    # operating point: "unknown" below the top probability that keeps 95 % of the correct out-of-fold answers
+    bins: 10              # equal-width bins of the expected calibration error and the reliability diagram
+    reject: true          # predict answers "unknown" below the threshold (cloudsig predict --no-reject answers anyway)
 
 evaluation:
   protocol: cv            # cv (10-fold, the dissertation) | holdout (the dataset's train/test split)

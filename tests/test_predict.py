@@ -541,7 +541,7 @@ def test_results_stream_before_the_last_file_is_done(monkeypatch):
     started: list[str] = []
 
     class FakeRecognizer:
-        def __init__(self, model_path):
+        def __init__(self, model_path, reject=None, threshold=None):
             pass
 
         def predict(self, path, top):

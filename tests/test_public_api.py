@@ -83,6 +83,7 @@ def test_a_recognizer_on_a_vector_beyond_the_text_predicts_new_files(small_workf
 
     from cloudsig import Recognizer, model_card
     from cloudsig.features.extraction import read_feature_document
+    from cloudsig.recognizer.card import format_card
     from cloudsig.recognizer.training import save_recognizer, train_recognizer
 
     run = small_workflow_run / "results"
@@ -99,7 +100,13 @@ def test_a_recognizer_on_a_vector_beyond_the_text_predicts_new_files(small_workf
     (tmp_path / "box.obj").write_text(BOX_OBJ, encoding="utf-8")
     result = Recognizer(str(model)).predict(str(tmp_path / "box.obj"))
     assert result["ok"], result
-    assert result["predicted"] in metadata["classes"]
+    assert result["calibrated"] and result["threshold"] == metadata["confidence"]["threshold"]
+    best = result["top"][0]
+    assert result["predicted"] == (best["class"] if best["probability"] >= result["threshold"] else "unknown")
+    assert Recognizer(str(model), reject=False).predict(str(tmp_path / "box.obj"))["predicted"] == best["class"]
+    if best["probability"] < 1.0:
+        assert Recognizer(str(model), threshold=1.0).predict(str(tmp_path / "box.obj"))["predicted"] == "unknown"
+    assert "unknown answer" in format_card(model_card(str(model)))
 
 
 def json_safe_pipeline(run_folder: Path) -> dict:

@@ -113,6 +113,8 @@ def test_nothing_outside_the_training_rows_changes_the_choice_or_its_estimate():
     assert clean["selection"] == dirty["selection"]
     assert clean["nested_cv"] == dirty["nested_cv"]
     assert clean_meta["recognizer"] == poisoned_meta["recognizer"]
+    assert clean_meta["confidence"] == poisoned_meta["confidence"]  # calibration and threshold
+    assert clean["confidence"] == dirty["confidence"]
     assert clean["n_training_objects"] == int(train.sum()) == 60
     # the test rows are read once, by the final model: the poisoned ones are mostly misread
     assert clean["test"]["accuracy"] > 0.8

@@ -52,7 +52,8 @@ def _predict(args: argparse.Namespace) -> int:
 
     try:
         files = expand_inputs(args.files, recursive=args.recursive)
-        results = iter_predictions(args.model, files, top=args.top, jobs=args.jobs)
+        results = iter_predictions(args.model, files, top=args.top, jobs=args.jobs,
+                                   reject=False if args.no_reject else None, threshold=args.threshold)
         bar = _progress(len(files), not args.quiet)
         writer = csv.writer(sys.stdout, lineterminator="\n") if args.csv else None
         if writer is not None:
@@ -79,6 +80,17 @@ def _predict(args: argparse.Namespace) -> int:
         print(_printable(f"cloudsig predict: {error}"), file=sys.stderr)
         return 2
     return 0 if all_ok else 1
+
+
+def _probability(text: str) -> float:
+    """argparse type: a number between 0 and 1."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 1, got {value}")
+    return value
 
 
 def _positive(text: str) -> int:
@@ -316,6 +328,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-r", "--recursive", action="store_true", help="also take the files in sub-folders of a folder")
     p.add_argument("-j", "--jobs", type=_positive, default=1, help="worker processes (default: %(default)s)")
     p.add_argument("--top", type=_positive, default=5, help="ranked classes per file, at least 1 (default: %(default)s)")
+    p.add_argument("--no-reject", action="store_true",
+                   help="always answer the most probable class, never 'unknown' (a model with a calibrated threshold)")
+    p.add_argument("--threshold", type=_probability, default=None, metavar="P",
+                   help="answer 'unknown' below this calibrated top probability (default: the model's operating point)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="one JSON object per file and line")
     out.add_argument("--csv", action="store_true", help="CSV with a header row, one row per file")

@@ -37,3 +37,25 @@ rule recognizer:
         "../../envs/cloudsig.yaml"
     script:
         "../scripts/recognizer.py"
+
+
+# The reliability diagram of the recognizer's confidence, drawn from its evidence (a style
+# change re-draws it without re-choosing the recognizer).
+rule recognizer_reliability:
+    input:
+        report=LAYOUT.recognizer_report,
+    output:
+        figure=LAYOUT.recognizer_reliability,
+    params:
+        code=code_digest("figures"),
+        style=FIG_STYLE,
+    log:
+        log_path("recognizer", "recognizer_reliability"),
+    resources:
+        mem_mb=500,
+        runtime=2,
+    priority: STUDY_PRIORITY
+    conda:
+        "../../envs/cloudsig.yaml"
+    script:
+        "../scripts/recognizer_reliability.py"

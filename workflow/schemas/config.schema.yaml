@@ -219,6 +219,16 @@ properties:
           min_rows_per_class: {type: integer, minimum: 1}
         required: [factor, finalists, min_rows_per_class]
       threads: {type: integer, minimum: 1}
+      confidence:
+        type: object
+        additionalProperties: false
+        description: Calibration of the recognizer's probabilities and its "unknown" answer, fitted on out-of-fold predictions of the training rows only (cloudsig.recognizer.confidence).
+        default: {folds: 5, keep_correct: 0.95, bins: 10, reject: true}
+        properties:
+          folds: {type: integer, minimum: 2, default: 5, description: Folds of the CV that gives the chosen model's out-of-fold probabilities.}
+          keep_correct: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.95, description: "The operating point: 'unknown' below the top probability that keeps this share of the correct out-of-fold answers."}
+          bins: {type: integer, minimum: 2, default: 10, description: Equal-width bins of the expected calibration error and the reliability diagram.}
+          reject: {type: boolean, default: true, description: "Whether predict answers 'unknown' below the threshold by default."}
     required: [choice, vectors, models, folds, halving, threads]
   execution:
     type: object

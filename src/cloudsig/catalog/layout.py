@@ -151,6 +151,11 @@ class Layout:
         """Its evidence: every halving round, the finalists, the nested estimate, the test report."""
         return self._p("recognizer/selection.json")
 
+    @property
+    def recognizer_reliability(self) -> str:
+        """The recognizer's reliability diagram (calibration, the "unknown" threshold)."""
+        return self._p("recognizer/reliability.png")
+
     # ------------------------------------------------------------------ figures, tables, report
     @property
     def figures(self) -> str:

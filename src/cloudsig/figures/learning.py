@@ -366,3 +366,33 @@ def _group_key(group: str) -> tuple[int, str]:
     if head in DESCRIPTORS:
         return 10 + DESCRIPTORS.index(head), group
     return 100, group
+
+
+def plot_reliability(confidence: Mapping[str, Any], outputs: Paths, style: Mapping[str, Any] | None = None,
+                     test: Mapping[str, Any] | None = None) -> None:
+    """The recognizer's reliability diagram: per bin of the top probability, the accuracy
+    against the mean top probability, before and after calibration (out-of-fold training
+    rows), and on the test split where there is one; the "unknown" threshold as a line."""
+    plt = pyplot(style)
+    fig, ax = plt.subplots(figsize=(4.8, 4.6), constrained_layout=True)
+    ax.plot([0, 1], [0, 1], color="0.6", lw=0.8, ls="--", label="perfectly calibrated")
+    series = [("reliability_raw", confidence, "raw, out of fold", "o", "ece_raw"),
+              ("reliability", confidence, "calibrated, out of fold", "s", "ece")]
+    if test is not None:
+        series.append(("reliability", test, "calibrated, test split", "^", "ece"))
+    for key, source, label, marker, ece in series:
+        bins = source.get(key) or []
+        if not bins:
+            continue
+        x = [b["confidence"] for b in bins]
+        y = [b["accuracy"] for b in bins]
+        ax.plot(x, y, marker=marker, lw=1.0, label=f"{label} (ECE {source[ece]:.3f})")
+    ax.axvline(float(confidence["threshold"]), color="tab:red", lw=0.8,
+               label=f"'unknown' below {float(confidence['threshold']):.2f}")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("top probability (bin mean)")
+    ax.set_ylabel("accuracy in the bin")
+    ax.set_title("recognizer: reliability")
+    ax.legend(fontsize="x-small", loc="upper left")
+    save_figure(fig, outputs, style)

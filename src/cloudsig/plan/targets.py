@@ -74,7 +74,7 @@ def recognizer_targets(recognizer: Mapping[str, Any], layout: Layout = RESULTS) 
     """The recognizer's model and evidence when ``recognizer.choice`` is ``auto``; else none."""
     if recognizer["choice"] != "auto":
         return []
-    return [layout.recognizer_model, layout.recognizer_report]
+    return [layout.recognizer_model, layout.recognizer_report, layout.recognizer_reliability]
 
 
 def rule_targets(

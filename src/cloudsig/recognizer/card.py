@@ -129,6 +129,7 @@ def model_card(metadata: Mapping[str, Any]) -> dict[str, Any]:
         "trained_at": metadata.get("trained_at", NOT_STORED),
         "seed": metadata.get("seed"),
         **({"recognizer": metadata["recognizer"]} if "recognizer" in metadata else {}),
+        **({"confidence": metadata["confidence"]} if "confidence" in metadata else {}),
     }
 
 
@@ -167,6 +168,7 @@ def format_card(card: Mapping[str, Any], path: str = "") -> str:
         ("feature vector", f"{card['vector']} ({card['n_attributes']} attributes)"),
         ("score", score),
         *([("accuracy interval", uncertainty)] if uncertainty else []),
+        *_confidence_rows(card.get("confidence")),
         ("trained on", f"{card['n_training_objects']} objects of {len(classes)} classes"),
         ("dataset", dataset_text),
         ("code", f"cloudsig {code.get('cloudsig', '?')}, git {code.get('git') or 'unknown'}"),
@@ -177,6 +179,21 @@ def format_card(card: Mapping[str, Any], path: str = "") -> str:
     width = max(len(name) for name, _ in rows)
     head = [f"cloudsig model card: {path}"] if path else []
     return "\n".join(head + [f"  {name:<{width}}  {value}" for name, value in rows])
+
+
+def _confidence_rows(confidence: Mapping[str, Any] | None) -> list[tuple[str, str]]:
+    """The card lines of a model's calibration and "unknown" answer
+    (:mod:`cloudsig.recognizer.confidence`)."""
+    if not confidence:
+        return [("confidence", "raw probabilities: not calibrated, never 'unknown'")]
+    calibration = confidence["calibration"]
+    how = calibration["method"] + (f" (T = {calibration['temperature']:.3f})" if "temperature" in calibration else "")
+    answer = "on" if confidence.get("reject", True) else "off (cloudsig predict --threshold turns it on)"
+    return [("calibration", f"{how}; expected calibration error {confidence['ece_raw']:.3f} -> "
+                            f"{confidence['ece']:.3f} ({confidence['method_text']})"),
+            ("unknown answer", f"{answer}: below a calibrated top probability of {confidence['threshold']:.3f} "
+                               f"({100 * confidence['unknown_share']:.1f} % of the out-of-fold answers; "
+                               "cloudsig predict --no-reject or --threshold P)")]
 
 
 def _recognizer_rows(recognizer: Mapping[str, Any] | None) -> list[tuple[str, str]]:

@@ -127,6 +127,10 @@ def expand_inputs(paths: Sequence[str], recursive: bool = False) -> list[str]:
     return files
 
 
+#: What :meth:`Recognizer.predict` answers for an object it is not sure enough of.
+UNKNOWN = "unknown"
+
+
 class Recognizer:
     """A loaded model file and its stored pipeline: recognizes one file at a time.
 
@@ -135,18 +139,30 @@ class Recognizer:
     own stored settings (:func:`file_features`). Any model the workflow saves loads here: a
     study vector's best model (``results/models/``) or the recognizer chosen by nested
     cross-validation (``results/recognizer/recognizer.skops``).
+
+    A model with a stored ``confidence`` (:mod:`cloudsig.recognizer.confidence`, fitted on its
+    training rows' out-of-fold predictions) gives calibrated probabilities, and answers
+    :data:`UNKNOWN` when the top one is below its threshold. ``reject`` (default: the model's
+    setting) switches that answer on or off; ``threshold`` replaces the stored operating point.
     """
 
-    def __init__(self, model_path: str) -> None:
+    def __init__(self, model_path: str, reject: bool | None = None, threshold: float | None = None) -> None:
+        from cloudsig.recognizer.confidence import Calibration
         from cloudsig.recognizer.persistence import load_model
 
         self.estimator, self.metadata = load_model(model_path)
         self.pipeline, self.seed = model_pipeline(model_path, self.metadata)
         self.columns = list(self.metadata["columns"])
         self.classes = [str(c) for c in self.estimator.classes_]
+        confidence = self.metadata.get("confidence") or {}
+        self.calibration = Calibration.from_dict(confidence["calibration"]) if confidence else None
+        stored = confidence.get("threshold")
+        self.threshold = float(threshold) if threshold is not None else (None if stored is None else float(stored))
+        self.reject = bool(confidence.get("reject", True) if reject is None else reject) and self.threshold is not None
 
     def predict(self, path: str, top: int = 5) -> dict[str, Any]:
-        """The predicted class and top-``top`` probabilities of one file, or its error line."""
+        """The predicted class (or :data:`UNKNOWN`) and the top-``top`` probabilities of one
+        file, or its error line."""
         from cloudsig.errors import CloudsigError
 
         try:
@@ -156,13 +172,20 @@ class Recognizer:
             if not message.startswith(f"{path}: "):  # every error line names its file
                 message = f"{path}: {message}"
             return {"file": str(path), "ok": False, "error": message}
+        if self.calibration is not None:
+            proba = self.calibration.apply(proba)[0]
         order = np.argsort(-proba, kind="stable")[:top]
-        return {
+        best = self.classes[order[0]]
+        result = {
             "file": str(path),
             "ok": True,
-            "predicted": self.classes[order[0]],
+            "predicted": UNKNOWN if self.reject and proba[order[0]] < self.threshold else best,
             "top": [{"class": self.classes[i], "probability": float(proba[i])} for i in order],
+            "calibrated": self.calibration is not None,
         }
+        if self.threshold is not None:
+            result["threshold"] = self.threshold
+        return result
 
     def _probabilities(self, path: str) -> Any:
         import pandas as pd
@@ -185,9 +208,9 @@ class Recognizer:
 _WORKER: Recognizer | None = None
 
 
-def _start_worker(model_path: str) -> None:
+def _start_worker(model_path: str, reject: bool | None, threshold: float | None) -> None:
     global _WORKER
-    _WORKER = Recognizer(model_path)
+    _WORKER = Recognizer(model_path, reject, threshold)
 
 
 def _predict_in_worker(path: str, top: int) -> dict[str, Any]:
@@ -195,10 +218,12 @@ def _predict_in_worker(path: str, top: int) -> dict[str, Any]:
     return _WORKER.predict(path, top)
 
 
-def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1) -> Iterator[dict[str, Any]]:
+def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1,
+                     reject: bool | None = None, threshold: float | None = None) -> Iterator[dict[str, Any]]:
     """Predictions of ``files`` in their order, each yielded as soon as it (and every file
     before it) is done; with ``jobs > 1`` the files are recognized by that many worker
     processes, each loading the model once. The results do not depend on ``jobs``.
+    ``reject`` and ``threshold``: the "unknown" answer, as :class:`Recognizer` takes them.
 
     Raises
     ------
@@ -207,7 +232,7 @@ def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: 
     """
     if top < 1:
         raise ValueError(f"top must be at least 1, got {top}")
-    recognizer = Recognizer(model_path)  # fails early and clearly on a bad model file
+    recognizer = Recognizer(model_path, reject, threshold)  # fails early and clearly on a bad model file
     if jobs <= 1 or len(files) <= 1:
         for path in files:
             yield recognizer.predict(path, top)
@@ -215,13 +240,14 @@ def iter_predictions(model_path: str, files: Sequence[str], top: int = 5, jobs: 
     from concurrent.futures import ProcessPoolExecutor
 
     with ProcessPoolExecutor(max_workers=min(jobs, len(files)), initializer=_start_worker,
-                             initargs=(model_path,)) as pool:
+                             initargs=(model_path, reject, threshold)) as pool:
         yield from pool.map(_predict_in_worker, files, [top] * len(files))
 
 
-def predict_files(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1) -> list[dict[str, Any]]:
+def predict_files(model_path: str, files: Sequence[str], top: int = 5, jobs: int = 1,
+                  reject: bool | None = None, threshold: float | None = None) -> list[dict[str, Any]]:
     """Predicted class and top-``top`` probabilities per file; a failing file gets its error."""
-    return list(iter_predictions(model_path, files, top, jobs))
+    return list(iter_predictions(model_path, files, top, jobs, reject, threshold))
 
 
 def feature_pipeline(config_path: str | None, model_path: str | None, units: str | None) -> tuple[dict, int]:

@@ -19,11 +19,13 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "DEFAULT_CONFIDENCE",
     "candidates_of",
     "save_recognizer",
     "recognizer_from_matrices",
     "recognizer_matrices",
     "holdout_report",
+    "confidence_on_test_rows",
     "train_recognizer",
     "training_mask",
 ]
@@ -169,21 +171,31 @@ def recognizer_from_matrices(
     X = matrices[winner.vector]
     estimator = build_model(winner.model, merged, X.shape[1], n_classes, seed).fit(X[rows], labels[rows])
     fit_seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    confidence = _confidence(X[rows], labels[rows], winner.model, merged, seed, settings)
+    confidence_seconds = time.perf_counter() - start
     report: dict[str, Any] = {
         "selection": chosen.to_dict(), "nested_cv": estimate, "settings": options,
         "recognizer_settings": dict(settings), "hyperparameters": dict(hyperparameters),
         "n_training_objects": int(len(rows)), "n_classes": n_classes, "models_left_out": left_out,
         "training_labels": labels[rows].tolist(),
-        "seconds": {"selection": selection_seconds, "nested_cv": nested_seconds, "final_fit": fit_seconds},
+        "seconds": {"selection": selection_seconds, "nested_cv": nested_seconds, "final_fit": fit_seconds,
+                    "confidence": confidence_seconds},
+        "confidence": confidence,
     }
     test_rows = np.flatnonzero(~train)
     if len(test_rows):
         report["test"] = holdout_report(labels[test_rows], estimator.predict(X[test_rows]), sorted(set(labels)))
+        report["test"]["confidence"] = confidence_on_test_rows(estimator.predict_proba(X[test_rows]),
+                                                       labels[test_rows], estimator.classes_, confidence,
+                                                       int(_confidence_settings(settings)["bins"]))
     finalist = {f["candidate"]: f for f in chosen.finalists}
     metadata = {
         "vector": winner.vector, "model": winner.model, "columns": columns[winner.vector],
         "classes": [str(c) for c in estimator.classes_], "hyperparameters": merged, "seed": int(seed),
         "n_training_objects": int(len(rows)),
+        "confidence": {key: confidence[key] for key in ("calibration", "threshold", "keep_correct", "reject",
+                                                         "ece", "ece_raw", "unknown_share", "method_text")},
         "recognizer": {
             "chosen": chosen.chosen, "runner_up": chosen.runner_up,
             "chosen_cv": _score(finalist[chosen.chosen], chosen.folds),
@@ -196,6 +208,51 @@ def recognizer_from_matrices(
         },
     }
     return estimator, metadata, report
+
+
+#: The ``recognizer.confidence`` settings a configuration without them gets.
+DEFAULT_CONFIDENCE = {"folds": 5, "keep_correct": 0.95, "bins": 10, "reject": True}
+
+
+def _confidence_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
+    return {**DEFAULT_CONFIDENCE, **dict(settings.get("confidence") or {})}
+
+
+def _confidence(X: Any, y: Any, model: str, hyperparameters: Mapping[str, Any], seed: int,
+                settings: Mapping[str, Any]) -> dict[str, Any]:
+    """The chosen model's calibration and "unknown" threshold, from its out-of-fold
+    probabilities on the training rows ``X``, ``y`` alone (:mod:`cloudsig.recognizer.confidence`)."""
+    from cloudsig.recognizer.confidence import confidence_report, out_of_fold_probabilities
+
+    options = _confidence_settings(settings)
+    proba, classes = out_of_fold_probabilities(X, y, model, hyperparameters, seed, int(options["folds"]))
+    report = confidence_report(proba, y, [str(c) for c in classes], float(options["keep_correct"]),
+                               int(options["folds"]), seed, int(options["bins"]))
+    return {**report, "reject": bool(options["reject"])}
+
+
+def confidence_on_test_rows(proba: Any, truth: Any, classes: Sequence[Any], confidence: Mapping[str, Any],
+                    bins: int) -> dict[str, Any]:
+    """The calibration and the threshold of ``confidence`` (fitted on training rows) applied to
+    test rows: the expected calibration error before and after, the reliability bins, and the
+    share answered "unknown" with the accuracy of the answered and of all (unknown counts as
+    wrong)."""
+    from cloudsig.recognizer.confidence import Calibration, expected_calibration_error, reliability_bins
+
+    raw = np.asarray(proba, dtype=np.float64)
+    calibrated = Calibration.from_dict(confidence["calibration"]).apply(raw)
+    names = np.asarray(classes).astype(str)
+    truth = np.asarray(truth).astype(str)
+    hit = names[calibrated.argmax(axis=1)] == truth
+    raw_hit = names[raw.argmax(axis=1)] == truth
+    conf = calibrated.max(axis=1)
+    answered = conf >= float(confidence["threshold"])
+    return {"ece_raw": expected_calibration_error(raw.max(axis=1), raw_hit, bins),
+            "ece": expected_calibration_error(conf, hit, bins),
+            "reliability": reliability_bins(conf, hit, bins),
+            "unknown_share": float(1.0 - answered.mean()),
+            "accuracy_answered": float(hit[answered].mean()) if answered.any() else float("nan"),
+            "accuracy_with_unknown": float((hit & answered).mean())}
 
 
 def _score(finalist: Mapping[str, Any], folds: int) -> dict[str, Any]:
