@@ -120,3 +120,20 @@ def test_out_of_fold_probabilities_never_see_their_own_row():
     proba, classes = out_of_fold_probabilities(X, y, "forest", {"forest": {"n_estimators": 50}}, seed=1)
     assert classes[proba[0].argmax()] == "a"
     assert pd.Series(classes[proba.argmax(axis=1)] == y).mean() > 0.9
+
+
+def test_a_study_model_is_calibrated_only_from_out_of_fold_predictions_of_every_object(tmp_path):
+    from cloudsig.recognizer.final_model import cross_validated_confidence
+
+    reported, _, y = _overconfident(n=400, k=3)
+    ids = [f"o{i}" for i in range(len(y))]
+    frame = pd.DataFrame({"object_id": ids, "repeat": 0, "fold": np.arange(len(y)) % 10,
+                          "true": [f"c{t}" for t in y], "predicted": [f"c{t}" for t in reported.argmax(axis=1)],
+                          **{f"proba.c{j}": reported[:, j] for j in range(3)}})
+    path = tmp_path / "model.parquet"
+    frame.to_parquet(path)
+    confidence = cross_validated_confidence(path, ids, {"keep_correct": 0.9}, seed=1)
+    assert confidence["calibration"]["method"] == "temperature" and confidence["keep_correct"] == 0.9
+    assert confidence["ece"] < confidence["ece_raw"] and confidence["reject"] is True
+    frame.iloc[: len(y) // 2].to_parquet(path)  # a hold-out run's file: only some objects
+    assert cross_validated_confidence(path, ids, {}, seed=1) == {}

@@ -90,6 +90,7 @@ rule final_model:
     input:
         matrix=LAYOUT.matrix("parquet"),
         best=LAYOUT.best_models,
+        predictions=lambda wildcards: [LAYOUT.run_predictions.format(vector=wildcards.vector, model=m) for m in MODELS],
     output:
         model=LAYOUT.final_model,
     params:
@@ -103,6 +104,7 @@ rule final_model:
         evaluation=config["evaluation"],
         dataset=config["dataset"],
         config_digest=CONFIG_DIGEST,
+        confidence=config["recognizer"].get("confidence", {}),
     log:
         log_path("impact", "{vector}.final_model"),
     benchmark:

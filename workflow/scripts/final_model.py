@@ -19,6 +19,8 @@ def main(snakemake):
             "max_bytes": snakemake.params.max_bytes,
         },
         output_path=snakemake.output.model,
+        predictions_paths=list(snakemake.input.predictions),
+        confidence_settings=snakemake.params.confidence,
         card={"evaluation": snakemake.params.evaluation, "dataset": snakemake.params.dataset,
               "config_digest": snakemake.params.config_digest},
     )

@@ -7,7 +7,7 @@ writes the model file that ``cloudsig predict`` applies (:mod:`cloudsig.recogniz
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,12 +26,18 @@ def train_final_model(
     pipeline: Mapping[str, Any],
     output_path: str | Path,
     card: Mapping[str, Any] | None = None,
+    predictions_paths: Sequence[str | Path] = (),
+    confidence_settings: Mapping[str, Any] | None = None,
 ) -> None:
     """Retrain the vector's best model on all objects and save it with everything predict needs
     and the facts of its model card (:mod:`cloudsig.recognizer.card`).
 
     ``card`` holds the configuration's ``evaluation`` and ``dataset`` sections and its digest
-    (``config_digest``); without it the file carries no card facts.
+    (``config_digest``); without it the file carries no card facts. With the runs' predictions
+    files (``predictions_paths``, one of them the best model's), the model is also calibrated
+    and given its "unknown" threshold (:mod:`cloudsig.recognizer.confidence`, settings
+    ``confidence_settings``, the ``recognizer.confidence`` section) from those out-of-fold
+    predictions of the cross-validation that chose it.
     """
     from cloudsig.recognizer.card import card_metadata
     from cloudsig.recognizer.persistence import save_model
@@ -54,4 +60,35 @@ def train_final_model(
     if card is not None:
         metadata.update(card_metadata(frame["label"], best, card["evaluation"], card["dataset"],
                                       card["config_digest"]))
+    chosen = [p for p in predictions_paths if Path(p).stem == model_name]
+    if chosen:
+        confidence = cross_validated_confidence(chosen[0], frame["object_id"], confidence_settings or {}, seed)
+        if confidence:
+            metadata["confidence"] = confidence
     save_model(output_path, estimator, metadata)
+
+
+def cross_validated_confidence(predictions_path: str | Path, object_ids: Any, settings: Mapping[str, Any],
+                               seed: int) -> dict[str, Any]:
+    """The calibration and "unknown" threshold of a study run from its predictions file: the
+    out-of-fold class probabilities of every object of ``object_ids`` (the first repeat of a
+    cv run). A file that does not predict every object (a hold-out run's holds its test split,
+    which must not tune the model) gives no calibration: empty."""
+    import pandas as pd
+
+    from cloudsig.recognizer.confidence import confidence_report
+    from cloudsig.recognizer.training import DEFAULT_CONFIDENCE
+
+    options = {**DEFAULT_CONFIDENCE, **dict(settings)}
+    frame = pd.read_parquet(predictions_path)
+    frame = frame[frame["repeat"] == frame["repeat"].min()]
+    if sorted(frame["object_id"].astype(str)) != sorted(pd.Series(object_ids).astype(str)):
+        return {}
+    columns = [c for c in frame.columns if c.startswith("proba.")]
+    classes = [c.split(".", 1)[1] for c in columns]
+    report = confidence_report(frame[columns].to_numpy(), frame["true"].astype(str).to_numpy(), classes,
+                               float(options["keep_correct"]), int(options["folds"]), seed, int(options["bins"]))
+    keep = ("calibration", "threshold", "keep_correct", "ece", "ece_raw", "unknown_share", "method_text")
+    return {**{k: report[k] for k in keep}, "reject": bool(options["reject"]),
+            "method_text": "the out-of-fold predictions of the cross-validation that chose the model; "
+                           + report["method_text"].split("; ", 1)[1]}
