@@ -144,3 +144,45 @@ def test_the_test_report_gives_overall_and_mean_per_class_accuracy():
     assert report["accuracy"] == pytest.approx(0.8)
     assert report["mean_per_class_accuracy"] == pytest.approx(0.875)
     assert report["accuracy_se"] == pytest.approx(np.sqrt(0.8 * 0.2 / 5))
+
+
+def test_the_member_schedule_by_hand():
+    from cloudsig.learning.model_selection.selection import member_schedule
+
+    # 16 candidates of up to 100 members, factor 3, 3 finalists: 16 at 10, 6 at 30, 3 at their own size
+    assert member_schedule(100, 16, 3, 3, 10) == [10, 30, 0]
+    assert member_schedule(100, 3, 3, 3, 10) == [0]  # nothing to halve
+    assert member_schedule(10, 16, 3, 3, 10) == [0]  # already as small as the first round
+    with pytest.raises(ValueError):
+        member_schedule(100, 16, 1, 3, 10)
+
+
+def test_with_members_shrinks_only_the_ensembles_size():
+    from cloudsig.learning.model_selection.selection import with_members
+
+    forest = Candidate("forest_40@v", "v", "forest", FOREST_40["hyperparameters"])
+    assert with_members(forest, 10).hyperparameters == {"forest": {"n_estimators": 10}}
+    assert with_members(forest, 100).hyperparameters == {"forest": {"n_estimators": 40}}  # never grown
+    boosted = Candidate("b@v", "v", "boosting_tree", {"boosting": {"n_estimators": 100, "use_resampling": False}})
+    assert with_members(boosted, 10).hyperparameters["boosting"] == {"n_estimators": 10, "use_resampling": False}
+    assert candidate_size(with_members(boosted, 10), 3) == 10
+    tree = Candidate("tree@v", "v", "tree")
+    assert with_members(tree, 10) == tree
+
+
+def test_few_rows_are_halved_on_the_ensembles_size_and_keep_the_known_order():
+    """Six candidates on 60 rows (too few to halve the rows): the signal's forests are best and
+    the noise's worst whatever their size, so the first round at 4 members must keep the
+    signal's three and the one-SE rule must take its smallest forest."""
+    ids, matrices = blobs(n_per_class=20)
+    candidates = [Candidate(f"forest_{n}@{v}", v, "forest", {"forest": {"n_estimators": n}})
+                  for v in ("noise", "signal") for n in (12, 24, 36)]
+    chosen = select(matrices, ids["label"], candidates, folds=3, min_rows=1000, finalists=3, factor=2, seed=4,
+                    min_members=4)
+    assert [r.get("members") for r in chosen.rounds] == [4, None]
+    assert all(r["rows"] == 60 for r in chosen.rounds)
+    assert len(chosen.rounds[0]["scores"]) == 6
+    assert sorted(chosen.rounds[1]["scores"]) == ["forest_12@signal", "forest_24@signal", "forest_36@signal"]
+    assert chosen.chosen == "forest_12@signal"
+    plain = select(matrices, ids["label"], candidates, folds=3, min_rows=1000, finalists=3, factor=2, seed=4)
+    assert len(plain.rounds) == 1 and plain.chosen == "forest_12@signal"

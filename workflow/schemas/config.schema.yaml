@@ -217,6 +217,11 @@ properties:
           factor: {type: integer, minimum: 2}
           finalists: {type: integer, minimum: 1}
           min_rows_per_class: {type: integer, minimum: 1}
+          min_members:
+            type: [integer, "null"]
+            minimum: 1
+            default: 10
+            description: Where the training rows are too few to halve, halve on the ensemble's size instead, starting with this many members (trees, bag members, boosting rounds); null keeps one round.
         required: [factor, finalists, min_rows_per_class]
       threads: {type: integer, minimum: 1}
       confidence:

@@ -41,9 +41,11 @@ __all__ = [
     "corrected_standard_error",
     "fold_count",
     "halving_schedule",
+    "member_schedule",
     "nested_estimate",
     "select",
     "stratified_order",
+    "with_members",
 ]
 
 
@@ -95,6 +97,50 @@ def candidate_size(candidate: Candidate, n_classes: int, hyperparameters: Mappin
     if candidate.model == "forest":
         return int(hp["forest"]["n_estimators"])
     return 1
+
+
+#: The hyperparameter that sets each model family's ensemble size (what :func:`with_members` changes).
+_SIZE_KEYS = {"forest": ("forest", "n_estimators"), "bagging": ("bagging", "n_estimators"),
+              "boosting": ("boosting", "n_estimators"), "gradient_boosting": ("gradient_boosting", "max_iter")}
+
+
+def _size_key(candidate: Candidate) -> tuple[str, str] | None:
+    from cloudsig.catalog.models import MODELS
+
+    if candidate.model in _SIZE_KEYS:
+        return _SIZE_KEYS[candidate.model]
+    return _SIZE_KEYS.get(MODELS[candidate.model].family)
+
+
+def with_members(candidate: Candidate, members: int, hyperparameters: Mapping[str, Any] | None = None) -> Candidate:
+    """``candidate`` with at most ``members`` ensemble members (trees of a forest, members of a
+    bag, rounds of boosting), the same candidate otherwise; a single tree or network as it is.
+    The cheap stand-in a first halving round scores when the rows are too few to halve."""
+    from cloudsig.learning.models import resolve_hyperparameters
+
+    key = _size_key(candidate)
+    if key is None:
+        return candidate
+    section, name = key
+    full = resolve_hyperparameters({**(hyperparameters or {}), **candidate.hyperparameters})[section][name]
+    own = {s: dict(v) for s, v in candidate.hyperparameters.items()}
+    own.setdefault(section, {})[name] = int(min(int(full), int(members)))
+    return Candidate(candidate.name, candidate.vector, candidate.model, own)
+
+
+def member_schedule(largest: int, n_candidates: int, factor: int, finalists: int, smallest: int) -> list[int]:
+    """Ensemble members per round of successive halving on the ensemble's size: ``smallest``
+    members in the first round, ``factor`` times more each round, the last round the
+    candidates' own size (``largest``, marked by 0). Rounds are added while the candidates can
+    still be cut to ``finalists``; one round (0) when there is nothing to halve."""
+    if factor < 2 or finalists < 1 or smallest < 1:
+        raise ValueError("factor must be >= 2, finalists and smallest >= 1")
+    sizes, survivors, members = [], n_candidates, int(smallest)
+    while survivors > finalists and members < largest:
+        sizes.append(members)
+        survivors = max(finalists, math.ceil(survivors / factor))
+        members *= factor
+    return sizes + [0]
 
 
 def fold_count(n_rows: int, folds_small: int, folds_large: int, large_from_rows: int) -> int:
@@ -199,9 +245,16 @@ def select(
     hyperparameters: Mapping[str, Any] | None = None,
     jobs: int = 1,
     label: str = "recognizer",
+    min_members: int | None = None,
 ) -> Selection:
     """Choose a candidate on ``rows`` (default every row) by successive halving and the
     one-standard-error rule (module docstring).
+
+    Where the rows are too few to halve (one round of rows), and ``min_members`` is set, the
+    candidates are halved on their ensemble's size instead (:func:`member_schedule`): every
+    candidate is scored with ``min_members`` members on every row, the best ``1/factor`` go on
+    with ``factor`` times more, and the finalists are scored at their own size, on the same
+    folds. The one-standard-error rule then chooses among the finalists as ever.
 
     Parameters
     ----------
@@ -228,17 +281,22 @@ def select(
     rows = np.arange(len(labels)) if rows is None else np.asarray(rows, dtype=np.int64)
     order = rows[stratified_order(labels[rows], seed)]
     alive = list(candidates)
-    schedule = halving_schedule(len(rows), len(alive), factor, min_rows, finalists)
+    schedule = [(n, 0) for n in halving_schedule(len(rows), len(alive), factor, min_rows, finalists)]
+    if len(schedule) == 1 and min_members is not None:
+        largest = max(candidate_size(c, 2, hyperparameters) for c in alive)
+        schedule = [(len(rows), m) for m in member_schedule(largest, len(alive), factor, finalists, min_members)]
     rounds: list[dict[str, Any]] = []
-    for number, n_rows in enumerate(schedule):
+    for number, (n_rows, members) in enumerate(schedule):
         subset = np.sort(order[:n_rows])
-        scores = _cross_validate(matrices, labels, subset, alive, folds, seed, hyperparameters, jobs,
+        scored = [with_members(c, members, hyperparameters) for c in alive] if members else alive
+        scores = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
                                  f"{label} round {number + 1}/{len(schedule)}")
         means = [float(np.mean(s)) for s in scores]
         best = int(np.argmax(means))
-        LOG.info("round %d of %d: %d candidates on %d rows; best %s %.4f", number + 1, len(schedule), len(alive),
-                 n_rows, alive[best].name, means[best])
-        rounds.append({"rows": int(n_rows), "scores": {c.name: m for c, m in zip(alive, means, strict=True)}})
+        LOG.info("round %d of %d: %d candidates on %d rows%s; best %s %.4f", number + 1, len(schedule), len(alive),
+                 n_rows, f" with at most {members} members" if members else "", alive[best].name, means[best])
+        rounds.append({"rows": int(n_rows), **({"members": int(members)} if members else {}),
+                       "scores": {c.name: m for c, m in zip(alive, means, strict=True)}})
         if number == len(schedule) - 1:
             attributes = [int(matrices[c.vector].shape[1]) for c in alive]
             n_classes = len(np.unique(labels[subset]))
