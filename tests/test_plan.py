@@ -224,7 +224,8 @@ def test_the_targets_of_a_folder_dataset_with_a_split(folder_config, small_confi
     assert [c for _, c in _slots(small_config)] == ["chair", "clip", "glass_bottle"]
     synthetic = plan.rule_targets(small_config, False, _slots(small_config))
     assert len(synthetic["figures"]) < len(groups["figures"])
-    assert synthetic["recognizer"] == [RESULTS.recognizer_model, RESULTS.recognizer_report]  # choice: auto
+    assert synthetic["recognizer"] == [RESULTS.recognizer_model, RESULTS.recognizer_report,
+                                       RESULTS.recognizer_reliability]  # choice: auto
 
 
 def test_a_run_without_the_tree_has_no_decision_tree_table(default_config):
