@@ -256,13 +256,9 @@ def per_fold(
     :func:`weka_folds` checks against Weka's): per test fold, Weka's and cloudsig's accuracy (%)
     of ``model`` trained on the other folds. What is left of a difference is the learners'."""
     from cloudsig.features.matrices import write_arff
-    from cloudsig.learning.columns import nominal_attributes
-    from cloudsig.learning.models import (
-        attribute_columns,
-        build_model,
-        encode_features,
-        weka_cv_fold_ids,
-    )
+    from cloudsig.learning.columns import attribute_columns, encode_features, nominal_attributes
+    from cloudsig.learning.estimators.weka_folds import weka_cv_fold_ids
+    from cloudsig.learning.models import build_model
 
     fold_of = weka_cv_fold_ids(frame["label"].to_numpy(), folds, seed)
     labels = sorted(frame["label"].unique())
