@@ -54,6 +54,22 @@ def test_cloudsigs_folds_are_wekas_folds(seed):
     assert np.array_equal(weka_folds(WEKA_JAR, frame, 10, seed), weka_cv_fold_ids(labels, 10, seed))
 
 
+@pytest.mark.skipif(not WEKA_JAR.is_file(), reason="Weka is not installed (apt-get install default-jre-headless weka)")
+def test_the_fold_by_fold_comparison_trains_both_sides_on_the_same_folds():
+    from cloudsig.bench.weka import per_fold
+
+    rng = np.random.default_rng(2)
+    labels = np.repeat(["a", "b", "c"], 12)
+    signal = {"a": 0.0, "b": 1.0, "c": 2.0}
+    frame = pd.DataFrame({"object_id": [f"o{i}" for i in range(len(labels))], "label": labels, "split": "all",
+                          "size_class": rng.choice(["small", "medium", "large"], len(labels)),
+                          "symmetry": [signal[c] + rng.normal(0, 0.2) for c in labels]})
+    rows = per_fold(WEKA_JAR, frame, "forest", folds=3, seed=1)
+    assert [r["fold"] for r in rows] == [1, 2, 3] and sum(r["n_test"] for r in rows) == len(frame)
+    assert all(0.0 <= r["weka_accuracy"] <= 100.0 and 0.0 <= r["cloudsig_accuracy"] <= 100.0 for r in rows)
+    assert np.mean([r["cloudsig_accuracy"] for r in rows]) > 80.0  # symmetry separates the classes
+
+
 @pytest.mark.slow
 def test_a_holdout_dataset_gets_train_and_test_arffs_weka_can_use(tmp_path):
     """A folder dataset with train/ and test/ folders: the matrix rule also writes the two ARFF
