@@ -26,7 +26,6 @@ from .evidence import (
     CONTRADICTED,
     HOLDS,
     INCONCLUSIVE,
-    NOT_TESTED,
     Comparison,
     VerdictSettings,
     against_published,
