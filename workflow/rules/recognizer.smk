@@ -41,7 +41,7 @@ rule recognizer:
 
 # The reliability diagram of the recognizer's confidence, drawn from its evidence (a style
 # change re-draws it without re-choosing the recognizer).
-rule recognizer_reliability:
+rule fig_recognizer_reliability:
     input:
         report=LAYOUT.recognizer_report,
     output:
@@ -50,7 +50,7 @@ rule recognizer_reliability:
         code=code_digest("figures"),
         style=FIG_STYLE,
     log:
-        log_path("recognizer", "recognizer_reliability"),
+        log_path("figures", "fig_recognizer_reliability"),
     resources:
         mem_mb=500,
         runtime=2,
@@ -58,4 +58,4 @@ rule recognizer_reliability:
     conda:
         "../../envs/cloudsig.yaml"
     script:
-        "../scripts/recognizer_reliability.py"
+        "../scripts/fig_recognizer_reliability.py"

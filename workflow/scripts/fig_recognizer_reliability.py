@@ -1,4 +1,4 @@
-"""Rule recognizer_reliability: the recognizer's reliability diagram from its evidence."""
+"""Rule fig_recognizer_reliability: the recognizer's reliability diagram from its evidence."""
 
 from _glue import run
 
