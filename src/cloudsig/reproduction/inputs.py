@@ -120,9 +120,21 @@ class RunResults:
     def manifest(self) -> Any:
         return self.csv(_exists(self.paths.get("manifest"), "manifest"), sep="\t")
 
+    def _raw_summary(self) -> Any:
+        return self.csv(_exists(self.paths.get("summary"), "summary"))
+
+    def _first_run(self) -> Mapping[str, Any]:
+        """The raw metrics of the summary's first run (what a run-wide property is read from);
+        empty when there is none."""
+        try:
+            first = self._raw_summary().iloc[0]
+            return self._raw_run(str(first["vector"]), str(first["model"]))
+        except (Missing, IndexError):
+            return {}
+
     @cached_property
     def summary(self) -> Any:
-        table = self.csv(_exists(self.paths.get("summary"), "summary"))
+        table = self._raw_summary()
         if not self.training_cv:
             return table
         runs = [self._run_or_nothing(str(v), str(m)) for v, m in zip(table["vector"], table["model"])]
@@ -133,11 +145,7 @@ class RunResults:
     def training_cv(self) -> bool:
         """Whether the runs were held out with a CV of their training rows (``evaluation.train_cv``):
         the summary then judges that CV, not the one test split."""
-        try:
-            first = self.csv(_exists(self.paths.get("summary"), "summary")).iloc[0]
-            return "train_cv" in self._raw_run(str(first["vector"]), str(first["model"]))
-        except (Missing, IndexError):
-            return False
+        return "train_cv" in self._first_run()
 
     def model_value(self, vector: str, model: str, metric: str) -> float:
         s = self.summary
@@ -191,11 +199,7 @@ class RunResults:
 
     def holdout(self) -> bool:
         """Whether the runs were evaluated on one hold-out split (``evaluation.protocol: holdout``)."""
-        try:
-            first = self.csv(_exists(self.paths.get("summary"), "summary")).iloc[0]
-            return self._raw_run(str(first["vector"]), str(first["model"])).get("protocol") == "holdout"
-        except (Missing, IndexError):
-            return False
+        return self._first_run().get("protocol") == "holdout"
 
     def test_train_ratio(self, vector: str, model: str) -> float:
         ratio = self.run(vector, model).get("test_train_ratio")
