@@ -340,25 +340,37 @@ def _training_cv_metrics(predictions: pd.DataFrame, problem: _Problem, cv_time: 
         sub = predictions[predictions["repeat"] == r]
         accs.append(float(np.mean(sub["true"].to_numpy() == sub["predicted"].to_numpy())))
         aucs.append(weighted_roc_auc(sub["true"].to_numpy(), sub[proba_cols].to_numpy(), classes))
-    fold_accs, fold_sizes, fold_rocs = _fold_metrics(predictions, n_rep, classes)
-    uncertainty = cv_uncertainty(fold_accs, problem.train_folds, float(np.mean(accs)))
+    folds = _fold_metrics(predictions, n_rep, classes)
+    uncertainty = cv_uncertainty(folds[0], problem.train_folds, float(np.mean(accs)))
     n_correct = int((predictions["true"] == predictions["predicted"]).sum())
     return {
         "protocol": "cv",
         "folds": int(problem.evaluation["folds"]),
         "repeats": n_rep,
         "n_objects": int(len(problem.fit_rows)),
+        **_scores(accs, aucs, folds, uncertainty, n_correct, len(predictions), holdout=False),
+        "cv_time_s": float(cv_time),
+    }
+
+
+def _scores(accs: Sequence[float], aucs: Sequence[float],
+            folds: tuple[list[list[float]], list[list[int]], list[list[float]]], uncertainty: Mapping[str, Any],
+            n_correct: int, n_predictions: int, holdout: bool) -> dict[str, Any]:
+    """A run's scores, from its per-repeat accuracies and ROC areas, its per-fold values
+    (:func:`_fold_metrics`) and its accuracy's uncertainty: the keys a run's metrics and its
+    training-split CV (``train_cv``) share."""
+    fold_accs, fold_sizes, fold_rocs = folds
+    return {
         "accuracy": float(np.mean(accs)),
-        "accuracy_std": float(np.std(accs, ddof=1)) if n_rep > 1 else 0.0,
+        "accuracy_std": float(np.std(accs, ddof=1)) if len(accs) > 1 else 0.0,
         **uncertainty,
         "fold_accuracies": fold_accs,
         "fold_sizes": fold_sizes,
         "fold_weighted_roc_auc": fold_rocs,
         "n_correct": n_correct,
-        "n_incorrect": len(predictions) - n_correct,
+        "n_incorrect": n_predictions - n_correct,
         "weighted_roc_auc": float(np.mean(aucs)),
-        **roc_interval(fold_rocs, uncertainty["test_train_ratio"], float(np.mean(aucs)), False),
-        "cv_time_s": float(cv_time),
+        **roc_interval(fold_rocs, uncertainty["test_train_ratio"], float(np.mean(aucs)), holdout),
     }
 
 
@@ -616,8 +628,8 @@ def run_model(
     for c, vals in per_class.items():
         vals["roc_auc"] = float(np.mean(per_class_auc[c])) if c in per_class_auc else None
     n_correct = int(np.trace(cm))
-    fold_accs, fold_sizes, fold_rocs = _fold_metrics(predictions, n_rep, classes)
-    uncertainty = accuracy_uncertainty(fold_accs, fold_sizes, problem, float(np.mean(accs)))
+    folds = _fold_metrics(predictions, n_rep, classes)
+    uncertainty = accuracy_uncertainty(folds[0], folds[1], problem, float(np.mean(accs)))
     metrics: dict[str, Any] = {
         "model": model_name,
         "protocol": ev["protocol"],
@@ -628,19 +640,10 @@ def run_model(
         "n_objects": int(len(test_rows)),
         "n_attributes": n_attr,
         "n_classes": n_cls,
-        "accuracy": float(np.mean(accs)),
-        "accuracy_std": float(np.std(accs, ddof=1)) if n_rep > 1 else 0.0,
+        **_scores(accs, aucs, folds, uncertainty, n_correct, int(cm.sum()), problem.holdout),
         "accuracy_per_repeat": accs,
-        **uncertainty,
-        "fold_accuracies": fold_accs,
-        "fold_sizes": fold_sizes,
-        "fold_weighted_roc_auc": fold_rocs,
-        "n_correct": n_correct,
-        "n_incorrect": int(cm.sum()) - n_correct,
-        "weighted_roc_auc": float(np.mean(aucs)),
         "weighted_roc_auc_std": float(np.std(aucs, ddof=1)) if n_rep > 1 else 0.0,
         "weighted_roc_auc_per_repeat": aucs,
-        **roc_interval(fold_rocs, uncertainty["test_train_ratio"], float(np.mean(aucs)), problem.holdout),
         "build_time_s": float(build_time),
         "cv_time_s": float(cv_time) if ev["protocol"] == "cv" else 0.0,
         "n_threads": int(n_threads),
