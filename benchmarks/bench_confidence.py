@@ -43,8 +43,9 @@ def held_out_benchmark(frame, held_out, model: str, hyperparameters, keep_correc
     from cloudsig.learning.models import build_model
     from cloudsig.recognizer.confidence import (
         Calibration,
+        assess_confidence,
+        class_indices,
         confidence_report,
-        expected_calibration_error,
         out_of_fold_probabilities,
     )
 
@@ -64,23 +65,18 @@ def held_out_benchmark(frame, held_out, model: str, hyperparameters, keep_correc
     calibration = Calibration.from_dict(report["calibration"])
     threshold = report["threshold"]
     raw_known = fitted.predict_proba(X[known_test])
-    known = calibration.apply(raw_known)
-    names = np.asarray(fitted.classes_).astype(str)
-    hit = names[known.argmax(axis=1)] == labels[known_test]
-    answered = known.max(axis=1) >= threshold
+    known = assess_confidence(raw_known, class_indices(labels[known_test], fitted.classes_), calibration, threshold)
     unseen_conf = calibration.apply(fitted.predict_proba(X[unseen_rows])).max(axis=1)
-    plain = float(hit.mean())
-    with_unknown = float((hit & answered).mean())
+    plain, with_unknown = known["accuracy"], known["accuracy_with_unknown"]
     return {
         "model": model, "hyperparameters": hyperparameters, "held_out": sorted(held_out),
         "n_train": int(len(fit_rows)), "n_known_test": int(len(known_test)), "n_unseen": int(len(unseen_rows)),
         "calibration": report["calibration"], "threshold": threshold, "keep_correct": keep_correct,
         "oof_ece_raw": report["ece_raw"], "oof_ece": report["ece"],
-        "test_ece_raw": expected_calibration_error(raw_known.max(axis=1), names[raw_known.argmax(axis=1)] == labels[known_test]),
-        "test_ece": expected_calibration_error(known.max(axis=1), hit),
+        "test_ece_raw": known["ece_raw"], "test_ece": known["ece"],
         "known_accuracy": plain, "known_accuracy_with_unknown": with_unknown,
         "known_accuracy_kept": with_unknown / plain if plain else float("nan"),
-        "known_answered_unknown": float(1.0 - answered.mean()),
+        "known_answered_unknown": known["unknown_share"],
         "unseen_answered_unknown": float((unseen_conf < threshold).mean()),
         "seconds": seconds,
     }

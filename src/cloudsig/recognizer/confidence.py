@@ -30,7 +30,10 @@ from numpy.typing import NDArray
 
 __all__ = [
     "CALIBRATION_METHODS",
+    "STORED_KEYS",
     "Calibration",
+    "assess_confidence",
+    "class_indices",
     "confidence_report",
     "expected_calibration_error",
     "fit_calibration",
@@ -42,6 +45,9 @@ __all__ = [
 
 #: The calibrations :func:`fit_calibration` chooses among.
 CALIBRATION_METHODS = ("none", "temperature", "isotonic")
+
+#: What a model file keeps of a :func:`confidence_report` (with ``reject``, the default answer).
+STORED_KEYS = ("calibration", "threshold", "keep_correct", "ece", "ece_raw", "unknown_share", "method_text")
 
 #: The smallest probability a log is taken of (a tree's leaf can say 0 for the true class).
 _FLOOR = 1e-6
@@ -225,36 +231,58 @@ def out_of_fold_probabilities(X: Any, y: Any, model: str, hyperparameters: Mappi
     return out, classes
 
 
-def confidence_report(proba: Any, truth: Any, classes: Sequence[str], keep_correct: float, folds: int = 5,
-                      seed: int = 0, bins: int = 10) -> dict[str, Any]:
-    """Everything the model file keeps of its confidence, from out-of-fold probabilities:
-    the chosen calibration, each method's cross-fitted log loss, the expected calibration error
-    and reliability bins before and after, and the rejection threshold (on calibrated
-    probabilities) with the share of out-of-fold answers it turns into "unknown"."""
-    p = np.asarray(proba, dtype=np.float64)
+def class_indices(truth: Any, classes: Sequence[Any]) -> NDArray[np.intp]:
+    """Each true label's column in ``classes`` (-1 for a class the model does not know, which
+    no answer can get right)."""
     index = {str(c): i for i, c in enumerate(classes)}
-    y = np.array([index[str(t)] for t in truth], dtype=np.intp)
-    calibration, losses = fit_calibration(p, y, folds, seed)
-    calibrated = calibration.apply(p)
-    raw_conf, conf = _normalized(p).max(axis=1), calibrated.max(axis=1)
-    raw_hit, hit = _normalized(p).argmax(axis=1) == y, calibrated.argmax(axis=1) == y
-    threshold = rejection_threshold(conf, hit, keep_correct)
-    rejected = conf < threshold
+    return np.array([index.get(str(t), -1) for t in truth], dtype=np.intp)
+
+
+def assess_confidence(proba: Any, truth: NDArray[np.intp], calibration: Calibration, threshold: float,
+                      bins: int = 10) -> dict[str, Any]:
+    """How a calibration and an "unknown" threshold do on probabilities ``proba`` with true
+    class columns ``truth`` (:func:`class_indices`): the expected calibration error and the
+    reliability bins before and after calibration, the share answered "unknown", the accuracy
+    of all, of the answered, and of all with "unknown" counted as wrong."""
+    raw = _normalized(np.atleast_2d(np.asarray(proba, dtype=np.float64)))
+    calibrated = calibration.apply(raw)
+    raw_conf, conf = raw.max(axis=1), calibrated.max(axis=1)
+    raw_hit, hit = raw.argmax(axis=1) == truth, calibrated.argmax(axis=1) == truth
+    answered = conf >= threshold
     return {
-        "calibration": calibration.to_dict(),
-        "log_loss": losses,
-        "n_objects": int(len(y)),
         "ece_raw": expected_calibration_error(raw_conf, raw_hit, bins),
         "ece": expected_calibration_error(conf, hit, bins),
         "reliability_raw": reliability_bins(raw_conf, raw_hit, bins),
         "reliability": reliability_bins(conf, hit, bins),
+        "unknown_share": float(1.0 - answered.mean()),
+        "accuracy": float(hit.mean()),
+        "accuracy_answered": float(hit[answered].mean()) if answered.any() else float("nan"),
+        "accuracy_with_unknown": float((hit & answered).mean()),
+    }
+
+
+def confidence_report(proba: Any, truth: Any, classes: Sequence[str], keep_correct: float, folds: int = 5,
+                      seed: int = 0, bins: int = 10,
+                      source: str | None = None) -> dict[str, Any]:
+    """Everything the model file keeps of its confidence, from out-of-fold probabilities:
+    the chosen calibration, each method's cross-fitted log loss, the rejection threshold (on
+    calibrated probabilities), and :func:`assess_confidence` on those same probabilities.
+    ``source`` says where the probabilities come from (default: a ``folds``-fold CV of the
+    training rows)."""
+    p = np.asarray(proba, dtype=np.float64)
+    y = class_indices(truth, classes)
+    calibration, losses = fit_calibration(p, y, folds, seed)
+    calibrated = calibration.apply(p)
+    threshold = rejection_threshold(calibrated.max(axis=1), calibrated.argmax(axis=1) == y, keep_correct)
+    source = source or f"out-of-fold probabilities of the training rows ({folds}-fold CV)"
+    return {
+        "calibration": calibration.to_dict(),
+        "log_loss": losses,
+        "n_objects": int(len(y)),
+        **assess_confidence(p, y, calibration, threshold, bins),
         "threshold": threshold,
         "keep_correct": float(keep_correct),
-        "unknown_share": float(rejected.mean()),
-        "accuracy": float(hit.mean()),
-        "accuracy_answered": float(hit[~rejected].mean()) if (~rejected).any() else float("nan"),
-        "method_text": (f"out-of-fold probabilities of the training rows ({folds}-fold CV); the calibration "
-                        f"with the lowest cross-fitted log loss among {', '.join(CALIBRATION_METHODS)}; "
-                        f"'unknown' below the top probability that keeps {100 * keep_correct:g} % of the "
-                        "correct out-of-fold answers"),
+        "method_text": (f"{source}; the calibration with the lowest cross-fitted log loss among "
+                        f"{', '.join(CALIBRATION_METHODS)}; 'unknown' below the top probability that keeps "
+                        f"{100 * keep_correct:g} % of the correct out-of-fold answers"),
     }

@@ -76,7 +76,7 @@ def cross_validated_confidence(predictions_path: str | Path, object_ids: Any, se
     which must not tune the model) gives no calibration: empty."""
     import pandas as pd
 
-    from cloudsig.recognizer.confidence import confidence_report
+    from cloudsig.recognizer.confidence import STORED_KEYS, confidence_report
     from cloudsig.recognizer.training import DEFAULT_CONFIDENCE
 
     options = {**DEFAULT_CONFIDENCE, **dict(settings)}
@@ -87,8 +87,6 @@ def cross_validated_confidence(predictions_path: str | Path, object_ids: Any, se
     columns = [c for c in frame.columns if c.startswith("proba.")]
     classes = [c.split(".", 1)[1] for c in columns]
     report = confidence_report(frame[columns].to_numpy(), frame["true"].astype(str).to_numpy(), classes,
-                               float(options["keep_correct"]), int(options["folds"]), seed, int(options["bins"]))
-    keep = ("calibration", "threshold", "keep_correct", "ece", "ece_raw", "unknown_share", "method_text")
-    return {**{k: report[k] for k in keep}, "reject": bool(options["reject"]),
-            "method_text": "the out-of-fold predictions of the cross-validation that chose the model; "
-                           + report["method_text"].split("; ", 1)[1]}
+                               float(options["keep_correct"]), int(options["folds"]), seed, int(options["bins"]),
+                               source="the out-of-fold predictions of the cross-validation that chose the model")
+    return {**{k: report[k] for k in STORED_KEYS}, "reject": bool(options["reject"])}

@@ -144,6 +144,7 @@ def recognizer_from_matrices(
     (:func:`training_mask`); the test rows are predicted once, by the final model."""
     from cloudsig.learning.models import build_model
     from cloudsig.learning.model_selection.selection import fold_count, nested_estimate, select
+    from cloudsig.recognizer.confidence import STORED_KEYS
 
     labels = ids["label"].to_numpy().astype(str)
     train = training_mask(ids["split"])
@@ -187,16 +188,15 @@ def recognizer_from_matrices(
     test_rows = np.flatnonzero(~train)
     if len(test_rows):
         report["test"] = holdout_report(labels[test_rows], estimator.predict(X[test_rows]), sorted(set(labels)))
-        report["test"]["confidence"] = confidence_on_test_rows(estimator.predict_proba(X[test_rows]),
-                                                       labels[test_rows], estimator.classes_, confidence,
-                                                       int(_confidence_settings(settings)["bins"]))
+        report["test"]["confidence"] = confidence_on_test_rows(
+            estimator.predict_proba(X[test_rows]), labels[test_rows], estimator.classes_, confidence,
+            int(_confidence_settings(settings)["bins"]))
     finalist = {f["candidate"]: f for f in chosen.finalists}
     metadata = {
         "vector": winner.vector, "model": winner.model, "columns": columns[winner.vector],
         "classes": [str(c) for c in estimator.classes_], "hyperparameters": merged, "seed": int(seed),
         "n_training_objects": int(len(rows)),
-        "confidence": {key: confidence[key] for key in ("calibration", "threshold", "keep_correct", "reject",
-                                                         "ece", "ece_raw", "unknown_share", "method_text")},
+        "confidence": {key: confidence[key] for key in (*STORED_KEYS, "reject")},
         "recognizer": {
             "chosen": chosen.chosen, "runner_up": chosen.runner_up,
             "chosen_cv": _score(finalist[chosen.chosen], chosen.folds),
@@ -233,27 +233,13 @@ def _confidence(X: Any, y: Any, model: str, hyperparameters: Mapping[str, Any], 
 
 
 def confidence_on_test_rows(proba: Any, truth: Any, classes: Sequence[Any], confidence: Mapping[str, Any],
-                    bins: int) -> dict[str, Any]:
+                            bins: int) -> dict[str, Any]:
     """The calibration and the threshold of ``confidence`` (fitted on training rows) applied to
-    test rows: the expected calibration error before and after, the reliability bins, and the
-    share answered "unknown" with the accuracy of the answered and of all (unknown counts as
-    wrong)."""
-    from cloudsig.recognizer.confidence import Calibration, expected_calibration_error, reliability_bins
+    test rows (:func:`cloudsig.recognizer.confidence.assess_confidence`)."""
+    from cloudsig.recognizer.confidence import Calibration, assess_confidence, class_indices
 
-    raw = np.asarray(proba, dtype=np.float64)
-    calibrated = Calibration.from_dict(confidence["calibration"]).apply(raw)
-    names = np.asarray(classes).astype(str)
-    truth = np.asarray(truth).astype(str)
-    hit = names[calibrated.argmax(axis=1)] == truth
-    raw_hit = names[raw.argmax(axis=1)] == truth
-    conf = calibrated.max(axis=1)
-    answered = conf >= float(confidence["threshold"])
-    return {"ece_raw": expected_calibration_error(raw.max(axis=1), raw_hit, bins),
-            "ece": expected_calibration_error(conf, hit, bins),
-            "reliability": reliability_bins(conf, hit, bins),
-            "unknown_share": float(1.0 - answered.mean()),
-            "accuracy_answered": float(hit[answered].mean()) if answered.any() else float("nan"),
-            "accuracy_with_unknown": float((hit & answered).mean())}
+    return assess_confidence(proba, class_indices(truth, classes), Calibration.from_dict(confidence["calibration"]),
+                             float(confidence["threshold"]), bins)
 
 
 def _score(finalist: Mapping[str, Any], folds: int) -> dict[str, Any]:
