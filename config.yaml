@@ -127,6 +127,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
     finalists: 3          # candidates of the last round, on every row; the one-SE rule picks among them
     min_rows_per_class: 10   # the first round has at least this many rows a class
     min_members: 10       # rows too few to halve: halve on the ensemble's size instead, from this many members (null: one round)
+    warm_start: true      # grow the survivors' ensembles instead of refitting them (same scores and choice; false only to measure it)
   threads: 2              # worker processes for the folds (the choice does not depend on them)
   confidence:             # calibrated probabilities and an "unknown" answer, from out-of-fold predictions of the training rows
     folds: 5              # CV of the chosen model on the training rows (its out-of-fold probabilities)

@@ -186,3 +186,53 @@ def test_few_rows_are_halved_on_the_ensembles_size_and_keep_the_known_order():
     assert chosen.chosen == "forest_12@signal"
     plain = select(matrices, ids["label"], candidates, folds=3, min_rows=1000, finalists=3, factor=2, seed=4)
     assert len(plain.rounds) == 1 and plain.chosen == "forest_12@signal"
+
+
+def overlapping_blobs() -> tuple[np.ndarray, np.ndarray]:
+    """Classes a tree cannot fit without error, so that boosting runs every round."""
+    ids, matrices = blobs(n_per_class=30, seed=2)
+    overlapping = matrices["signal"] + np.random.default_rng(5).normal(scale=1.5, size=matrices["signal"].shape)
+    return np.hstack([overlapping, matrices["noise"]]), ids["label"].to_numpy()
+
+
+@pytest.mark.parametrize("model, section, size", [
+    ("forest", "forest", "n_estimators"),
+    ("boosting_tree", "boosting", "n_estimators"),
+    ("bagging_tree", "bagging", "n_estimators"),
+    ("gradient_boosting", "gradient_boosting", "max_iter"),
+])
+def test_a_warm_started_ensemble_grown_in_steps_is_the_fresh_fit_of_its_size(model, section, size):
+    from cloudsig.learning.models import build_model
+
+    X, y = overlapping_blobs()
+    fresh = build_model(model, {section: {size: 12}}, X.shape[1], 3, 7).fit(X, y)
+    grown = build_model(model, {section: {size: 3}}, X.shape[1], 3, 7).set_params(warm_start=True).fit(X, y)
+    for step in (7, 12):
+        grown.set_params(**{size: step}).fit(X, y)
+    assert np.array_equal(grown.predict_proba(X), fresh.predict_proba(X))
+    cold_small = build_model(model, {section: {size: 3}}, X.shape[1], 3, 7).fit(X, y)
+    assert not np.array_equal(cold_small.predict_proba(X), fresh.predict_proba(X))  # the check can fail
+
+
+def test_a_warm_start_cannot_shrink_an_ensemble():
+    from cloudsig.learning.models import build_model
+
+    X, y = overlapping_blobs()
+    for model in ("forest", "boosting_tree"):
+        section = "forest" if model == "forest" else "boosting"
+        grown = build_model(model, {section: {"n_estimators": 6}}, X.shape[1], 3, 1).set_params(warm_start=True).fit(X, y)
+        with pytest.raises(ValueError, match="warm_start"):
+            grown.set_params(n_estimators=3).fit(X, y)
+
+
+def test_growing_the_survivors_gives_the_rounds_and_choice_of_refitting_them():
+    X, y = overlapping_blobs()
+    ids, matrices = pd.DataFrame({"label": y}), {"signal": X[:, :2], "noise": X[:, 2:]}
+    candidates = [Candidate(f"{m}_{n}@{v}", v, m, {section: {"n_estimators": n}})
+                  for v in ("noise", "signal") for m, section in (("forest", "forest"), ("boosting_tree", "boosting"))
+                  for n in (9, 27)]
+    options = dict(folds=3, min_rows=1000, finalists=2, factor=2, seed=4, min_members=3)
+    grown = select(matrices, ids["label"], candidates, warm_start=True, **options)
+    refitted = select(matrices, ids["label"], candidates, warm_start=False, **options)
+    assert [r.get("members") for r in grown.rounds] == [3, 6, None]
+    assert grown.to_dict() == refitted.to_dict()

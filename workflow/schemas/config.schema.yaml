@@ -222,6 +222,10 @@ properties:
             minimum: 1
             default: 10
             description: Where the training rows are too few to halve, halve on the ensemble's size instead, starting with this many members (trees, bag members, boosting rounds); null keeps one round.
+          warm_start:
+            type: boolean
+            default: true
+            description: Halving on the ensemble's size grows each survivor's fold ensembles instead of refitting them; the scores and the choice are the same either way (false only to measure what it saves).
         required: [factor, finalists, min_rows_per_class]
       threads: {type: integer, minimum: 1}
       confidence:

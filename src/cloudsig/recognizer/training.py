@@ -111,7 +111,8 @@ def _selection_settings(settings: Mapping[str, Any], n_rows: int, n_classes: int
     return {"folds": fold_count(n_rows, folds["small"], folds["large"], folds["large_from_rows"]),
             "factor": int(halving["factor"]), "finalists": int(halving["finalists"]),
             "min_rows": int(halving["min_rows_per_class"]) * n_classes,
-            "min_members": None if halving.get("min_members") is None else int(halving["min_members"])}
+            "min_members": None if halving.get("min_members") is None else int(halving["min_members"]),
+            "warm_start": bool(halving.get("warm_start", True))}
 
 
 def train_recognizer(

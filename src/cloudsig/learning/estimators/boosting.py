@@ -18,6 +18,11 @@ Weka's algorithm (``weka.classifiers.meta.AdaBoostM1``):
 Prediction: with one model, that model's class distribution; otherwise the vote sums
 ``s_c = sum of the weights of the models predicting c`` turned into a distribution with Weka's
 ``Utils.logs2probs`` (a softmax, ``exp(s_c - max s) / sum``).
+
+With ``warm_start`` a fitted ensemble grows: a second ``fit`` on the same data with a larger
+``n_estimators`` goes on from the last round's weights and random state, so that the grown
+ensemble is the one a fresh fit of that size gives (the recognizer's halving on the ensemble's
+size grows its survivors this way instead of refitting them).
 """
 
 from __future__ import annotations
@@ -82,6 +87,9 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
         giving a Pipeline's weights to its last step (``<step>__sample_weight``).
     random_state : int or None
         Seed of the per-round model seeds and of the resampling draws.
+    warm_start : bool
+        Whether a ``fit`` on the same data goes on from the rounds already fitted (module
+        doc) instead of starting again.
 
     Attributes
     ----------
@@ -105,11 +113,13 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
         n_estimators: int = 10,
         use_resampling: Any = "auto",
         random_state: Any = None,
+        warm_start: bool = False,
     ) -> None:
         self.estimator = estimator
         self.n_estimators = n_estimators
         self.use_resampling = use_resampling
         self.random_state = random_state
+        self.warm_start = warm_start
 
     def __sklearn_tags__(self):  # noqa: D105
         tags = super().__sklearn_tags__()
@@ -146,12 +156,18 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
             resample = bool(self.use_resampling)
         else:
             raise ValueError("use_resampling must be 'auto', True or False")
-        rng = np.random.default_rng(self.random_state)
-
-        estimators: list[Any] = []
-        betas: list[float] = []
-        errors: list[float] = []
-        for it in range(int(self.n_estimators)):
+        state = getattr(self, "_growth_state_", None) if self.warm_start else None
+        if state is not None and (state["n"], state["resample"]) == (n, resample):
+            if int(self.n_estimators) < state["next_round"]:
+                raise ValueError("warm_start: n_estimators must not be below the rounds already fitted")
+            estimators, betas, errors = list(self.estimators_), list(self.estimator_weights_), list(self.estimator_errors_)
+            rng = np.random.default_rng()
+            rng.bit_generator.state = state["rng"]
+            weights, next_round, stopped = state["weights"].copy(), state["next_round"], state["stopped"]
+        else:
+            rng = np.random.default_rng(self.random_state)
+            estimators, betas, errors, next_round, stopped = [], [], [], 0, False
+        while not stopped and next_round < int(self.n_estimators):
             est = _reseed(clone(base), int(rng.integers(0, 2**31 - 1)))
             if resample:
                 p = weights / weights.sum()
@@ -167,10 +183,11 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
                 wrong = self._wrong(est, X, y_idx)
                 eps = float(weights[wrong].sum() / weights.sum())
             if eps >= 0.5 - _EPS or abs(eps) < _EPS:
-                if it == 0:
+                if next_round == 0:
                     estimators.append(est)
                     betas.append(1.0)
                     errors.append(eps)
+                stopped = True
                 break
             estimators.append(est)
             betas.append(float(np.log((1.0 - eps) / eps)))
@@ -178,12 +195,16 @@ class AdaBoostM1(ClassifierMixin, BaseEstimator):
             old_sum = weights.sum()
             weights[wrong] *= (1.0 - eps) / eps
             weights *= old_sum / weights.sum()
+            next_round += 1
 
         self.estimators_ = estimators
         self.estimator_weights_ = np.asarray(betas, dtype=np.float64)
         self.estimator_errors_ = np.asarray(errors, dtype=np.float64)
         self.n_models_ = len(estimators)
         self.resampling_ = resample
+        if self.warm_start:
+            self._growth_state_ = {"n": n, "resample": resample, "rng": rng.bit_generator.state,
+                                   "weights": weights.copy(), "next_round": next_round, "stopped": stopped}
         return self
 
     def _wrong(self, est: Any, X: NDArray, y_idx: NDArray[np.intp]) -> NDArray[np.bool_]:

@@ -42,6 +42,10 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         As :class:`RandomTree`; ``nominal_values`` defaults to what the whole training set shows.
     random_state : int, numpy Generator or None
         Seed of the bootstrap samples and of each tree's seed.
+    warm_start : bool
+        Whether a ``fit`` on the same data keeps the trees already grown and adds the rest
+        (their bootstrap draws are replayed, so the grown forest is the one a fresh fit of
+        ``n_estimators`` trees gives; an int seed is needed for that).
 
     Attributes
     ----------
@@ -62,7 +66,9 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         nominal_features: Sequence[int] | None = None,
         nominal_values: Sequence[int] | None = None,
         random_state: Any = None,
+        warm_start: bool = False,
     ) -> None:
+        self.warm_start = warm_start
         self.n_estimators = n_estimators
         self.max_features = max_features
         self.min_num = min_num
@@ -98,10 +104,12 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         nominal = nominal_sizes(X, self.nominal_features, self.nominal_values)
         rng = np.random.default_rng(self.random_state)
         ranks = column_ranks(X) if not np.isnan(X).any() else None  # once for all the trees
-        trees = []
-        for _ in range(int(self.n_estimators)):
+        trees = self._trees_to_keep(n)
+        for number in range(int(self.n_estimators)):
             counts = rng.multinomial(n, p)  # n draws with replacement, by weight; each weighs 1
             seed = int(rng.integers(0, 2**31 - 1))
+            if number < len(trees):  # grown before (warm_start): its draws only advance the stream
+                continue
             bag = np.flatnonzero(counts)
             tree = RandomTree(k_value=self.k_, min_num=self.min_num, max_depth=self.max_depth,
                               nominal_features=self.nominal_features,
@@ -115,6 +123,20 @@ class WekaRandomForest(ClassifierMixin, BaseEstimator):
         self.estimators_ = trees
         self.n_classes_ = len(self.classes_)
         return self
+
+    def _trees_to_keep(self, n_rows: int) -> list[RandomTree]:
+        """The trees a warm start keeps: those already grown on ``n_rows`` rows, or none."""
+        if not self.warm_start:
+            return []
+        if isinstance(self.random_state, bool) or not isinstance(self.random_state, (int, np.integer)):
+            raise ValueError("warm_start needs an int random_state (the grown trees' draws are replayed)")
+        grown = getattr(self, "estimators_", None)
+        if not grown or getattr(self, "_n_rows_", None) != n_rows:
+            self._n_rows_ = n_rows
+            return []
+        if int(self.n_estimators) < len(grown):
+            raise ValueError("warm_start: n_estimators must not be below the trees already grown")
+        return list(grown)
 
     def predict_proba(self, X: Any) -> NDArray[np.float64]:
         """Sum of the trees' distributions, normalized (Weka's Bagging)."""

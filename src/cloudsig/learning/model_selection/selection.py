@@ -183,20 +183,59 @@ def halving_schedule(n_rows: int, n_candidates: int, factor: int, min_rows: int,
 
 def _fold_accuracy(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: Candidate,
                    hyperparameters: Mapping[str, Any] | None, seed: int) -> float:
+    return _fold_fit(X, y, train, test, candidate, hyperparameters, seed)[0]
+
+
+def _size_parameter(estimator: Any) -> str | None:
+    """The parameter that sets an estimator's ensemble size where a warm start can grow it
+    (:class:`~cloudsig.learning.estimators.random_forest.WekaRandomForest`,
+    :class:`~cloudsig.learning.estimators.boosting.AdaBoostM1`, scikit-learn's bagging, forest
+    and histogram gradient boosting), else None."""
+    params = estimator.get_params(deep=False)
+    if "warm_start" not in params:
+        return None
+    return next((name for name in ("n_estimators", "max_iter") if name in params), None)
+
+
+def _fold_fit(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: Candidate,
+              hyperparameters: Mapping[str, Any] | None, seed: int, grown: Any = None,
+              keep: bool = False) -> tuple[float, Any]:
+    """A candidate's accuracy on one fold, and its fitted estimator when ``keep`` is set.
+
+    ``grown`` is the same candidate's estimator fitted on the same training rows in an earlier
+    round with fewer members: a warm start adds the members it lacks, and the grown ensemble
+    is the one a fresh fit of the candidate's size gives (each estimator's warm start replays
+    or keeps its random stream), so the scores are those of fresh fits at a fraction of the
+    cost. A model without members (a tree, a network) fitted before is scored as it is."""
     from cloudsig.learning.models import build_model
 
     hp = {**(hyperparameters or {}), **candidate.hyperparameters}
     estimator = build_model(candidate.model, hp, X.shape[1], len(np.unique(y[train])), seed)
-    estimator.fit(X[train], y[train])
-    return float(np.mean(estimator.predict(X[test]) == y[test]))
+    size = _size_parameter(estimator)
+    if grown is not None and size is not None:
+        target = estimator.get_params()[size]
+        if grown.get_params()[size] != target:
+            grown.set_params(**{size: target}).fit(X[train], y[train])
+        estimator = grown
+    elif grown is not None and grown.get_params() == estimator.get_params():
+        estimator = grown
+    else:
+        if keep and size is not None:
+            estimator.set_params(warm_start=True)
+        estimator.fit(X[train], y[train])
+    accuracy = float(np.mean(estimator.predict(X[test]) == y[test]))
+    return accuracy, estimator if keep else None
 
 
 def _cross_validate(
     matrices: Mapping[str, NDArray], y: NDArray, rows: NDArray, candidates: Sequence[Candidate],
     folds: int, seed: int, hyperparameters: Mapping[str, Any] | None, jobs: int, label: str = "recognizer",
-) -> list[list[float]]:
+    grown: Mapping[tuple[str, int], Any] | None = None, keep: bool = False,
+) -> tuple[list[list[float]], dict[tuple[str, int], Any]]:
     """Each candidate's fold accuracies on ``rows``, every candidate on the same Weka-style
-    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`).
+    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`), and with
+    ``keep`` each (candidate name, fold) estimator, which a later round on the same rows
+    passes back as ``grown`` to be grown instead of refitted (:func:`_fold_fit`).
 
     A progress line (:mod:`cloudsig.progress`, job ``label``) follows each fit as its result
     arrives, in the tasks' order; the results and their order are those of a plain list."""
@@ -205,19 +244,24 @@ def _cross_validate(
     from cloudsig.learning.model_selection.folds import make_folds
     from cloudsig.progress import Progress
 
+    grown = grown or {}
     split = make_folds(y[rows], n_folds=min(folds, len(rows)), seed=seed)[0]
-    tasks = [(c, rows[train], rows[test]) for c in candidates for train, test in split]
+    tasks = [(c, fold, rows[train], rows[test]) for c in candidates for fold, (train, test) in enumerate(split)]
     k = len(split)
     progress = Progress(label, len(tasks), "fit", logger=LOG)
     results = Parallel(n_jobs=jobs, return_as="generator")(
-        delayed(_fold_accuracy)(matrices[c.vector], y, train, test, c, hyperparameters, seed)
-        for c, train, test in tasks
+        delayed(_fold_fit)(matrices[c.vector], y, train, test, c, hyperparameters, seed,
+                           grown.get((c.name, fold)), keep)
+        for c, fold, train, test in tasks
     )
-    scores = []
-    for number, score in enumerate(results):
+    scores, fitted = [], {}
+    for number, (score, estimator) in enumerate(results):
+        candidate, fold = tasks[number][0], tasks[number][1]
         scores.append(score)
-        progress.step(f"{tasks[number][0].name} fold {number % k + 1}/{k}")
-    return [list(scores[i * k:(i + 1) * k]) for i in range(len(candidates))]
+        if keep:
+            fitted[(candidate.name, fold)] = estimator
+        progress.step(f"{candidate.name} fold {fold + 1}/{k}")
+    return [list(scores[i * k:(i + 1) * k]) for i in range(len(candidates))], fitted
 
 
 def corrected_standard_error(fold_accuracies: Sequence[float], n_folds: int) -> float:
@@ -246,6 +290,7 @@ def select(
     jobs: int = 1,
     label: str = "recognizer",
     min_members: int | None = None,
+    warm_start: bool = True,
 ) -> Selection:
     """Choose a candidate on ``rows`` (default every row) by successive halving and the
     one-standard-error rule (module docstring).
@@ -254,7 +299,9 @@ def select(
     candidates are halved on their ensemble's size instead (:func:`member_schedule`): every
     candidate is scored with ``min_members`` members on every row, the best ``1/factor`` go on
     with ``factor`` times more, and the finalists are scored at their own size, on the same
-    folds. The one-standard-error rule then chooses among the finalists as ever.
+    folds. The one-standard-error rule then chooses among the finalists as ever. With
+    ``warm_start`` each survivor's fold ensembles grow from the previous round's instead of
+    being refitted; the scores, and so the choice, are the same either way (:func:`_fold_fit`).
 
     Parameters
     ----------
@@ -286,24 +333,29 @@ def select(
         largest = max(candidate_size(c, 2, hyperparameters) for c in alive)
         schedule = [(len(rows), m) for m in member_schedule(largest, len(alive), factor, finalists, min_members)]
     rounds: list[dict[str, Any]] = []
+    grown: dict[tuple[str, int], Any] = {}
     for number, (n_rows, members) in enumerate(schedule):
         subset = np.sort(order[:n_rows])
         scored = [with_members(c, members, hyperparameters) for c in alive] if members else alive
-        scores = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
-                                 f"{label} round {number + 1}/{len(schedule)}")
+        last = number == len(schedule) - 1
+        same_rows_next = not last and schedule[number + 1][0] == n_rows
+        scores, grown = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
+                                        f"{label} round {number + 1}/{len(schedule)}", grown,
+                                        keep=warm_start and same_rows_next)
         means = [float(np.mean(s)) for s in scores]
         best = int(np.argmax(means))
         LOG.info("round %d of %d: %d candidates on %d rows%s; best %s %.4f", number + 1, len(schedule), len(alive),
                  n_rows, f" with at most {members} members" if members else "", alive[best].name, means[best])
         rounds.append({"rows": int(n_rows), **({"members": int(members)} if members else {}),
                        "scores": {c.name: m for c, m in zip(alive, means, strict=True)}})
-        if number == len(schedule) - 1:
+        if last:
             attributes = [int(matrices[c.vector].shape[1]) for c in alive]
             n_classes = len(np.unique(labels[subset]))
             return choose_among_finalists(alive, scores, attributes, n_classes, rounds, hyperparameters)
         keep = max(finalists, math.ceil(len(alive) / factor))
         ranked = sorted(range(len(alive)), key=lambda i: (-means[i], i))[:keep]
         alive = [alive[i] for i in sorted(ranked)]
+        grown = {key: estimator for key, estimator in grown.items() if key[0] in {c.name for c in alive}}
     raise AssertionError("unreachable: the schedule has at least one round")
 
 
