@@ -129,6 +129,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
     min_members: 10       # rows too few to halve: halve on the ensemble's size instead, from this many members (null: one round)
     warm_start: true      # grow the survivors' ensembles instead of refitting them (same scores and choice; false only to measure it)
   threads: 2              # worker processes for the folds (the choice does not depend on them)
+  soft_vote: true         # the finalists' soft vote (temperature-scaled probabilities averaged) is one more finalist, chosen by the same rule
   confidence:             # calibrated probabilities and an "unknown" answer, from out-of-fold predictions of the training rows
     folds: 5              # CV of the chosen model on the training rows (its out-of-fold probabilities)
     keep_correct: 0.95    # operating point: "unknown" below the top probability that keeps 95 % of the correct out-of-fold answers

@@ -45,20 +45,19 @@ def test_the_one_standard_error_rule_takes_the_simplest_finalist_within_one_se_o
     # best: the 500-tree forest at 0.90 with fold accuracies 0.86 / 0.90 / 0.94 (corrected SE
     # sqrt((1/3 + 1/2) * 0.0016) = 0.0365); the 100-tree forest at 0.88 is within it, the
     # 10-tree one at 0.80 is not, so the rule takes the 100-tree forest
-    candidates = [Candidate(f"forest_{n}@v", "v", "forest", {"forest": {"n_estimators": n}}) for n in (500, 100, 10)]
+    names, sizes = [f"forest_{n}@v" for n in (500, 100, 10)], [500, 100, 10]
     scores = [[0.86, 0.90, 0.94], [0.87, 0.88, 0.89], [0.79, 0.80, 0.81]]
     assert corrected_standard_error(scores[0], 3) == pytest.approx(np.sqrt((1 / 3 + 1 / 2) * 0.0016))
-    chosen = choose_among_finalists(candidates, scores, [200, 200, 200], n_classes=3)
+    chosen = choose_among_finalists(names, scores, [200, 200, 200], sizes)
     assert chosen.chosen == "forest_100@v"
     assert chosen.runner_up == "forest_500@v"  # the best-scoring other finalist
     # with a tighter best (no spread) only the best itself is within one SE
-    tight = choose_among_finalists(candidates, [[0.9, 0.9, 0.9], *scores[1:]], [200] * 3, n_classes=3)
+    tight = choose_among_finalists(names, [[0.9, 0.9, 0.9], *scores[1:]], [200] * 3, sizes)
     assert tight.chosen == "forest_500@v"
 
 
 def test_equal_trees_go_to_the_vector_with_fewer_attributes():
-    candidates = [Candidate("forest@big", "big", "forest"), Candidate("forest@small", "small", "forest")]
-    chosen = choose_among_finalists(candidates, [[0.8, 0.8], [0.79, 0.81]], [400, 100], n_classes=3)
+    chosen = choose_among_finalists(["forest@big", "forest@small"], [[0.8, 0.8], [0.79, 0.81]], [400, 100], [10, 10])
     assert chosen.chosen == "forest@small"
 
 

@@ -228,6 +228,10 @@ properties:
             description: Halving on the ensemble's size grows each survivor's fold ensembles instead of refitting them; the scores and the choice are the same either way (false only to measure what it saves).
         required: [factor, finalists, min_rows_per_class]
       threads: {type: integer, minimum: 1}
+      soft_vote:
+        type: boolean
+        default: true
+        description: The finalists' soft vote (their temperature-scaled probabilities averaged) is one more finalist, scored on the same folds and chosen by the same one-standard-error rule.
       confidence:
         type: object
         additionalProperties: false

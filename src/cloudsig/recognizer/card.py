@@ -130,6 +130,7 @@ def model_card(metadata: Mapping[str, Any]) -> dict[str, Any]:
         "seed": metadata.get("seed"),
         **({"recognizer": metadata["recognizer"]} if "recognizer" in metadata else {}),
         **({"confidence": metadata["confidence"]} if "confidence" in metadata else {}),
+        **({"soft_vote": metadata["soft_vote"]} if "soft_vote" in metadata else {}),
     }
 
 
@@ -164,6 +165,7 @@ def format_card(card: Mapping[str, Any], path: str = "") -> str:
     rows = [
         ("model", f"{card['model']} ({card['model_label']})"),
         *_recognizer_rows(card.get("recognizer")),
+        *_vote_rows(card.get("soft_vote")),
         ("hyperparameters", hyper),
         ("feature vector", f"{card['vector']} ({card['n_attributes']} attributes)"),
         ("score", score),
@@ -179,6 +181,14 @@ def format_card(card: Mapping[str, Any], path: str = "") -> str:
     width = max(len(name) for name, _ in rows)
     head = [f"cloudsig model card: {path}"] if path else []
     return "\n".join(head + [f"  {name:<{width}}  {value}" for name, value in rows])
+
+
+def _vote_rows(vote: Mapping[str, Any] | None) -> list[tuple[str, str]]:
+    """The card line of a soft vote: its members, each with its temperature."""
+    if not vote:
+        return []
+    members = ", ".join(f"{name} (T = {t:.3f})" for name, t in zip(vote["members"], vote["temperatures"], strict=True))
+    return [("soft vote of", f"{members}; their temperature-scaled probabilities averaged")]
 
 
 def _confidence_rows(confidence: Mapping[str, Any] | None) -> list[tuple[str, str]]:

@@ -37,6 +37,7 @@ __all__ = [
     "confidence_report",
     "expected_calibration_error",
     "fit_calibration",
+    "fit_temperature_scaling",
     "log_loss",
     "out_of_fold_probabilities",
     "rejection_threshold",
@@ -110,7 +111,7 @@ class Calibration:
         return cls(method, float(data.get("temperature", 1.0)), isotonic)
 
 
-def _fit_temperature(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> Calibration:
+def fit_temperature_scaling(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> Calibration:
     """The temperature (between 0.05 and 20) that minimizes the log loss of ``proba``."""
     from scipy.optimize import minimize_scalar
 
@@ -138,7 +139,7 @@ def _fit(method: str, proba: NDArray[np.float64], truth: NDArray[np.intp]) -> Ca
     if method == "none":
         return Calibration("none")
     if method == "temperature":
-        return _fit_temperature(proba, truth)
+        return fit_temperature_scaling(proba, truth)
     if method == "isotonic":
         return _fit_isotonic(proba, truth)
     raise ValueError(f"unknown calibration method {method!r}; use {CALIBRATION_METHODS}")

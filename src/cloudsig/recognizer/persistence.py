@@ -35,8 +35,9 @@ _FORMAT = "cloudsig-model"
 _FORMAT_VERSION = 1
 
 #: Types a cloudsig model file may contain beyond skops' default trusted set (which covers
-#: scikit-learn's estimators): exactly those the twelve models of Section 5.2 and
-#: ``gradient_boosting`` are made of (checked by the tests for every model). Anything else is refused.
+#: scikit-learn's estimators): exactly those the twelve models of Section 5.2,
+#: ``gradient_boosting`` and the recognizer's soft vote are made of (checked by the tests for
+#: every model). Anything else is refused.
 ALLOWED_TYPES: frozenset[str] = frozenset(
     {
         "cloudsig.learning.estimators.boosting.AdaBoostM1",
@@ -44,6 +45,7 @@ ALLOWED_TYPES: frozenset[str] = frozenset(
         "cloudsig.learning.estimators.mlp.SigmoidMLP",
         "cloudsig.learning.estimators.random_forest.WekaRandomForest",
         "cloudsig.learning.estimators.random_tree.RandomTree",
+        "cloudsig.learning.estimators.soft_vote.SoftVote",
         "cloudsig.learning.estimators.weka_folds.WekaStratifiedKFold",
         "cloudsig.learning.models.QuietMLPClassifier",
         "numpy.dtype",

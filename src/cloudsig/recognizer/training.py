@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -112,7 +113,7 @@ def _selection_settings(settings: Mapping[str, Any], n_rows: int, n_classes: int
             "factor": int(halving["factor"]), "finalists": int(halving["finalists"]),
             "min_rows": int(halving["min_rows_per_class"]) * n_classes,
             "min_members": None if halving.get("min_members") is None else int(halving["min_members"]),
-            "warm_start": bool(halving.get("warm_start", True))}
+            "warm_start": bool(halving.get("warm_start", True)), "vote": bool(settings.get("soft_vote", True))}
 
 
 def train_recognizer(
@@ -143,7 +144,6 @@ def recognizer_from_matrices(
     """:func:`train_recognizer` from the candidate vectors' matrices (:func:`recognizer_matrices`):
     ``ids`` has each row's ``label`` and ``split``. Every choice reads the training rows only
     (:func:`training_mask`); the test rows are predicted once, by the final model."""
-    from cloudsig.learning.models import build_model
     from cloudsig.learning.model_selection.selection import fold_count, nested_estimate, select
     from cloudsig.recognizer.confidence import STORED_KEYS
 
@@ -168,14 +168,16 @@ def recognizer_from_matrices(
     estimate = nested_estimate(train_matrices, labels[rows], candidates, outer_folds=outer, seed=seed,
                                jobs=jobs, hyperparameters=hyperparameters, **options)
     nested_seconds = time.perf_counter() - start
-    winner = next(c for c in candidates if c.name == chosen.chosen)
-    merged = {**hyperparameters, **winner.hyperparameters}
     start = time.perf_counter()
-    X = matrices[winner.vector]
-    estimator = build_model(winner.model, merged, X.shape[1], n_classes, seed).fit(X[rows], labels[rows])
+    by_name = {c.name: c for c in candidates}
+    final = _final_estimator(chosen, by_name, matrices, columns, hyperparameters, seed, n_classes)
+    X = final.matrix
+    estimator = final.estimator.fit(X[rows], labels[rows])
     fit_seconds = time.perf_counter() - start
     start = time.perf_counter()
-    confidence = _confidence(X[rows], labels[rows], winner.model, merged, seed, settings)
+    if not np.array_equal(chosen.rows, rows):
+        raise AssertionError("the last round's out-of-fold rows are the training rows")
+    confidence = _confidence(chosen.out_of_fold[chosen.chosen], labels[rows], seed, settings, chosen.folds)
     confidence_seconds = time.perf_counter() - start
     report: dict[str, Any] = {
         "selection": chosen.to_dict(), "nested_cv": estimate, "settings": options,
@@ -194,8 +196,9 @@ def recognizer_from_matrices(
             int(_confidence_settings(settings)["bins"]))
     finalist = {f["candidate"]: f for f in chosen.finalists}
     metadata = {
-        "vector": winner.vector, "model": winner.model, "columns": columns[winner.vector],
-        "classes": [str(c) for c in estimator.classes_], "hyperparameters": merged, "seed": int(seed),
+        "vector": final.vector, "model": final.model, "columns": final.columns,
+        "classes": [str(c) for c in estimator.classes_], "hyperparameters": final.hyperparameters, "seed": int(seed),
+        **({"soft_vote": final.vote} if final.vote else {}),
         "n_training_objects": int(len(rows)),
         "confidence": {key: confidence[key] for key in (*STORED_KEYS, "reject")},
         "recognizer": {
@@ -220,17 +223,71 @@ def _confidence_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
     return {**DEFAULT_CONFIDENCE, **dict(settings.get("confidence") or {})}
 
 
-def _confidence(X: Any, y: Any, model: str, hyperparameters: Mapping[str, Any], seed: int,
-                settings: Mapping[str, Any]) -> dict[str, Any]:
+def _confidence(proba: Any, y: Any, seed: int, settings: Mapping[str, Any], folds: int) -> dict[str, Any]:
     """The chosen model's calibration and "unknown" threshold, from its out-of-fold
-    probabilities on the training rows ``X``, ``y`` alone (:mod:`cloudsig.recognizer.confidence`)."""
-    from cloudsig.recognizer.confidence import confidence_report, out_of_fold_probabilities
+    probabilities of the training rows in the choice's last round (:mod:`cloudsig.recognizer.confidence`;
+    columns: the sorted training classes)."""
+    from cloudsig.recognizer.confidence import confidence_report
 
     options = _confidence_settings(settings)
-    proba, classes = out_of_fold_probabilities(X, y, model, hyperparameters, seed, int(options["folds"]))
-    report = confidence_report(proba, y, [str(c) for c in classes], float(options["keep_correct"]),
-                               int(options["folds"]), seed, int(options["bins"]))
+    classes = [str(c) for c in np.unique(np.asarray(y).astype(str))]
+    report = confidence_report(proba, y, classes, float(options["keep_correct"]), int(options["folds"]), seed,
+                               int(options["bins"]),
+                               source=f"out-of-fold probabilities of the training rows (the choice's {folds}-fold CV)")
     return {**report, "reject": bool(options["reject"])}
+
+
+@dataclass
+class FinalEstimator:
+    """The chosen candidate, unfitted, with the matrix it reads: one model on its vector, or the
+    finalists' soft vote on the joined vector of its members (``vote``: members, temperatures)."""
+
+    estimator: Any
+    matrix: Any
+    vector: str
+    columns: list[str]
+    model: str
+    hyperparameters: dict[str, Any]
+    vote: dict[str, Any] | None = None
+
+
+def joined_columns(vectors: Sequence[str], columns: Mapping[str, Sequence[str]]) -> list[str]:
+    """The attribute columns of the vectors joined (:func:`~cloudsig.learning.model_selection.selection.vote_vector`):
+    each vector's columns in order, each name once (the order of
+    :func:`cloudsig.features.matrices.vector_attributes` for the joined name)."""
+    return list(dict.fromkeys(name for vector in vectors for name in columns[vector]))
+
+
+def _final_estimator(chosen: Any, by_name: Mapping[str, Any], matrices: Mapping[str, Any],
+                     columns: Mapping[str, Sequence[str]], hyperparameters: Mapping[str, Any], seed: int,
+                     n_classes: int) -> FinalEstimator:
+    """The estimator to fit on every training row for ``chosen`` (a :class:`Selection`)."""
+    from cloudsig.learning.estimators.soft_vote import SoftVote
+    from cloudsig.learning.model_selection.selection import VOTE_MODEL
+    from cloudsig.learning.models import build_model
+
+    vote = chosen.vote
+    if vote is None or chosen.chosen != vote["candidate"]:
+        winner = by_name[chosen.chosen]
+        merged = {**hyperparameters, **winner.hyperparameters}
+        X = matrices[winner.vector]
+        return FinalEstimator(build_model(winner.model, merged, X.shape[1], n_classes, seed), X, winner.vector,
+                              list(columns[winner.vector]), winner.model, merged)
+    members = [by_name[name] for name in vote["members"]]
+    names = joined_columns([m.vector for m in members], columns)
+    position = {name: i for i, name in enumerate(names)}
+    X = np.empty((len(next(iter(matrices.values()))), len(names)))
+    member_columns = []
+    for member in members:
+        indices = [position[name] for name in columns[member.vector]]
+        X[:, indices] = matrices[member.vector]
+        member_columns.append(indices)
+    estimators = [build_model(m.model, {**hyperparameters, **m.hyperparameters}, len(cols), n_classes, seed)
+                  for m, cols in zip(members, member_columns, strict=True)]
+    merged = {m.name: {**hyperparameters, **m.hyperparameters} for m in members}
+    return FinalEstimator(SoftVote(estimators, member_columns, list(vote["temperatures"])), X, vote["vector"],
+                          names, VOTE_MODEL, merged,
+                          {"members": list(vote["members"]), "temperatures": list(vote["temperatures"])})
 
 
 def confidence_on_test_rows(proba: Any, truth: Any, classes: Sequence[Any], confidence: Mapping[str, Any],

@@ -66,8 +66,12 @@ class Selection:
 
     ``rounds`` lists each halving round's rows and every candidate's mean accuracy in it;
     ``finalists`` the last round's candidates with their mean, standard error and fold
-    accuracies; ``chosen`` and ``runner_up`` name candidates (``runner_up`` is the best-scoring
-    finalist other than the chosen one, ``None`` with a single finalist).
+    accuracies (the soft vote of the others among them, when it was scored); ``chosen`` and
+    ``runner_up`` name candidates (``runner_up`` is the best-scoring finalist other than the
+    chosen one, ``None`` with a single finalist). ``vote`` describes the soft vote: its
+    members, their temperatures and its paired test against the best member.
+    ``out_of_fold`` holds each finalist's out-of-fold probabilities of the last round's rows
+    ``rows`` (columns: ``classes``), which calibrate the chosen one without another CV.
     """
 
     chosen: str
@@ -75,10 +79,14 @@ class Selection:
     finalists: list[dict[str, Any]]
     rounds: list[dict[str, Any]]
     folds: int
+    vote: dict[str, Any] | None = None
+    out_of_fold: dict[str, NDArray[np.float64]] = field(default_factory=dict, repr=False)
+    rows: NDArray[np.int64] | None = field(default=None, repr=False)
+    classes: NDArray[Any] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {"chosen": self.chosen, "runner_up": self.runner_up, "folds": self.folds,
-                "finalists": self.finalists, "rounds": self.rounds}
+                "finalists": self.finalists, "rounds": self.rounds, "vote": self.vote}
 
 
 def candidate_size(candidate: Candidate, n_classes: int, hyperparameters: Mapping[str, Any] | None = None) -> int:
@@ -186,6 +194,18 @@ def _fold_accuracy(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candid
     return _fold_fit(X, y, train, test, candidate, hyperparameters, seed)[0]
 
 
+@dataclass
+class _Scores:
+    """One round's cross-validation: each candidate's fold accuracies, with ``keep`` each
+    (candidate name, fold) estimator, and with probabilities each candidate's out-of-fold
+    probabilities of the round's rows (in their order) and the folds as positions in them."""
+
+    accuracies: list[list[float]]
+    fitted: dict[tuple[str, int], Any]
+    out_of_fold: list[NDArray[np.float64]] | None
+    folds: list[tuple[NDArray[np.intp], NDArray[np.intp]]]
+
+
 def _size_parameter(estimator: Any) -> str | None:
     """The parameter that sets an estimator's ensemble size where a warm start can grow it
     (:class:`~cloudsig.learning.estimators.random_forest.WekaRandomForest`,
@@ -199,8 +219,9 @@ def _size_parameter(estimator: Any) -> str | None:
 
 def _fold_fit(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: Candidate,
               hyperparameters: Mapping[str, Any] | None, seed: int, grown: Any = None,
-              keep: bool = False) -> tuple[float, Any]:
-    """A candidate's accuracy on one fold, and its fitted estimator when ``keep`` is set.
+              keep: bool = False, classes: NDArray | None = None) -> tuple[float, Any, NDArray | None]:
+    """A candidate's accuracy on one fold, its fitted estimator when ``keep`` is set and, given
+    the ``classes`` (sorted), its probabilities of the test rows in their columns.
 
     ``grown`` is the same candidate's estimator fitted on the same training rows in an earlier
     round with fewer members: a warm start adds the members it lacks, and the grown ensemble
@@ -224,18 +245,23 @@ def _fold_fit(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: 
             estimator.set_params(warm_start=True)
         estimator.fit(X[train], y[train])
     accuracy = float(np.mean(estimator.predict(X[test]) == y[test]))
-    return accuracy, estimator if keep else None
+    proba = None
+    if classes is not None:
+        proba = np.zeros((len(test), len(classes)))
+        proba[:, np.searchsorted(classes, np.asarray(estimator.classes_).astype(str))] = estimator.predict_proba(X[test])
+    return accuracy, estimator if keep else None, proba
 
 
 def _cross_validate(
     matrices: Mapping[str, NDArray], y: NDArray, rows: NDArray, candidates: Sequence[Candidate],
     folds: int, seed: int, hyperparameters: Mapping[str, Any] | None, jobs: int, label: str = "recognizer",
-    grown: Mapping[tuple[str, int], Any] | None = None, keep: bool = False,
-) -> tuple[list[list[float]], dict[tuple[str, int], Any]]:
+    grown: Mapping[tuple[str, int], Any] | None = None, keep: bool = False, probabilities: bool = False,
+) -> _Scores:
     """Each candidate's fold accuracies on ``rows``, every candidate on the same Weka-style
-    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`), and with
+    stratified folds (:func:`cloudsig.learning.model_selection.folds.make_folds`); with
     ``keep`` each (candidate name, fold) estimator, which a later round on the same rows
-    passes back as ``grown`` to be grown instead of refitted (:func:`_fold_fit`).
+    passes back as ``grown`` to be grown instead of refitted (:func:`_fold_fit`); with
+    ``probabilities`` the out-of-fold probabilities (:class:`_Scores`).
 
     A progress line (:mod:`cloudsig.progress`, job ``label``) follows each fit as its result
     arrives, in the tasks' order; the results and their order are those of a plain list."""
@@ -246,22 +272,27 @@ def _cross_validate(
 
     grown = grown or {}
     split = make_folds(y[rows], n_folds=min(folds, len(rows)), seed=seed)[0]
-    tasks = [(c, fold, rows[train], rows[test]) for c in candidates for fold, (train, test) in enumerate(split)]
+    classes = np.unique(y[rows]) if probabilities else None
+    tasks = [(c, fold, train, test) for c in candidates for fold, (train, test) in enumerate(split)]
     k = len(split)
     progress = Progress(label, len(tasks), "fit", logger=LOG)
     results = Parallel(n_jobs=jobs, return_as="generator")(
-        delayed(_fold_fit)(matrices[c.vector], y, train, test, c, hyperparameters, seed,
-                           grown.get((c.name, fold)), keep)
+        delayed(_fold_fit)(matrices[c.vector], y, rows[train], rows[test], c, hyperparameters, seed,
+                           grown.get((c.name, fold)), keep, classes)
         for c, fold, train, test in tasks
     )
     scores, fitted = [], {}
-    for number, (score, estimator) in enumerate(results):
-        candidate, fold = tasks[number][0], tasks[number][1]
+    out_of_fold = [np.zeros((len(rows), len(classes))) for _ in candidates] if probabilities else None
+    for number, (score, estimator, proba) in enumerate(results):
+        candidate, fold, _, test = tasks[number]
         scores.append(score)
         if keep:
             fitted[(candidate.name, fold)] = estimator
+        if out_of_fold is not None:
+            out_of_fold[number // k][test] = proba
         progress.step(f"{candidate.name} fold {fold + 1}/{k}")
-    return [list(scores[i * k:(i + 1) * k]) for i in range(len(candidates))], fitted
+    return _Scores([list(scores[i * k:(i + 1) * k]) for i in range(len(candidates))], fitted, out_of_fold,
+                   [(np.asarray(train), np.asarray(test)) for train, test in split])
 
 
 def corrected_standard_error(fold_accuracies: Sequence[float], n_folds: int) -> float:
@@ -291,6 +322,7 @@ def select(
     label: str = "recognizer",
     min_members: int | None = None,
     warm_start: bool = True,
+    vote: bool = False,
 ) -> Selection:
     """Choose a candidate on ``rows`` (default every row) by successive halving and the
     one-standard-error rule (module docstring).
@@ -302,6 +334,10 @@ def select(
     folds. The one-standard-error rule then chooses among the finalists as ever. With
     ``warm_start`` each survivor's fold ensembles grow from the previous round's instead of
     being refitted; the scores, and so the choice, are the same either way (:func:`_fold_fit`).
+    With ``vote`` the finalists' soft vote is one more finalist, scored on the same folds from
+    their out-of-fold probabilities (no fit) and chosen by the same rule: as it fits every
+    member's trees, it is chosen only when it beats every one of them by more than a
+    standard error.
 
     Parameters
     ----------
@@ -339,19 +375,17 @@ def select(
         scored = [with_members(c, members, hyperparameters) for c in alive] if members else alive
         last = number == len(schedule) - 1
         same_rows_next = not last and schedule[number + 1][0] == n_rows
-        scores, grown = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
-                                        f"{label} round {number + 1}/{len(schedule)}", grown,
-                                        keep=warm_start and same_rows_next)
-        means = [float(np.mean(s)) for s in scores]
+        result = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
+                                 f"{label} round {number + 1}/{len(schedule)}", grown,
+                                 keep=warm_start and same_rows_next, probabilities=last)
+        grown, means = result.fitted, [float(np.mean(s)) for s in result.accuracies]
         best = int(np.argmax(means))
         LOG.info("round %d of %d: %d candidates on %d rows%s; best %s %.4f", number + 1, len(schedule), len(alive),
                  n_rows, f" with at most {members} members" if members else "", alive[best].name, means[best])
         rounds.append({"rows": int(n_rows), **({"members": int(members)} if members else {}),
                        "scores": {c.name: m for c, m in zip(alive, means, strict=True)}})
         if last:
-            attributes = [int(matrices[c.vector].shape[1]) for c in alive]
-            n_classes = len(np.unique(labels[subset]))
-            return choose_among_finalists(alive, scores, attributes, n_classes, rounds, hyperparameters)
+            return _final_choice(matrices, labels, subset, alive, result, rounds, hyperparameters, vote)
         keep = max(finalists, math.ceil(len(alive) / factor))
         ranked = sorted(range(len(alive)), key=lambda i: (-means[i], i))[:keep]
         alive = [alive[i] for i in sorted(ranked)]
@@ -359,30 +393,100 @@ def select(
     raise AssertionError("unreachable: the schedule has at least one round")
 
 
+#: The model name of the finalists' soft vote (:mod:`cloudsig.learning.estimators.soft_vote`).
+VOTE_MODEL = "soft_vote"
+
+
+def vote_vector(vectors: Sequence[str]) -> str:
+    """The joined vector a soft vote reads: every part of its members' vectors, once, in order."""
+    from cloudsig.catalog.descriptors import JOIN
+
+    return JOIN.join(dict.fromkeys(part for vector in vectors for part in vector.split(JOIN)))
+
+
+def _final_choice(matrices: Mapping[str, NDArray], labels: NDArray, subset: NDArray, alive: Sequence[Candidate],
+                  result: _Scores, rounds: list[dict[str, Any]],
+                  hyperparameters: Mapping[str, Any] | None, vote: bool) -> Selection:
+    """The one-standard-error choice among the last round's candidates and, with ``vote`` and
+    two or more of them, their soft vote scored on the same folds from their out-of-fold
+    probabilities (:func:`cloudsig.learning.estimators.soft_vote.cross_fitted_vote`)."""
+    from cloudsig.learning.estimators.soft_vote import cross_fitted_vote
+    from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
+    from cloudsig.learning.metrics.uncertainty import test_train_ratio
+
+    n_classes = len(np.unique(labels[subset]))
+    scores = list(result.accuracies)
+    attributes = [int(matrices[c.vector].shape[1]) for c in alive]
+    sizes = [candidate_size(c, n_classes, hyperparameters) for c in alive]
+    names = [c.name for c in alive]
+    classes = np.unique(labels[subset])
+    out_of_fold = dict(zip(names, result.out_of_fold, strict=True))
+    summary = None
+    if vote and len(alive) >= 2:
+        truth = np.searchsorted(classes, labels[subset])
+        accuracies, proba, temperatures = cross_fitted_vote(result.out_of_fold, truth, result.folds)
+        vector = vote_vector([c.vector for c in alive])
+        best = int(np.argmax([np.mean(a) for a in scores]))
+        test = corrected_resampled_ttest(accuracies, scores[best], test_train_ratio(len(accuracies)))
+        summary = {"candidate": f"{VOTE_MODEL}@{vector}", "vector": vector, "members": list(names),
+                   "temperatures": temperatures, "best_member": names[best],
+                   "difference_vs_best_member": test.mean_difference, "p_vs_best_member": test.p_value,
+                   "difference_ci": [test.ci_low, test.ci_high],
+                   "test": "corrected resampled t-test on the same folds"}
+        out_of_fold[summary["candidate"]] = proba
+        scores.append(accuracies)
+        attributes.append(sum(int(matrices[v].shape[1]) for v in dict.fromkeys(c.vector for c in alive)))
+        sizes.append(sum(sizes))
+        names.append(summary["candidate"])
+    chosen = choose_among_finalists(names, scores, attributes, sizes, rounds)
+    for entry, candidate in zip(chosen.finalists, alive):
+        entry.update(vector=candidate.vector, model=candidate.model)
+    if summary is not None:
+        chosen.finalists[-1].update(vector=summary["vector"], model=VOTE_MODEL)
+    chosen.vote, chosen.out_of_fold, chosen.classes, chosen.rows = summary, out_of_fold, classes, subset
+    return chosen
+
+
 def choose_among_finalists(
-    alive: Sequence[Candidate], scores: Sequence[Sequence[float]], attributes: Sequence[int], n_classes: int,
-    rounds: list[dict[str, Any]] | None = None, hyperparameters: Mapping[str, Any] | None = None,
+    names: Sequence[str], scores: Sequence[Sequence[float]], attributes: Sequence[int], sizes: Sequence[int],
+    rounds: list[dict[str, Any]] | None = None,
 ) -> Selection:
     """The one-standard-error choice among the last round's candidates, from their fold
     accuracies (``scores[i]``, the same folds for all): the simplest candidate (fewest trees,
-    :func:`candidate_size`; then fewest ``attributes``; then catalog order) whose mean is at
-    least the best mean less the best candidate's corrected standard error."""
+    ``sizes``, :func:`candidate_size`; then fewest ``attributes``; then catalog order) whose
+    mean is at least the best mean less the best candidate's corrected standard error."""
     from cloudsig.learning.metrics.uncertainty import one_standard_error_choice
 
-    alive = list(alive)
     k = len(scores[0])
     means = [float(np.mean(s)) for s in scores]
     ses = [corrected_standard_error(s, k) for s in scores]
-    sizes = [candidate_size(c, n_classes, hyperparameters) for c in alive]
-    simplest_first = sorted(range(len(alive)), key=lambda i: (sizes[i], attributes[i], i))
+    simplest_first = sorted(range(len(names)), key=lambda i: (sizes[i], attributes[i], i))
     chosen = one_standard_error_choice(means, ses, simplest_first)
-    others = sorted((i for i in range(len(alive)) if i != chosen), key=lambda i: (-means[i], i))
-    finalists = [{"candidate": c.name, "vector": c.vector, "model": c.model, "trees": sizes[i],
-                  "attributes": attributes[i], "accuracy": means[i], "accuracy_se": ses[i],
-                  "fold_accuracies": list(scores[i])}
-                 for i, c in enumerate(alive)]
-    return Selection(alive[chosen].name, alive[others[0]].name if others else None, finalists,
-                     list(rounds or []), k)
+    others = sorted((i for i in range(len(names)) if i != chosen), key=lambda i: (-means[i], i))
+    finalists = [{"candidate": name, "trees": int(sizes[i]), "attributes": int(attributes[i]), "accuracy": means[i],
+                  "accuracy_se": ses[i], "fold_accuracies": list(scores[i])}
+                 for i, name in enumerate(names)]
+    return Selection(names[chosen], names[others[0]] if others else None, finalists, list(rounds or []), k)
+
+
+def _chosen_fold_accuracy(matrices: Mapping[str, NDArray], labels: NDArray, train: NDArray, test: NDArray,
+                          chosen: Selection, by_name: Mapping[str, Candidate],
+                          hyperparameters: Mapping[str, Any] | None, seed: int) -> float:
+    """The accuracy on ``test`` of ``chosen``'s choice fitted on ``train``: one candidate, or
+    the soft vote of its members with the temperatures the choice fitted."""
+    from cloudsig.learning.estimators.soft_vote import scaled
+
+    if chosen.vote is None or chosen.chosen != chosen.vote["candidate"]:
+        candidate = by_name[chosen.chosen]
+        return _fold_accuracy(matrices[candidate.vector], labels, train, test, candidate, hyperparameters, seed)
+    classes = np.unique(labels[train])
+    total = np.zeros((len(test), len(classes)))
+    for name, temperature in zip(chosen.vote["members"], chosen.vote["temperatures"], strict=True):
+        member = by_name[name]
+        proba = _fold_fit(matrices[member.vector], labels, train, test, member, hyperparameters, seed,
+                          classes=classes)[2]
+        total += scaled(proba, temperature)
+    return float(np.mean(classes[total.argmax(axis=1)] == labels[test]))
 
 
 def nested_estimate(
@@ -413,8 +517,8 @@ def nested_estimate(
     for number, (train, test) in enumerate(outer, 1):
         inner = select(matrices, labels, candidates, rows=train, seed=seed, jobs=jobs,
                        label=f"recognizer outer fold {number}/{len(outer)}", **selection)
-        accuracy = _fold_accuracy(matrices[by_name[inner.chosen].vector], labels, train, test,
-                                  by_name[inner.chosen], selection.get("hyperparameters"), seed)
+        accuracy = _chosen_fold_accuracy(matrices, labels, train, test, inner, by_name,
+                                         selection.get("hyperparameters"), seed)
         fold_results.append({"accuracy": accuracy, "chosen": inner.chosen, "test_rows": int(len(test))})
         progress.step(f"chose {inner.chosen}, {accuracy:.4f} on its {len(test)} held-out rows")
     from cloudsig.learning.metrics.uncertainty import mean_estimate, test_train_ratio
