@@ -102,6 +102,7 @@ learning:
     stacking: {cv_folds: 10}
     # beyond the dissertation (configs/best.yaml's model); scikit-learn's defaults
     gradient_boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 31, min_samples_leaf: 20, l2_regularization: 0.0}
+    linear: {C: 1.0, max_iter: 2000}   # beyond the dissertation: logistic regression on standardized attributes (a recognizer candidate)
 
 recognizer:               # beyond the dissertation: a vector and a model chosen for the data (results/recognizer/)
   choice: none            # none: no recognizer (the study); auto: chosen by nested CV on the training rows only
@@ -131,7 +132,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
   threads: 2              # worker processes for the folds (the choice does not depend on them)
   soft_vote: true         # the finalists' soft vote (temperature-scaled probabilities averaged) is one more finalist, chosen by the same rule
   confidence:             # calibrated probabilities and an "unknown" answer, from out-of-fold predictions of the training rows
-    folds: 5              # CV of the chosen model on the training rows (its out-of-fold probabilities)
+    folds: 5              # folds of the cross-fit that chooses the calibration (the probabilities: the choice's out-of-fold ones of the training rows)
     keep_correct: 0.95    # operating point: "unknown" below the top probability that keeps 95 % of the correct out-of-fold answers
     bins: 10              # equal-width bins of the expected calibration error and the reliability diagram
     reject: true          # predict answers "unknown" below the threshold (cloudsig predict --no-reject answers anyway)

@@ -138,6 +138,7 @@ POISON = {
     "boosting": {"n_estimators": "many"},
     "stacking": {"cv_folds": "many"},
     "gradient_boosting": {"max_iter": "many"},
+    "linear": {"C": "much"},
 }
 QUICK = {"mlp": {"epochs": 3}, "stacking": {"cv_folds": 2}, "gradient_boosting": {"max_iter": 3}}
 
@@ -169,9 +170,10 @@ def test_a_model_reads_exactly_its_catalogued_sections(model):
 
 
 def test_the_study_models_are_the_twelve_of_the_dissertation():
-    assert len(M.STUDY_MODEL_NAMES) == 12 and "gradient_boosting" not in M.STUDY_MODEL_NAMES
-    assert M.MODEL_NAMES == (*M.STUDY_MODEL_NAMES, "gradient_boosting")
-    assert all("gradient_boosting" not in members for members in M.MODEL_FAMILIES.values())
+    beyond = ("gradient_boosting", "linear")
+    assert len(M.STUDY_MODEL_NAMES) == 12 and not set(beyond) & set(M.STUDY_MODEL_NAMES)
+    assert M.MODEL_NAMES == (*M.STUDY_MODEL_NAMES, *beyond)
+    assert all(not set(beyond) & set(members) for members in M.MODEL_FAMILIES.values())
 
 
 def test_hyperparameter_sections_of_a_set_of_models():

@@ -78,7 +78,8 @@ def small() -> pd.DataFrame:
 
 # ------------------------------------------------------------------------------ models
 def test_model_names_and_defaults():
-    assert len(MODEL_NAMES) == 13 and len(set(MODEL_NAMES)) == 13  # the twelve, then gradient_boosting
+    assert len(MODEL_NAMES) == 14 and len(set(MODEL_NAMES)) == 14  # the twelve, then gradient_boosting, linear
+    assert DEFAULT_HYPERPARAMETERS["linear"] == {"C": 1.0, "max_iter": 2000}
     assert DEFAULT_HYPERPARAMETERS["tree"] == {
         "criterion": "entropy", "min_samples_leaf": 2, "collapse": True
     }
@@ -578,3 +579,16 @@ def test_the_forest_splits_size_class_one_branch_per_value_as_weka_reads_it(smal
     _, _, numeric = run_model(small, "forest", None, {"folds": 3}, columns=["symmetry", "D1.fourier.a0"],
                               return_model=True)
     assert numeric.nominal_features is None
+
+
+def test_the_linear_model_standardizes_so_an_attributes_unit_does_not_matter():
+    rng = np.random.default_rng(4)
+    X = rng.normal(size=(90, 3))
+    y = np.where(X[:, 0] + X[:, 1] > 0, "a", "b")
+    fitted = build_model("linear", {}, 3, 2, seed=1).fit(X, y)
+    rescaled = build_model("linear", {}, 3, 2, seed=1).fit(X * [1000.0, 0.001, 1.0], y)
+    assert np.mean(fitted.predict(X) == y) > 0.95
+    assert np.allclose(fitted.predict_proba(X), rescaled.predict_proba(X * [1000.0, 0.001, 1.0]))
+    from cloudsig.learning.model_selection.selection import Candidate, candidate_size
+
+    assert candidate_size(Candidate("linear@v", "v", "linear"), 3) == 1  # the simplest candidate there is

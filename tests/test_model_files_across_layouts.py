@@ -45,7 +45,8 @@ def test_the_old_files_cover_every_moved_class():
                 stack.extend(node)
     moved_here = {old for old in MOVED_TYPES if old in named}
     assert {MOVED_TYPES[old] for old in moved_here} >= {t for t in ALLOWED_TYPES if t.startswith("cloudsig.")} - {
-        "cloudsig.learning.models.QuietMLPClassifier"}  # the scikit-learn network, not in a default model
+        "cloudsig.learning.models.QuietMLPClassifier",  # the scikit-learn network, not in a default model
+        "cloudsig.learning.estimators.soft_vote.SoftVote"}  # new since the move: no file of the old layout holds it
 
 
 def test_every_moved_class_is_importable_at_its_new_path():

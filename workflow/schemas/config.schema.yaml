@@ -238,7 +238,7 @@ properties:
         description: Calibration of the recognizer's probabilities and its "unknown" answer, fitted on out-of-fold predictions of the training rows only (cloudsig.recognizer.confidence).
         default: {folds: 5, keep_correct: 0.95, bins: 10, reject: true}
         properties:
-          folds: {type: integer, minimum: 2, default: 5, description: Folds of the CV that gives the chosen model's out-of-fold probabilities.}
+          folds: {type: integer, minimum: 2, default: 5, description: Folds of the cross-fit that chooses among the calibrations; the probabilities are the choice's last-round out-of-fold ones of the training rows (a study model, its run's).}
           keep_correct: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.95, description: "The operating point: 'unknown' below the top probability that keeps this share of the correct out-of-fold answers."}
           bins: {type: integer, minimum: 2, default: 10, description: Equal-width bins of the expected calibration error and the reliability diagram.}
           reject: {type: boolean, default: true, description: "Whether predict answers 'unknown' below the threshold by default."}
@@ -316,10 +316,10 @@ properties:
         minItems: 1
         items:
           enum: [tree, mlp, forest, bagging_tree, bagging_mlp, bagging_forest, boosting_tree, boosting_mlp,
-                 boosting_forest, stacking_tree, stacking_mlp, stacking_forest, gradient_boosting]
+                 boosting_forest, stacking_tree, stacking_mlp, stacking_forest, gradient_boosting, linear]
         description: >-
-          Models to cross-validate: the twelve of Chapter 5, or gradient_boosting (beyond the
-          dissertation, the model of configs/best.yaml).
+          Models to cross-validate: the twelve of Chapter 5, or gradient_boosting or linear (beyond
+          the dissertation: the model of configs/best.yaml, and a logistic regression).
       threads: {type: integer, minimum: 1, description: Threads per model run.}
       hyperparameters:
         type: object
@@ -375,6 +375,13 @@ properties:
               max_leaf_nodes: {type: integer, minimum: 2}
               min_samples_leaf: {type: integer, minimum: 1}
               l2_regularization: {type: number, minimum: 0}
+          linear:
+            type: object
+            additionalProperties: false
+            description: A multinomial logistic regression on standardized attributes (beyond the dissertation; a recognizer candidate).
+            properties:
+              C: {type: number, exclusiveMinimum: 0, description: Inverse L2 penalty.}
+              max_iter: {type: integer, minimum: 1, description: Iterations of the lbfgs solver.}
   evaluation:
     type: object
     additionalProperties: false

@@ -1,10 +1,11 @@
-"""The twelve models of Section 5.2, and the one model beyond the dissertation: their family,
+"""The twelve models of Section 5.2, and the two models beyond the dissertation: their family,
 display label and the hyperparameter sections (``learning.hyperparameters.<section>`` in
 ``config.yaml``) each one reads.
 
 The twelve (:data:`STUDY_MODEL_NAMES`) are the study's and ``config.yaml``'s default. The
-``beyond`` family holds gradient-boosted trees, which the dissertation does not use: the model of
-the accuracy overlay ``configs/best.yaml``, chosen by cross-validation on training data.
+``beyond`` family holds gradient-boosted trees, which the dissertation does not use (the model of
+the accuracy overlay ``configs/best.yaml``, chosen by cross-validation on training data), and a
+linear model, a candidate of the recognizer that is not a tree.
 
 The sections decide what a configuration change re-runs: the workflow gives each model run only
 the sections of its model, so changing the network's epochs re-runs the runs that train a
@@ -41,6 +42,7 @@ HYPERPARAMETER_SECTIONS: tuple[str, ...] = (
     "boosting",
     "stacking",
     "gradient_boosting",
+    "linear",
 )
 
 
@@ -96,8 +98,13 @@ GRADIENT_BOOSTING = Model(
     ("gradient_boosting",),
 )
 
+#: A multinomial logistic regression on standardized attributes, beyond the dissertation: the
+#: recognizer's learner that is not a tree.
+LINEAR = Model("linear", "beyond", "logistic regression on standardized attributes (beyond the dissertation)",
+               "linear", ("linear",))
+
 #: Every model, in the order used for tie-breaking: the twelve of Section 5.2 (primitive first,
-#: then bagging, boosting and stacking, each of tree, network, forest), then the one beyond it.
+#: then bagging, boosting and stacking, each of tree, network, forest), then those beyond it.
 MODELS: dict[str, Model] = {
     m.name: m
     for m in (
@@ -107,6 +114,7 @@ MODELS: dict[str, Model] = {
             for base in PRIMITIVES
         ),
         GRADIENT_BOOSTING,
+        LINEAR,
     )
 }
 MODEL_NAMES: tuple[str, ...] = tuple(MODELS)

@@ -21,6 +21,8 @@ the project's reference notes on Weka (``REFERENCE-NOTES.md``, "Weka (Chapter 5)
 - ``gradient_boosting`` (beyond the dissertation, for ``configs/best.yaml``): scikit-learn's
   ``HistGradientBoostingClassifier`` with its defaults, early stopping off so that every run
   trains ``max_iter`` rounds on all of its training rows.
+- ``linear`` (beyond the dissertation, a recognizer candidate that is not a tree): a
+  multinomial logistic regression (L2, ``C``) on attributes standardized on the training rows.
 
 Where the estimators depart from Weka, ``docs/deviations.d/learning.md`` says how and why.
 The matrix columns and their encoding live in :mod:`cloudsig.learning.columns`, the J48 tree
@@ -46,9 +48,10 @@ from sklearn.ensemble import (
 )
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.impute import SimpleImputer
+from sklearn.linear_model import LogisticRegression
 from sklearn.neural_network import MLPClassifier
 from sklearn.pipeline import Pipeline
-from sklearn.preprocessing import MinMaxScaler
+from sklearn.preprocessing import MinMaxScaler, StandardScaler
 
 from cloudsig.catalog.models import MODEL_NAMES as CATALOG_MODEL_NAMES
 from cloudsig.catalog.models import MODELS as CATALOG_MODELS
@@ -112,6 +115,7 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
         "min_samples_leaf": 20,
         "l2_regularization": 0.0,
     },
+    "linear": {"C": 1.0, "max_iter": 2000},
 }
 
 _STACK_ORDER: tuple[str, ...] = STACK_ORDER  # bottom, middle, top (5.2.2)
@@ -278,6 +282,13 @@ def _primitive(name: str, hp: dict[str, dict[str, Any]], n_attr: int, n_cls: int
             n_jobs=1,
             random_state=seed,
         )
+    if name == "linear":
+        lin = hp["linear"]
+        return Pipeline([
+            ("impute", SimpleImputer(strategy="mean", keep_empty_features=True)),
+            ("scale", StandardScaler()),
+            ("linear", LogisticRegression(C=float(lin["C"]), max_iter=int(lin["max_iter"]), random_state=seed)),
+        ])
     if name == "gradient_boosting":
         g = hp["gradient_boosting"]
         return HistGradientBoostingClassifier(
