@@ -70,6 +70,10 @@ shape_functions:          # beyond the dissertation: ESF-style inside / outside 
   grid: 16                # voxels a side, coarser for sparse clouds (docs/deviations.md, "Shape functions split by the surface")
   bins: 16                # bins of each of the ten histograms
 
+views:                    # beyond the dissertation: occupancy and depth images on the principal planes (the view_polynomial vector)
+  enabled: false          # off in the study
+  grid: 8                 # cells a side of each image: 6 x 8 x 8 = 384 attributes
+
 execution:
   objects_per_job: 25     # objects per cloud / features job, on average (docs/performance.md)
   max_batches: 500        # at most this many batches a stage: larger datasets double objects_per_job until they fit; null = no limit

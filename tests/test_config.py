@@ -59,6 +59,8 @@ def test_schema_errors_name_the_key(repo_root, config, edit, key, says):
         (lambda c: c["evaluation"].update(protocol="holdout"), "evaluation.protocol"),
         (lambda c: c["recognizer"].update(choice="auto", vectors=["fourier_polynomial+voxels"]), "recognizer.vectors[0]"),
         (lambda c: c["recognizer"].update(choice="auto", vectors=["ensemble_polynomial"]), "recognizer.vectors[0]"),
+        (lambda c: c["recognizer"].update(choice="auto", vectors=["fourier_polynomial", "view_polynomial"]),
+         "recognizer.vectors[1]"),
         (lambda c: c["recognizer"].update(choice="auto", models={"svm": {"model": "svm"}}), "recognizer.models.svm.model"),
     ],
 )

@@ -77,7 +77,8 @@ def check_config(config: Mapping[str, Any]) -> None:
 
 def check_recognizer(config: Mapping[str, Any]) -> None:
     """Raise :class:`ConfigError` naming the key for a recognizer candidate that cannot be built:
-    an unknown vector, a vector of shape functions with ``shape_functions.enabled`` false, an
+    an unknown vector, a vector of shape functions or views with ``shape_functions.enabled`` or
+    ``views.enabled`` false, an
     unknown model or hyperparameter."""
     from cloudsig.catalog.descriptors import BEYOND_VECTORS, vector_parts
     from cloudsig.catalog.models import MODELS
@@ -90,9 +91,10 @@ def check_recognizer(config: Mapping[str, Any]) -> None:
             parts = vector_parts(vector)
         except ValueError as error:
             raise ConfigError(f"recognizer.vectors[{k}]", str(error)) from None
-        needs_shapes = any(BEYOND_VECTORS[p].histograms == "shape_functions" for p in parts if p in BEYOND_VECTORS)
-        if needs_shapes and not (config.get("shape_functions") or {}).get("enabled"):
-            raise ConfigError(f"recognizer.vectors[{k}]", f"{vector!r} needs shape_functions.enabled: true")
+        for section in ("shape_functions", "views"):
+            needed = any(BEYOND_VECTORS[p].histograms == section for p in parts if p in BEYOND_VECTORS)
+            if needed and not (config.get(section) or {}).get("enabled"):
+                raise ConfigError(f"recognizer.vectors[{k}]", f"{vector!r} needs {section}.enabled: true")
     for name, spec in settings["models"].items():
         if spec["model"] not in MODELS:
             raise ConfigError(f"recognizer.models.{name}.model", f"unknown model {spec['model']!r}; use {sorted(MODELS)}")

@@ -174,6 +174,17 @@ properties:
       n_triples: {type: integer, minimum: 10, default: 5000, description: Random point triples per object (three lines each).}
       grid: {type: integer, minimum: 4, maximum: 128, default: 16, description: Voxels a side (coarser for sparse clouds).}
       bins: {type: integer, minimum: 2, maximum: 256, default: 16, description: Bins of each of the ten histograms.}
+  views:
+    type: object
+    additionalProperties: false
+    description: >-
+      Beyond the dissertation: occupancy and depth images of the cloud on its three principal
+      planes, the attributes of the view_polynomial vector (cloudsig.features.views). Off in
+      the study.
+    default: {enabled: false, grid: 8}
+    properties:
+      enabled: {type: boolean, default: false, description: Compute the views for every object.}
+      grid: {type: integer, minimum: 1, maximum: 64, default: 8, description: Cells a side of each image (6 grid^2 attributes).}
   recognizer:
     type: object
     additionalProperties: false

@@ -202,7 +202,9 @@ class BeyondVector:
 
 #: The vectors beyond the text. ``histogram_polynomial``: the ten shape distributions' own
 #: histograms instead of their fitted curves; ``ensemble_polynomial``: the ESF-style shape
-#: functions split by the surface (:mod:`cloudsig.features.shape_functions`). Any vectors joined
+#: functions split by the surface (:mod:`cloudsig.features.shape_functions`); ``view_polynomial``:
+#: the occupancy and depth images on the principal planes (:mod:`cloudsig.features.views`),
+#: in place of histograms. Any vectors joined
 #: by ``+`` (``fourier_polynomial+ensemble_polynomial``) are a candidate too: their attributes
 #: in order, each name once.
 BEYOND_VECTORS: dict[str, BeyondVector] = {
@@ -211,6 +213,7 @@ BEYOND_VECTORS: dict[str, BeyondVector] = {
         BeyondVector("histogram_polynomial", "Histogram–Polynomial (beyond the text)", "HP", "descriptors"),
         BeyondVector("ensemble_polynomial", "Ensemble-of-shape-functions–Polynomial (beyond the text)", "EP",
                      "shape_functions"),
+        BeyondVector("view_polynomial", "Views–Polynomial (beyond the text)", "VP", "views"),
     )
 }
 

@@ -43,7 +43,7 @@ FEATURE_SECTIONS = ("normalization", "size_classes", "descriptors", "fits", "sym
 
 #: Sections beyond the dissertation, part of the feature parameters only when enabled (so a run
 #: without them makes the same documents as before they existed).
-OPTIONAL_FEATURE_SECTIONS = ("shape_functions",)
+OPTIONAL_FEATURE_SECTIONS = ("shape_functions", "views")
 
 
 def feature_params(config: Mapping[str, Any]) -> dict[str, Any]:
@@ -198,7 +198,8 @@ def extract_features(
     ``descriptors`` (per descriptor: sampling_rate, bins), ``fits`` (order, poly_degree and
     optionally style, :func:`fit_style`) and ``symmetry`` (sphere_fraction, rotation_deg, n_rotations), and beyond the dissertation, when
     present, ``shape_functions`` (n_triples, grid, bins:
-    :mod:`cloudsig.features.shape_functions`). ``points`` are in metres.
+    :mod:`cloudsig.features.shape_functions`) and ``views`` (grid: :mod:`cloudsig.features.views`).
+    ``points`` are in metres.
     """
     from cloudsig.features.fitting import fit_poly_surface
     from cloudsig.features.symmetry import degree_of_symmetry
@@ -265,6 +266,12 @@ def extract_features(
             normalized, params["shape_functions"], object_seed, float(norm["cube_side"]), digits,
         )
         timings["shape_functions"] = time.perf_counter() - t0
+    if "views" in params:  # beyond the dissertation: where the mass lies, on the principal planes
+        from cloudsig.features.views import view_document
+
+        t0 = time.perf_counter()
+        extra["views"] = view_document(normalized, params["views"], digits)
+        timings["views"] = time.perf_counter() - t0
     return {
         "n_points": int(len(points)),
         "bounding_box_mm": (np.asarray(bbox_m) * 1000.0).tolist(),

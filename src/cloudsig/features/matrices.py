@@ -52,11 +52,16 @@ def _beyond_histograms(features: Mapping[str, Any], vector: str) -> list[tuple[s
     if BEYOND_VECTORS[vector].histograms == "descriptors":
         return [(f"{d}.hist.{k}", float(p)) for d in DESCRIPTORS
                 for k, p in enumerate(features["descriptors"][d]["histogram"]["probabilities"])]
-    shape = features.get("shape_functions")
-    if shape is None:
-        raise CloudsigError("the feature documents hold no shape functions: set shape_functions.enabled "
+    section = BEYOND_VECTORS[vector].histograms
+    stored = features.get(section)
+    if stored is None:
+        raise CloudsigError(f"the feature documents hold no {section.replace('_', ' ')}: set {section}.enabled "
                             f"to true to build {vector}")
-    return [(f"esf.{name}.{k}", _number(v)) for name, values in shape["histograms"].items()
+    if section == "views":
+        from cloudsig.features.views import view_names
+
+        return list(zip(view_names(int(stored["params"]["grid"])), map(_number, stored["values"]), strict=True))
+    return [(f"esf.{name}.{k}", _number(v)) for name, values in stored["histograms"].items()
             for k, v in enumerate(values)]
 
 
