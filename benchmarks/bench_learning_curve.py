@@ -47,6 +47,7 @@ def main() -> None:
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (its features/), with a test split")
     parser.add_argument("--config", action="append", default=[], help="an overlay, e.g. configs/best.yaml")
     parser.add_argument("--sizes", type=int, nargs="+", default=[5, 10, 20, 60, 0])
+    parser.add_argument("--views", type=int, default=None, help="add the views (this grid) from the run's clouds")
     parser.add_argument("--study-model", default="bagging_tree")
     parser.add_argument("--study-vector", default="fourier_polynomial")
     parser.add_argument("--forest", type=int, default=500, help="trees of the raw-histogram forest")
@@ -60,7 +61,7 @@ def main() -> None:
     vectors = list(dict.fromkeys([*settings["vectors"], args.study_vector, "histogram_polynomial"]))
     points = []
     for size in args.sizes:
-        ids, matrices, columns, _ = recognizer_matrices(documents(args.results, size or None), vectors, "skip")
+        ids, matrices, columns, _ = recognizer_matrices(documents(args.results, size or None, args.views), vectors, "skip")
         labels = ids["label"].to_numpy().astype(str)
         train = training_mask(ids["split"])
         rows, test = np.flatnonzero(train), np.flatnonzero(~train)

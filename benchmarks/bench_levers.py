@@ -44,6 +44,7 @@ def main() -> None:
     parser.add_argument("--config", action="append", default=[], help="an overlay, e.g. configs/best.yaml")
     parser.add_argument("--vectors", nargs="+", default=["fourier_polynomial", "histogram_polynomial"])
     parser.add_argument("--per-class", type=int, default=None, help="training objects kept a class")
+    parser.add_argument("--views", type=int, default=None, help="add the views (this grid) from the run's clouds")
     parser.add_argument("--folds", type=int, default=5)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("-o", "--output", type=Path, default=None)
@@ -51,7 +52,7 @@ def main() -> None:
     config = merged_config(args.config)
     settings = {**config["recognizer"], "vectors": args.vectors}
     hyperparameters = config["learning"]["hyperparameters"]
-    ids, matrices, _, _ = recognizer_matrices(documents(args.results, args.per_class), args.vectors, "skip")
+    ids, matrices, _, _ = recognizer_matrices(documents(args.results, args.per_class, args.views), args.vectors, "skip")
     labels = ids["label"].to_numpy().astype(str)
     rows = np.flatnonzero(training_mask(ids["split"]))
     n_classes = len(set(labels[rows]))

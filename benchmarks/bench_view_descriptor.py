@@ -2,8 +2,9 @@
 
 Computes the occupancy and depth images along the principal axes
 (:func:`cloudsig.features.views.view_images`) from a finished run's clouds
-(``results/clouds/<object>.ply``), then cross-validates on the training rows (every model on
-the same folds) ``--models`` on Fourier–Polynomial, on the views alone and on the two joined,
+(``results/clouds/<object>.ply``) as the feature stage would store them, then cross-validates
+on the training rows (every model on the same folds) ``--models`` on Fourier–Polynomial (FP),
+on View–Polynomial (VP: size class, symmetry, the images, Poly(5,5)) and on the two joined,
 each against FP by the corrected resampled t-test; with a test split, each is also fitted on
 the training rows and tested once on the test rows, against FP by McNemar's exact test.
 
@@ -31,8 +32,6 @@ MODELS = {"forest_500": ("forest", {"forest": {"n_estimators": 500}}),
 def main() -> None:
     from recognizer_bench import documents, merged_config
 
-    from cloudsig.data.io.ply import read_ply_points
-    from cloudsig.features.views import view_images
     from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest, mcnemar_test
     from cloudsig.learning.metrics.uncertainty import test_train_ratio
     from cloudsig.learning.model_selection.selection import Candidate, _cross_validate, corrected_standard_error
@@ -49,13 +48,12 @@ def main() -> None:
     parser.add_argument("-o", "--output", type=Path, default=None)
     args = parser.parse_args()
     config = merged_config([])
-    ids, matrices, _, _ = recognizer_matrices(documents(args.results, args.per_class), ["fourier_polynomial"], "skip")
     start = time.perf_counter()
-    views = np.stack([view_images(read_ply_points(args.results / "clouds" / f"{o}.ply"), args.grid)
-                      for o in ids["object_id"]])
+    vectors = {"FP": "fourier_polynomial", "VP": "view_polynomial", "FP+VP": "fourier_polynomial+view_polynomial"}
+    ids, built, _, _ = recognizer_matrices(documents(args.results, args.per_class, args.grid), list(vectors.values()),
+                                           "skip")
     view_seconds = time.perf_counter() - start
-    matrices = {"FP": matrices["fourier_polynomial"], "views": views,
-                "FP+views": np.hstack([matrices["fourier_polynomial"], views])}
+    matrices = {short: built[name] for short, name in vectors.items()}
     labels = ids["label"].to_numpy().astype(str)
     train = training_mask(ids["split"])
     rows, test = np.flatnonzero(train), np.flatnonzero(~train)
@@ -66,7 +64,7 @@ def main() -> None:
     report = {"rows": int(len(rows)), "test_rows": int(len(test)), "grid": args.grid, "view_seconds": view_seconds,
               "cv_seconds": time.perf_counter() - start, "load_before": load, "results": []}
     scores = {c.name: s for c, s in zip(candidates, result.accuracies, strict=True)}
-    print(f"{len(rows)} training rows, {len(test)} test rows; the views of {len(ids)} clouds in {view_seconds:.0f} s; "
+    print(f"{len(rows)} training rows, {len(test)} test rows; {len(ids)} documents with their views in {view_seconds:.0f} s; "
           f"{args.folds}-fold CV (load {load:.1f})")
     print("| model | vector | CV accuracy ± SE | vs FP (95 % interval), p | test | vs FP on test (McNemar p) |")
     print("|---|---|---|---|---|---|")

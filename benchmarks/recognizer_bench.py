@@ -36,23 +36,33 @@ def merged_config(overlays: list[str]) -> dict:
     return config
 
 
-def documents(results: Path, per_class: int | None) -> list[dict]:
+def documents(results: Path, per_class: int | None, views: int | None = None) -> list[dict]:
     """The run's feature documents (excluded objects left out); with ``per_class`` the first
-    ``per_class`` training objects of each class by id, and every test object."""
+    ``per_class`` training objects of each class by id, and every test object. With ``views``
+    (a grid) each document gains the ``views`` section the feature stage would store with
+    ``views.enabled`` (:func:`cloudsig.features.views.view_document`), from the run's cloud."""
     from cloudsig.features.extraction import read_feature_document
 
     docs = [d for d in (read_feature_document(p) for p in sorted((results / "features").glob("*.json")))
             if "excluded" not in d]
-    if per_class is None:
-        return docs
-    kept, counts = [], {}
-    for doc in sorted(docs, key=lambda d: d["object_id"]):
-        if doc.get("split") == "test":
-            kept.append(doc)
-        elif counts.get(doc["label"], 0) < per_class:
-            counts[doc["label"]] = counts.get(doc["label"], 0) + 1
-            kept.append(doc)
-    return kept
+    if per_class is not None:
+        kept, counts = [], {}
+        for doc in sorted(docs, key=lambda d: d["object_id"]):
+            if doc.get("split") == "test":
+                kept.append(doc)
+            elif counts.get(doc["label"], 0) < per_class:
+                counts[doc["label"]] = counts.get(doc["label"], 0) + 1
+                kept.append(doc)
+        docs = kept
+    if views is not None:
+        from cloudsig.data.io.ply import read_ply_points
+        from cloudsig.features.extraction import stored_digits
+        from cloudsig.features.views import view_document
+
+        for doc in docs:
+            points = read_ply_points(results / "clouds" / f"{doc['object_id']}.ply")
+            doc["features"]["views"] = view_document(points, {"grid": views}, stored_digits(doc["parameters"]))
+    return docs
 
 
 def main() -> None:
@@ -62,6 +72,7 @@ def main() -> None:
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (its features/)")
     parser.add_argument("--config", action="append", default=[], help="an overlay, e.g. configs/best.yaml")
     parser.add_argument("--per-class", type=int, default=None, help="training objects kept a class")
+    parser.add_argument("--views", type=int, default=None, help="add the views (this grid) from the run's clouds")
     parser.add_argument("--jobs", type=int, default=None, help="worker processes (default recognizer.threads)")
     parser.add_argument("-o", "--output", type=Path, default=None, help="write the report here as JSON")
     parser.add_argument("--model", type=Path, default=None, help="save the recognizer here (.skops)")
@@ -71,7 +82,7 @@ def main() -> None:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     config = merged_config(args.config)
     settings = config["recognizer"]
-    docs = documents(args.results, args.per_class)
+    docs = documents(args.results, args.per_class, args.views)
     load_before = os.getloadavg()
     start = time.perf_counter()
     estimator, metadata, report = train_recognizer(docs, settings, config["learning"]["hyperparameters"],
