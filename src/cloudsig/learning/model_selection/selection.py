@@ -357,6 +357,9 @@ def select(
         Worker processes for the folds (the choice does not depend on it).
     label : str
         The job its progress lines name (``"<label> round 1/3: fit 4/60 done ..."``).
+    min_members, warm_start, vote
+        Halving on the ensemble's size where rows are too few, growing the survivors instead
+        of refitting them, and the finalists' soft vote as one more finalist (above).
     """
     if not candidates:
         raise ValueError("no candidate to choose from")
@@ -434,6 +437,8 @@ def _final_choice(matrices: Mapping[str, NDArray], labels: NDArray, subset: NDAr
                    "difference_ci": [test.ci_low, test.ci_high],
                    "test": "corrected resampled t-test on the same folds"}
         out_of_fold[summary["candidate"]] = proba
+        LOG.info("soft vote of the %d finalists: %.4f, %+.4f against the best of them (p %.3f)", len(alive),
+                 float(np.mean(accuracies)), test.mean_difference, test.p_value)
         scores.append(accuracies)
         attributes.append(sum(int(matrices[v].shape[1]) for v in dict.fromkeys(c.vector for c in alive)))
         sizes.append(sum(sizes))
