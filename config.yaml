@@ -131,7 +131,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
     factor: 3
     finalists: 3          # candidates of the last round, on every row; the one-SE rule picks among them
     min_rows_per_class: 10   # the first round has at least this many rows a class
-    min_members: 10       # rows too few to halve: halve on the ensemble's size instead, from this many members (null: one round)
+    min_members: 10       # halve on the ensemble's size too: early rounds score 1/factor of each one's members a round to come, at least this many (null: rows alone)
     warm_start: true      # grow the survivors' ensembles instead of refitting them (same scores and choice; false only to measure it)
   threads: 2              # worker processes for the folds (the choice does not depend on them)
   soft_vote: true         # the finalists' soft vote (temperature-scaled probabilities averaged) is one more finalist, chosen by the same rule

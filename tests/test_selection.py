@@ -95,6 +95,11 @@ def test_the_choice_finds_the_informative_vector():
     chosen = select(matrices, ids["label"], candidates, folds=3, min_rows=30, finalists=1, factor=2, seed=3)
     assert chosen.chosen == "forest_10@signal"
     assert chosen.rounds[-1]["rows"] == len(ids)
+    both = select(matrices, ids["label"], [*candidates, Candidate("forest_40@noise", "noise", "forest",
+                                                                  FOREST_40["hyperparameters"])],
+                  folds=3, min_rows=30, finalists=1, factor=2, seed=3, min_members=2)
+    assert [(r["rows"], r.get("size_divisor")) for r in both.rounds] == [(30, 4), (60, 2), (120, None)]
+    assert both.chosen == "forest_10@signal"
 
 
 def test_nothing_outside_the_training_rows_changes_the_choice_or_its_estimate():
@@ -146,14 +151,31 @@ def test_the_test_report_gives_overall_and_mean_per_class_accuracy():
 
 
 def test_the_member_schedule_by_hand():
-    from cloudsig.learning.model_selection.selection import member_schedule
+    from cloudsig.learning.model_selection.selection import combined_schedule, member_schedule
 
-    # 16 candidates of up to 100 members, factor 3, 3 finalists: 16 at 10, 6 at 30, 3 at their own size
-    assert member_schedule(100, 16, 3, 3, 10) == [10, 30, 0]
-    assert member_schedule(100, 3, 3, 3, 10) == [0]  # nothing to halve
-    assert member_schedule(10, 16, 3, 3, 10) == [0]  # already as small as the first round
+    # 16 candidates, factor 3, 3 finalists: 16 -> 6 -> 3, so a ninth, a third, then the own size
+    assert member_schedule(16, 3, 3) == [9, 3, 1]
+    assert member_schedule(3, 3, 3) == [1]  # nothing to cut
+    assert member_schedule(20, 2, 2) == [16, 8, 4, 2, 1]  # 20 -> 10 -> 5 -> 3 -> 2
     with pytest.raises(ValueError):
-        member_schedule(100, 16, 1, 3, 10)
+        member_schedule(16, 1, 3)
+    # the rows grow first, the size last; few rows: the size alone; no size halving: the rows alone
+    assert combined_schedule([127, 380], [9, 3, 1]) == [(127, 9), (380, 3), (380, 1)]
+    assert combined_schedule([300], [9, 3, 1]) == [(300, 9), (300, 3), (300, 1)]
+    assert combined_schedule([443, 1330, 3991, 9000], [3, 1]) == [(443, 3), (1330, 3), (3991, 3), (9000, 1)]
+    assert combined_schedule([443, 1330], None) == [(443, 1), (1330, 1)]
+
+
+def test_a_share_of_the_size_is_the_same_share_for_every_candidate():
+    from cloudsig.learning.model_selection.selection import with_share
+
+    forest = Candidate("f", "v", "forest", {"forest": {"n_estimators": 500}})
+    boosting = Candidate("g", "v", "gradient_boosting", {"gradient_boosting": {"max_iter": 300}})
+    assert with_share(forest, 9, 10).hyperparameters["forest"]["n_estimators"] == 56
+    assert with_share(boosting, 9, 10).hyperparameters["gradient_boosting"]["max_iter"] == 34
+    assert with_share(Candidate("b", "v", "bagging_tree", {"bagging": {"n_estimators": 30}}), 9, 10) \
+        .hyperparameters["bagging"]["n_estimators"] == 10  # never below min_members
+    assert with_share(forest, 1, 10) == forest and with_share(Candidate("t", "v", "tree"), 9, 10).model == "tree"
 
 
 def test_with_members_shrinks_only_the_ensembles_size():
@@ -171,14 +193,14 @@ def test_with_members_shrinks_only_the_ensembles_size():
 
 def test_few_rows_are_halved_on_the_ensembles_size_and_keep_the_known_order():
     """Six candidates on 60 rows (too few to halve the rows): the signal's forests are best and
-    the noise's worst whatever their size, so the first round at 4 members must keep the
+    the noise's worst whatever their size, so the first round at half their size must keep the
     signal's three and the one-SE rule must take its smallest forest."""
     ids, matrices = blobs(n_per_class=20)
     candidates = [Candidate(f"forest_{n}@{v}", v, "forest", {"forest": {"n_estimators": n}})
                   for v in ("noise", "signal") for n in (12, 24, 36)]
     chosen = select(matrices, ids["label"], candidates, folds=3, min_rows=1000, finalists=3, factor=2, seed=4,
                     min_members=4)
-    assert [r.get("members") for r in chosen.rounds] == [4, None]
+    assert [r.get("size_divisor") for r in chosen.rounds] == [2, None]
     assert all(r["rows"] == 60 for r in chosen.rounds)
     assert len(chosen.rounds[0]["scores"]) == 6
     assert sorted(chosen.rounds[1]["scores"]) == ["forest_12@signal", "forest_24@signal", "forest_36@signal"]
@@ -233,5 +255,5 @@ def test_growing_the_survivors_gives_the_rounds_and_choice_of_refitting_them():
     options = dict(folds=3, min_rows=1000, finalists=2, factor=2, seed=4, min_members=3)
     grown = select(matrices, ids["label"], candidates, warm_start=True, **options)
     refitted = select(matrices, ids["label"], candidates, warm_start=False, **options)
-    assert [r.get("members") for r in grown.rounds] == [3, 6, None]
+    assert [r.get("size_divisor") for r in grown.rounds] == [4, 2, None]
     assert grown.to_dict() == refitted.to_dict()

@@ -232,7 +232,7 @@ properties:
             type: [integer, "null"]
             minimum: 1
             default: 10
-            description: Where the training rows are too few to halve, halve on the ensemble's size instead, starting with this many members (trees, bag members, boosting rounds); null keeps one round.
+            description: Halve on the ensemble's size as well as the rows - each early round scores every ensemble with 1/factor of its own members per round still to come, at least this many (trees, bag members, boosting rounds), the rows growing first and the size last; null halves on the rows alone.
           warm_start:
             type: boolean
             default: true

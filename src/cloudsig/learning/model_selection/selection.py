@@ -7,8 +7,9 @@ the folds that chose it is biased upwards. This module keeps the two apart:
 - :func:`select` chooses among :class:`Candidate` s (a vector and a model) on a set of rows by
   successive halving (Jamieson and Talwalkar 2016; the idea of scikit-learn's
   ``HalvingGridSearchCV``): every candidate is cross-validated on a small stratified share of
-  the rows, the best ``1 / factor`` go on to ``factor`` times more rows, and so on until the
-  finalists are cross-validated on every row. Among the finalists the one-standard-error rule
+  the rows and a share of its ensemble's members, the best ``1 / factor`` go on to ``factor``
+  times more rows (then members), and so on until the finalists are cross-validated on every
+  row at their own size; the survivors' ensembles grow by warm start. Among the finalists the one-standard-error rule
   (:func:`cloudsig.learning.metrics.uncertainty.one_standard_error_choice`) takes the simplest whose
   mean accuracy is within one standard error of the best: fewest trees, then fewest attributes.
 - :func:`nested_estimate` runs that whole selection again inside each fold of an outer
@@ -41,11 +42,13 @@ __all__ = [
     "corrected_standard_error",
     "fold_count",
     "halving_schedule",
+    "combined_schedule",
     "member_schedule",
     "nested_estimate",
     "select",
     "stratified_order",
     "with_members",
+    "with_share",
 ]
 
 
@@ -122,8 +125,7 @@ def _size_key(candidate: Candidate) -> tuple[str, str] | None:
 
 def with_members(candidate: Candidate, members: int, hyperparameters: Mapping[str, Any] | None = None) -> Candidate:
     """``candidate`` with at most ``members`` ensemble members (trees of a forest, members of a
-    bag, rounds of boosting), the same candidate otherwise; a single tree or network as it is.
-    The cheap stand-in a first halving round scores when the rows are too few to halve."""
+    bag, rounds of boosting), the same candidate otherwise; a single tree or network as it is."""
     from cloudsig.learning.models import resolve_hyperparameters
 
     key = _size_key(candidate)
@@ -136,19 +138,43 @@ def with_members(candidate: Candidate, members: int, hyperparameters: Mapping[st
     return Candidate(candidate.name, candidate.vector, candidate.model, own)
 
 
-def member_schedule(largest: int, n_candidates: int, factor: int, finalists: int, smallest: int) -> list[int]:
-    """Ensemble members per round of successive halving on the ensemble's size: ``smallest``
-    members in the first round, ``factor`` times more each round, the last round the
-    candidates' own size (``largest``, marked by 0). Rounds are added while the candidates can
-    still be cut to ``finalists``; one round (0) when there is nothing to halve."""
-    if factor < 2 or finalists < 1 or smallest < 1:
-        raise ValueError("factor must be >= 2, finalists and smallest >= 1")
-    sizes, survivors, members = [], n_candidates, int(smallest)
-    while survivors > finalists and members < largest:
-        sizes.append(members)
+def with_share(candidate: Candidate, divisor: int, min_members: int,
+               hyperparameters: Mapping[str, Any] | None = None) -> Candidate:
+    """``candidate`` with ``1 / divisor`` of its own ensemble size (rounded up, at least
+    ``min_members``): the cheap stand-in an early round of halving on the ensemble's size
+    scores. Every candidate gets the same share of its own budget, so a slow learner (300
+    boosting rounds at a small learning rate) is not judged on 10 rounds beside a 10-tree forest."""
+    key = _size_key(candidate)
+    if key is None or divisor <= 1:
+        return candidate
+    own = candidate_size(candidate, 2, hyperparameters)
+    return with_members(candidate, max(int(min_members), math.ceil(own / int(divisor))), hyperparameters)
+
+
+def member_schedule(n_candidates: int, factor: int, finalists: int) -> list[int]:
+    """The divisor of every candidate's ensemble size in each round of halving on the size:
+    ``factor`` times less than the next round's, the last round 1 (their own size). There are
+    as many rounds as cuts by ``factor`` take the candidates down to ``finalists``, plus the last;
+    ``[1]`` when there is nothing to cut."""
+    if factor < 2 or finalists < 1:
+        raise ValueError("factor must be >= 2, finalists >= 1")
+    cuts, survivors = 0, n_candidates
+    while survivors > finalists:
         survivors = max(finalists, math.ceil(survivors / factor))
-        members *= factor
-    return sizes + [0]
+        cuts += 1
+    return [factor ** (cuts - r) for r in range(cuts + 1)]
+
+
+def combined_schedule(rows: Sequence[int], divisors: Sequence[int] | None) -> list[tuple[int, int]]:
+    """The rounds of halving on two resources, as (rows, size divisor) pairs: the rows grow
+    first (:func:`halving_schedule`), the ensembles' size last (:func:`member_schedule`), both
+    reaching every row and the candidates' own size in the last round. Without ``divisors``,
+    the rows alone at the candidates' own size."""
+    if not divisors:
+        return [(int(n), 1) for n in rows]
+    total = max(len(rows), len(divisors))
+    return [(int(rows[min(t, len(rows) - 1)]), int(divisors[max(0, t - (total - len(divisors)))]))
+            for t in range(total)]
 
 
 def fold_count(n_rows: int, folds_small: int, folds_large: int, large_from_rows: int) -> int:
@@ -327,11 +353,12 @@ def select(
     """Choose a candidate on ``rows`` (default every row) by successive halving and the
     one-standard-error rule (module docstring).
 
-    Where the rows are too few to halve (one round of rows), and ``min_members`` is set, the
-    candidates are halved on their ensemble's size instead (:func:`member_schedule`): every
-    candidate is scored with ``min_members`` members on every row, the best ``1/factor`` go on
-    with ``factor`` times more, and the finalists are scored at their own size, on the same
-    folds. The one-standard-error rule then chooses among the finalists as ever. With
+    With ``min_members`` set the candidates are halved on their ensemble's size too
+    (:func:`member_schedule`, :func:`combined_schedule`): the early rounds score each ensemble
+    with ``1/factor`` of its members per round still to come (at least ``min_members``), while
+    the rows grow first, so that the last round scores the finalists at their own size on every
+    row. Where the rows are too few to halve, every round has every row and the size alone
+    grows. The one-standard-error rule then chooses among the finalists as ever. With
     ``warm_start`` each survivor's fold ensembles grow from the previous round's instead of
     being refitted; the scores, and so the choice, are the same either way (:func:`_fold_fit`).
     With ``vote`` the finalists' soft vote is one more finalist, scored on the same folds from
@@ -367,15 +394,14 @@ def select(
     rows = np.arange(len(labels)) if rows is None else np.asarray(rows, dtype=np.int64)
     order = rows[stratified_order(labels[rows], seed)]
     alive = list(candidates)
-    schedule = [(n, 0) for n in halving_schedule(len(rows), len(alive), factor, min_rows, finalists)]
-    if len(schedule) == 1 and min_members is not None:
-        largest = max(candidate_size(c, 2, hyperparameters) for c in alive)
-        schedule = [(len(rows), m) for m in member_schedule(largest, len(alive), factor, finalists, min_members)]
+    row_rounds = halving_schedule(len(rows), len(alive), factor, min_rows, finalists)
+    divisors = None if min_members is None else member_schedule(len(alive), factor, finalists)
+    schedule = combined_schedule(row_rounds, divisors)
     rounds: list[dict[str, Any]] = []
     grown: dict[tuple[str, int], Any] = {}
-    for number, (n_rows, members) in enumerate(schedule):
+    for number, (n_rows, divisor) in enumerate(schedule):
         subset = np.sort(order[:n_rows])
-        scored = [with_members(c, members, hyperparameters) for c in alive] if members else alive
+        scored = [with_share(c, divisor, min_members or 1, hyperparameters) for c in alive]
         last = number == len(schedule) - 1
         same_rows_next = not last and schedule[number + 1][0] == n_rows
         result = _cross_validate(matrices, labels, subset, scored, folds, seed, hyperparameters, jobs,
@@ -384,8 +410,8 @@ def select(
         grown, means = result.fitted, [float(np.mean(s)) for s in result.accuracies]
         best = int(np.argmax(means))
         LOG.info("round %d of %d: %d candidates on %d rows%s; best %s %.4f", number + 1, len(schedule), len(alive),
-                 n_rows, f" with at most {members} members" if members else "", alive[best].name, means[best])
-        rounds.append({"rows": int(n_rows), **({"members": int(members)} if members else {}),
+                 n_rows, f" with 1/{divisor} of their members" if divisor > 1 else "", alive[best].name, means[best])
+        rounds.append({"rows": int(n_rows), **({"size_divisor": int(divisor)} if divisor > 1 else {}),
                        "scores": {c.name: m for c, m in zip(alive, means, strict=True)}})
         if last:
             return _final_choice(matrices, labels, subset, alive, result, rounds, hyperparameters, vote)
