@@ -2,9 +2,9 @@
 
 Runs :func:`cloudsig.learning.model_selection.selection.select` (the choice alone, not the
 nested estimate) on a finished run's feature documents with ``config.yaml``'s recognizer
-catalog (overlays with ``--config``), once with ``min_members`` unset (one round where the
-rows are too few to halve) and once with each ``--members`` value, and prints the time, the
-rounds and the choice of each, with the machine's load.
+catalog (overlays with ``--config``), once with each ``--members`` value (``none``: halving on
+the rows alone, one round where they are too few to halve), and prints the time, the rounds and
+the choice of each, with the machine's load.
 
     .venv/bin/python benchmarks/bench_halving.py RUN/results --members 10 -o halving.json
 """
@@ -36,7 +36,8 @@ def main() -> None:
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (its features/)")
     parser.add_argument("--config", action="append", default=[], help="an overlay, e.g. configs/best.yaml")
     parser.add_argument("--per-class", type=int, default=None, help="training objects kept a class")
-    parser.add_argument("--members", type=int, nargs="+", default=[10], help="min_members values to try")
+    parser.add_argument("--members", nargs="+", default=["none", "10"],
+                        help="min_members values to try, in order ('none': the rows alone)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("-o", "--output", type=Path, default=None)
     args = parser.parse_args()
@@ -49,7 +50,7 @@ def main() -> None:
     candidates, _ = candidates_of(settings, len(rows) / n_classes)
     options = _selection_settings(settings, len(rows), n_classes)
     runs = []
-    for members in [None, *args.members]:
+    for members in [None if m == "none" else int(m) for m in args.members]:
         load = os.getloadavg()[0]
         start = time.perf_counter()
         chosen = select(matrices, labels, candidates, rows=rows, seed=int(config["seed"]),
