@@ -19,6 +19,9 @@ descriptors:
 # - beyond the text, the ESF-style shape functions split by the surface, for the
 #   ensemble_polynomial vector that the recognizer may choose (docs/deviations.md):
 shape_functions: {enabled: true, n_triples: 5000, grid: 16, bins: 16}
+# - beyond the text, occupancy and depth images on the principal planes, for the view_polynomial
+#   vector (docs/deviations.md; +6.5 points for a forest on ModelNet10's test split, docs/benchmarks.md):
+views: {enabled: true, grid: 8}
 # - the recognizer (results/recognizer/recognizer.skops): chosen for the data at hand
 #   (recognizer.choice: auto) among the vectors below, each with config.yaml's candidate models
 #   (500-tree forest; gradient boosting, 300 rounds, from 15 training objects a class; bagged and
@@ -27,11 +30,11 @@ shape_functions: {enabled: true, n_triples: 5000, grid: 16, bins: 16}
 #   the choice and the runner-up (docs/benchmarks.md, "The recognizer chosen for the data").
 recognizer:
   choice: auto
-  vectors:                # the ESF-style vector beyond the text alone and joined to each study vector
+  vectors:                # the views beyond the text, alone and joined to FP and to the ESF-style vector; FP itself
     - fourier_polynomial
-    - ensemble_polynomial
-    - fourier_polynomial+ensemble_polynomial
-    - gaussian_sinusoid_polynomial+ensemble_polynomial
+    - view_polynomial
+    - fourier_polynomial+view_polynomial
+    - ensemble_polynomial+view_polynomial
 # - the study's path (results/models/, the summary) runs gradient-boosted trees with 300 rounds
 #   on both study vectors, the previous fixed recognizer (86.2 % on ModelNet10's test split):
 learning:

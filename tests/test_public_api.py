@@ -51,7 +51,8 @@ def test_the_readme_example_runs_as_written(small_workflow_run, tmp_path):
     lines = run.stdout.splitlines()
     assert len(lines) == 3
     vector, model_name, accuracy = lines[0].split()
-    assert vector in ("fourier_polynomial", "ensemble_polynomial") and model_name in ("forest", "tree")
+    candidates = ("fourier_polynomial", "ensemble_polynomial", "view_polynomial")
+    assert set(vector.split("+")) <= set(candidates) and model_name in ("forest", "tree", "soft_vote")
     assert 0.0 <= float(accuracy) <= 1.0
     assert "'ok': True" in lines[1] and "'predicted':" in lines[1]
 

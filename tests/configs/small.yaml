@@ -36,9 +36,10 @@ evaluation:
   protocol: cv
   cv: {folds: 4, repeats: 1}
 shape_functions: {enabled: true, n_triples: 2000, grid: 16, bins: 8}
+views: {enabled: true, grid: 4}
 recognizer:               # the recognizer stage with a small catalog (the choice is tested in test_selection)
   choice: auto
-  vectors: [fourier_polynomial, ensemble_polynomial]
+  vectors: [fourier_polynomial, ensemble_polynomial, view_polynomial]
   models:
     forest_20: {model: forest, hyperparameters: {forest: {n_estimators: 20}}}
     tree: {model: tree}
