@@ -9,7 +9,8 @@ fitted on them; the study's best run (``--study-model`` on ``--study-vector`` wi
 ``config.yaml``'s hyperparameters, the dissertation's sizes) and the forest on the raw histograms
 (``--forest`` on ``histogram_polynomial``) are fitted on the same rows. Each is tested once on
 every test object: accuracy with its 95 % interval, the mean per-class accuracy, and McNemar's
-exact test of the recognizer against each on the same objects.
+exact test of the recognizer against each on the same objects; the recognizer's calibration
+(fitted on the choice's out-of-fold probabilities) gives its expected calibration error there.
 
     .venv/bin/python benchmarks/bench_learning_curve.py RUN/results --sizes 5 10 20 60 0 -o curve.json
 """
@@ -35,9 +36,12 @@ def main() -> None:
     from cloudsig.learning.model_selection.selection import select
     from cloudsig.learning.models import build_model
     from cloudsig.recognizer.training import (
+        _confidence,
+        _confidence_settings,
         _final_estimator,
         _selection_settings,
         candidates_of,
+        confidence_on_test_rows,
         holdout_report,
         recognizer_matrices,
         training_mask,
@@ -73,8 +77,12 @@ def main() -> None:
                         jobs=args.jobs, label=f"curve {size or 'all'}", **options)
         final = _final_estimator(chosen, {c.name: c for c in candidates}, matrices, columns, hyperparameters, seed,
                                  n_classes)
-        recognizer = final.estimator.fit(final.matrix[rows], labels[rows]).predict(final.matrix[test])
+        fitted = final.estimator.fit(final.matrix[rows], labels[rows])
+        recognizer = fitted.predict(final.matrix[test])
         seconds = time.perf_counter() - start
+        confidence = _confidence(chosen.out_of_fold[chosen.chosen], labels[rows], seed, settings, chosen.folds)
+        on_test = confidence_on_test_rows(fitted.predict_proba(final.matrix[test]), labels[test], fitted.classes_,
+                                          confidence, int(_confidence_settings(settings)["bins"]))
         others = {}
         for name, model, vector, hp in (
                 (f"study: {args.study_model} on {args.study_vector}", args.study_model, args.study_vector, hyperparameters),
@@ -86,7 +94,8 @@ def main() -> None:
         entry = {"per_class": size or "all", "training_rows": int(len(rows)), "test_rows": int(len(test)),
                  "chosen": chosen.chosen, "selection_seconds": seconds, "load_before": load,
                  "load_after": os.getloadavg()[0],
-                 "recognizer": holdout_report(truth, recognizer, sorted(set(labels))), "others": {}}
+                 "recognizer": holdout_report(truth, recognizer, sorted(set(labels))), "others": {},
+                 "confidence_test": {k: on_test[k] for k in ("ece_raw", "ece", "unknown_share", "accuracy_with_unknown")}}
         for name, predicted in others.items():
             versus = mcnemar_test(recognizer == truth, predicted == truth)
             entry["others"][name] = {**holdout_report(truth, predicted, sorted(set(labels))),
@@ -96,7 +105,8 @@ def main() -> None:
                          for n, o in entry["others"].items())
         print(f"{size or 'all'} a class ({len(rows)} rows): recognizer {chosen.chosen} "
               f"{entry['recognizer']['accuracy']:.3f} / per class {entry['recognizer']['mean_per_class_accuracy']:.3f} "
-              f"in {seconds:.0f} s (load {load:.1f}); {line}", flush=True)
+              f"in {seconds:.0f} s (load {load:.1f}), test ECE {on_test['ece_raw']:.3f} -> {on_test['ece']:.3f}; {line}",
+              flush=True)
     if args.output:
         args.output.write_text(json.dumps({"points": points}, indent=1, default=float) + "\n", encoding="utf-8")
 
