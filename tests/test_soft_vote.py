@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cloudsig.learning.estimators.soft_vote import SoftVote, cross_fitted_vote, scaled
+from cloudsig.learning.estimators.soft_vote import SoftVote, cross_fitted_vote
+from cloudsig.learning.estimators.temperature import temperature_scaled as scaled
 from cloudsig.learning.model_selection.selection import Candidate, select, vote_vector
 
 

@@ -28,7 +28,11 @@ from cloudsig.reproduction.evidence import (
     rank_verdict,
     superiority,
 )
-from cloudsig.learning.models import MODEL_NAMES
+from cloudsig.catalog.models import STUDY_MODEL_NAMES
+
+#: The runs of the crafted results: the twelve and gradient boosting, in this order (their random
+#: draws fix every number the tests below expect; a model added to the catalog does not change them).
+CRAFTED_MODELS = (*STUDY_MODEL_NAMES, "gradient_boosting")
 from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
 
 FP, GSP = "fourier_polynomial", "gaussian_sinusoid_polynomial"
@@ -177,7 +181,7 @@ def _crafted(root: Path, noise: float) -> Path:
     the forest the worst; bagged forests are FP's best model; singleton distance is FP's strongest."""
     rng = np.random.default_rng(7)
     difficulty = rng.normal(0, 0.04, K)
-    effect = {m: 0.55 + 0.01 * i for i, m in enumerate(MODEL_NAMES)}
+    effect = {m: 0.55 + 0.01 * i for i, m in enumerate(CRAFTED_MODELS)}
     effect |= {"tree": 0.76, "mlp": 0.66, "forest": 0.58, "bagging_forest": 0.85, "boosting_tree": 0.83}
     r = root / "results"
     ids = [(f"{c}_{i:03d}", c) for c in ("car", "boot", "chair", "clip", "glass_bottle", "truck") for i in range(5)]
@@ -187,7 +191,7 @@ def _crafted(root: Path, noise: float) -> Path:
     rows = []
     for v in VECTORS:
         shift = 0.08 if v == FP else 0.0
-        for m in MODEL_NAMES:
+        for m in CRAFTED_MODELS:
             folds = np.clip(effect[m] + (shift if m == "forest" else 0.0) + difficulty + rng.normal(0, noise, K), 0, 1)
             rocs = np.clip(0.85 + 0.1 * (folds - 0.6) + rng.normal(0, noise / 4, K), 0, 1)
             extra = {"n_leaves": 50, "n_nodes": 99, "n_leaves_per_fold": [48, 52] * 5,

@@ -28,6 +28,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from cloudsig.learning.estimators.temperature import FLOOR as _FLOOR
+from cloudsig.learning.estimators.temperature import fit_temperature, log_loss, temperature_scaled
+from cloudsig.learning.estimators.temperature import normalized as _normalized
+
 __all__ = [
     "CALIBRATION_METHODS",
     "STORED_KEYS",
@@ -50,21 +54,6 @@ CALIBRATION_METHODS = ("none", "temperature", "isotonic")
 #: What a model file keeps of a :func:`confidence_report` (with ``reject``, the default answer).
 STORED_KEYS = ("calibration", "threshold", "keep_correct", "ece", "ece_raw", "unknown_share", "method_text")
 
-#: The smallest probability a log is taken of (a tree's leaf can say 0 for the true class).
-_FLOOR = 1e-6
-
-
-def _normalized(p: NDArray[np.float64]) -> NDArray[np.float64]:
-    total = p.sum(axis=1, keepdims=True)
-    return np.where(total > 0, p / np.where(total > 0, total, 1.0), 1.0 / p.shape[1])
-
-
-def log_loss(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> float:
-    """The mean negative log probability of the true class (probabilities floored at 1e-6)."""
-    picked = proba[np.arange(len(truth)), truth]
-    return float(-np.mean(np.log(np.maximum(picked, _FLOOR))))
-
-
 @dataclass(frozen=True)
 class Calibration:
     """A map from a model's class probabilities to calibrated ones.
@@ -84,9 +73,7 @@ class Calibration:
         if self.method == "none":
             return _normalized(p)
         if self.method == "temperature":
-            logits = np.log(np.maximum(p, _FLOOR)) / self.temperature
-            logits -= logits.max(axis=1, keepdims=True)
-            return _normalized(np.exp(logits))
+            return temperature_scaled(p, self.temperature)
         if self.method == "isotonic":
             mapped = np.column_stack([np.interp(p[:, j], x, y) for j, (x, y) in enumerate(self.isotonic)])
             return _normalized(mapped)
@@ -112,15 +99,9 @@ class Calibration:
 
 
 def fit_temperature_scaling(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> Calibration:
-    """The temperature (between 0.05 and 20) that minimizes the log loss of ``proba``."""
-    from scipy.optimize import minimize_scalar
-
-    def loss(log_t: float) -> float:
-        return log_loss(Calibration("temperature", float(np.exp(log_t))).apply(proba), truth)
-
-    best = minimize_scalar(loss, bounds=(np.log(0.05), np.log(20.0)), method="bounded",
-                           options={"xatol": 1e-4})
-    return Calibration("temperature", float(np.exp(best.x)))
+    """The temperature scaling (between 0.05 and 20) that minimizes the log loss of ``proba``
+    (:func:`cloudsig.learning.estimators.temperature.fit_temperature`)."""
+    return Calibration("temperature", fit_temperature(proba, truth))
 
 
 def _fit_isotonic(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> Calibration:

@@ -23,20 +23,9 @@ from numpy.typing import NDArray
 from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.utils.validation import check_is_fitted
 
-__all__ = ["SoftVote", "cross_fitted_vote", "scaled"]
+from cloudsig.learning.estimators.temperature import fit_temperature, temperature_scaled
 
-
-def scaled(proba: NDArray[np.float64], temperature: float) -> NDArray[np.float64]:
-    """Temperature-scaled probabilities (:class:`cloudsig.recognizer.confidence.Calibration`)."""
-    from cloudsig.recognizer.confidence import Calibration
-
-    return Calibration("temperature", float(temperature)).apply(proba)
-
-
-def _temperature(proba: NDArray[np.float64], truth: NDArray[np.intp]) -> float:
-    from cloudsig.recognizer.confidence import fit_temperature_scaling
-
-    return fit_temperature_scaling(proba, truth).temperature
+__all__ = ["SoftVote", "cross_fitted_vote"]
 
 
 def cross_fitted_vote(
@@ -57,10 +46,10 @@ def cross_fitted_vote(
     accuracies = []
     for train, test in folds:
         for member in probabilities:
-            vote[test] += scaled(member[test], _temperature(member[train], truth[train]))
+            vote[test] += temperature_scaled(member[test], fit_temperature(member[train], truth[train]))
         vote[test] /= len(probabilities)
         accuracies.append(float(np.mean(vote[test].argmax(axis=1) == truth[test])))
-    temperatures = [_temperature(member, truth) for member in probabilities]
+    temperatures = [fit_temperature(member, truth) for member in probabilities]
     return accuracies, vote, temperatures
 
 
@@ -108,7 +97,7 @@ class SoftVote(ClassifierMixin, BaseEstimator):
         for estimator, cols, temperature in zip(self.estimators_, self.columns, self.temperatures):
             proba = np.zeros_like(total)
             proba[:, np.searchsorted(self.classes_, estimator.classes_)] = estimator.predict_proba(X[:, list(cols)])
-            total += scaled(proba, float(temperature))
+            total += temperature_scaled(proba, float(temperature))
         return total / len(self.estimators_)
 
     def predict(self, X: Any) -> NDArray:

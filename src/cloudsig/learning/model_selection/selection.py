@@ -505,7 +505,7 @@ def _chosen_fold_accuracy(matrices: Mapping[str, NDArray], labels: NDArray, trai
                           hyperparameters: Mapping[str, Any] | None, seed: int) -> float:
     """The accuracy on ``test`` of ``chosen``'s choice fitted on ``train``: one candidate, or
     the soft vote of its members with the temperatures the choice fitted."""
-    from cloudsig.learning.estimators.soft_vote import scaled
+    from cloudsig.learning.estimators.temperature import temperature_scaled
 
     if chosen.vote is None or chosen.chosen != chosen.vote["candidate"]:
         candidate = by_name[chosen.chosen]
@@ -516,7 +516,7 @@ def _chosen_fold_accuracy(matrices: Mapping[str, NDArray], labels: NDArray, trai
         member = by_name[name]
         proba = _fold_fit(matrices[member.vector], labels, train, test, member, hyperparameters, seed,
                           classes=classes)[2]
-        total += scaled(proba, temperature)
+        total += temperature_scaled(proba, temperature)
     return float(np.mean(classes[total.argmax(axis=1)] == labels[test]))
 
 
