@@ -197,6 +197,7 @@ def out_of_fold_probabilities(X: Any, y: Any, model: str, hyperparameters: Mappi
                               folds: int = 5) -> tuple[NDArray[np.float64], NDArray[Any]]:
     """The probabilities of every row of ``X`` from a stratified ``folds``-fold CV of ``model``
     on those rows alone, columns in the order of the sorted classes (which it also returns)."""
+    from cloudsig.learning.model_selection.evaluation import class_probabilities
     from cloudsig.learning.model_selection.folds import make_folds
     from cloudsig.learning.models import build_model
 
@@ -208,8 +209,7 @@ def out_of_fold_probabilities(X: Any, y: Any, model: str, hyperparameters: Mappi
     for train, test in splits:
         fitted = build_model(model, hyperparameters, X.shape[1], len(np.unique(labels[train])), seed)
         fitted.fit(X[train], labels[train])
-        columns = np.searchsorted(classes, np.asarray(fitted.classes_).astype(str))
-        out[np.ix_(test, columns)] = fitted.predict_proba(X[test])
+        out[test] = class_probabilities(fitted, X[test], classes)
     return out, classes
 
 

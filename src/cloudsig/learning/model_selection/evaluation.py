@@ -43,6 +43,7 @@ from cloudsig.progress import Progress
 __all__ = [
     "DEFAULT_EVALUATION",
     "Folds",
+    "class_probabilities",
     "compute_base_layers",
     "evaluation_splits",
     "j48_tree_size",
@@ -91,8 +92,9 @@ def _in_class_order(proba: NDArray, proba_classes: NDArray, classes: NDArray) ->
     return out
 
 
-def _proba_full(model: Any, X: NDArray, classes: NDArray) -> NDArray[np.float64]:
-    """A fitted model's class probabilities in the column order of ``classes``."""
+def class_probabilities(model: Any, X: NDArray, classes: NDArray) -> NDArray[np.float64]:
+    """A fitted model's class probabilities in the column order of ``classes`` (zeros for
+    classes it never saw)."""
     p = np.asarray(model.predict_proba(X), dtype=np.float64)
     return _in_class_order(p, model.classes_, classes)
 
@@ -549,7 +551,7 @@ def run_model(
 
     def proba_of(model: Any, te: NDArray) -> NDArray:
         """Probabilities of rows ``te`` (columns ``classes``) from a fitted model."""
-        return _proba_full(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
+        return class_probabilities(model, X_all[te], classes) if len(te) else np.zeros((0, n_cls))
 
     def shared_fit_predict(key: tuple[int, int], tr: NDArray, te: NDArray, s: int) -> tuple[NDArray, float]:
         """The meta classifier on split ``key``'s shared base layer: probabilities, fit time."""

@@ -74,7 +74,7 @@ class Selection:
     chosen one, ``None`` with a single finalist). ``vote`` describes the soft vote: its
     members, their temperatures and its paired test against the best member.
     ``out_of_fold`` holds each finalist's out-of-fold probabilities of the last round's rows
-    ``rows`` (columns: ``classes``), which calibrate the chosen one without another CV.
+    ``rows`` (columns: their sorted classes), which calibrate the chosen one without another CV.
     """
 
     chosen: str
@@ -85,7 +85,6 @@ class Selection:
     vote: dict[str, Any] | None = None
     out_of_fold: dict[str, NDArray[np.float64]] = field(default_factory=dict, repr=False)
     rows: NDArray[np.int64] | None = field(default=None, repr=False)
-    classes: NDArray[Any] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {"chosen": self.chosen, "runner_up": self.runner_up, "folds": self.folds,
@@ -254,6 +253,7 @@ def _fold_fit(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: 
     is the one a fresh fit of the candidate's size gives (each estimator's warm start replays
     or keeps its random stream), so the scores are those of fresh fits at a fraction of the
     cost. A model without members (a tree, a network) fitted before is scored as it is."""
+    from cloudsig.learning.model_selection.evaluation import class_probabilities
     from cloudsig.learning.models import build_model
 
     hp = {**(hyperparameters or {}), **candidate.hyperparameters}
@@ -271,10 +271,7 @@ def _fold_fit(X: NDArray, y: NDArray, train: NDArray, test: NDArray, candidate: 
             estimator.set_params(warm_start=True)
         estimator.fit(X[train], y[train])
     accuracy = float(np.mean(estimator.predict(X[test]) == y[test]))
-    proba = None
-    if classes is not None:
-        proba = np.zeros((len(test), len(classes)))
-        proba[:, np.searchsorted(classes, np.asarray(estimator.classes_).astype(str))] = estimator.predict_proba(X[test])
+    proba = None if classes is None else class_probabilities(estimator, X[test], classes)
     return accuracy, estimator if keep else None, proba
 
 
@@ -385,8 +382,9 @@ def select(
     label : str
         The job its progress lines name (``"<label> round 1/3: fit 4/60 done ..."``).
     min_members, warm_start, vote
-        Halving on the ensemble's size where rows are too few, growing the survivors instead
-        of refitting them, and the finalists' soft vote as one more finalist (above).
+        Halving on the ensemble's size as well as the rows (its fewest members; None: the rows
+        alone), growing the survivors instead of refitting them, and the finalists' soft vote
+        as one more finalist (above).
     """
     if not candidates:
         raise ValueError("no candidate to choose from")
@@ -443,12 +441,11 @@ def _final_choice(matrices: Mapping[str, NDArray], labels: NDArray, subset: NDAr
     from cloudsig.learning.metrics.paired_tests import corrected_resampled_ttest
     from cloudsig.learning.metrics.uncertainty import test_train_ratio
 
-    n_classes = len(np.unique(labels[subset]))
+    classes = np.unique(labels[subset])
     scores = list(result.accuracies)
     attributes = [int(matrices[c.vector].shape[1]) for c in alive]
-    sizes = [candidate_size(c, n_classes, hyperparameters) for c in alive]
+    sizes = [candidate_size(c, len(classes), hyperparameters) for c in alive]
     names = [c.name for c in alive]
-    classes = np.unique(labels[subset])
     out_of_fold = dict(zip(names, result.out_of_fold, strict=True))
     summary = None
     if vote and len(alive) >= 2:
@@ -474,7 +471,7 @@ def _final_choice(matrices: Mapping[str, NDArray], labels: NDArray, subset: NDAr
         entry.update(vector=candidate.vector, model=candidate.model)
     if summary is not None:
         chosen.finalists[-1].update(vector=summary["vector"], model=VOTE_MODEL)
-    chosen.vote, chosen.out_of_fold, chosen.classes, chosen.rows = summary, out_of_fold, classes, subset
+    chosen.vote, chosen.out_of_fold, chosen.rows = summary, out_of_fold, subset
     return chosen
 
 
