@@ -36,11 +36,14 @@ def merged_config(overlays: list[str]) -> dict:
     return config
 
 
-def documents(results: Path, per_class: int | None, views: int | None = None) -> list[dict]:
+def documents(results: Path, per_class: int | None, views: int | None = None,
+              populations: tuple[str, ...] = ()) -> list[dict]:
     """The run's feature documents (excluded objects left out); with ``per_class`` the first
     ``per_class`` training objects of each class by id, and every test object. With ``views``
     (a grid) each document gains the ``views`` section the feature stage would store with
-    ``views.enabled`` (:func:`cloudsig.features.views.view_document`), from the run's cloud."""
+    ``views.enabled`` (:func:`cloudsig.features.views.view_document`), from the run's cloud.
+    With ``populations`` (setting names) each gains its descriptors at those settings, as rule
+    recognizer_population computes them from the cloud and the manifest's object seed."""
     from cloudsig.features.extraction import read_feature_document
 
     docs = [d for d in (read_feature_document(p) for p in sorted((results / "features").glob("*.json")))
@@ -62,7 +65,31 @@ def documents(results: Path, per_class: int | None, views: int | None = None) ->
         for doc in docs:
             points = read_ply_points(results / "clouds" / f"{doc['object_id']}.ply")
             doc["features"]["views"] = view_document(points, {"grid": views}, stored_digits(doc["parameters"]))
+    if populations:
+        docs = with_populations(results, docs, populations)
     return docs
+
+
+def with_populations(results: Path, docs: list[dict], settings: tuple[str, ...]) -> list[dict]:
+    """``docs`` with their descriptors at each of ``settings`` attached (:func:`documents`)."""
+    import csv
+
+    from cloudsig.catalog.descriptors import parse_setting
+    from cloudsig.data.io.ply import read_ply_points
+    from cloudsig.features.populations import descriptors_at_population, with_population
+
+    with open(results / "dataset" / "manifest.tsv", encoding="utf-8") as handle:
+        seeds = {row["object_id"]: int(row["seed"]) for row in csv.DictReader(handle, delimiter="\t")}
+    out = []
+    for doc in docs:
+        points = read_ply_points(results / "clouds" / f"{doc['object_id']}.ply")
+        for setting in settings:
+            rate, bins = parse_setting(setting)
+            descriptors, _ = descriptors_at_population(points, doc["parameters"], rate, [bins],
+                                                       seeds[doc["object_id"]])[bins]
+            doc = with_population(doc, setting, descriptors)
+        out.append(doc)
+    return out
 
 
 def main() -> None:

@@ -39,6 +39,11 @@ def test_default_config_is_valid(repo_root, config):
         (lambda c: c["recognizer"].update(choice="best"), "recognizer.choice", "allowed values"),
         (lambda c: c["recognizer"]["halving"].update(factor=1), "recognizer.halving.factor", "minimum"),
         (lambda c: c["shape_functions"].update(grid=2), "shape_functions.grid", "minimum"),
+        (lambda c: c["recognizer"].update(populations=[{"sampling_rate": 2.0, "bins": 1}]),
+         "recognizer.populations.0.bins", "minimum"),
+        (lambda c: c["recognizer"].update(populations=[{"sampling_rate": 0, "bins": 32}]),
+         "recognizer.populations.0.sampling_rate", "less than or equal to the minimum"),
+        (lambda c: c["recognizer"].update(vectors=["fourier_polynomial:rate2"]), "recognizer.vectors.0", "does not match"),
     ],
 )
 def test_schema_errors_name_the_key(repo_root, config, edit, key, says):
@@ -62,6 +67,8 @@ def test_schema_errors_name_the_key(repo_root, config, edit, key, says):
         (lambda c: c["recognizer"].update(choice="auto", vectors=["fourier_polynomial", "view_polynomial"]),
          "recognizer.vectors[1]"),
         (lambda c: c["recognizer"].update(choice="auto", models={"svm": {"model": "svm"}}), "recognizer.models.svm.model"),
+        (lambda c: c["recognizer"].update(choice="auto", vectors=["fourier_polynomial", "view_polynomial:rate2_bins32"]),
+         "recognizer.vectors[1]"),
     ],
 )
 def test_cross_field_errors_name_the_key(config, edit, key):

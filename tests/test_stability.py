@@ -122,7 +122,7 @@ def test_setting_names_round_trip_and_cover_the_grid():
     assert setting_name(0.5, 64) == "rate0.5_bins64"
     assert parse_setting("rate10_bins128") == (10.0, 128)
     assert settings([0.5, 2.0], [32, 64]) == ["rate0.5_bins32", "rate0.5_bins64", "rate2_bins32", "rate2_bins64"]
-    with pytest.raises(ValueError, match="not an ablation setting"):
+    with pytest.raises(ValueError, match="not a population setting"):
         parse_setting("bins64_rate0.5")
 
 

@@ -80,7 +80,7 @@ def check_recognizer(config: Mapping[str, Any]) -> None:
     an unknown vector, a vector of shape functions or views with ``shape_functions.enabled`` or
     ``views.enabled`` false, an
     unknown model or hyperparameter."""
-    from cloudsig.catalog.descriptors import BEYOND_VECTORS, vector_parts
+    from cloudsig.catalog.descriptors import BEYOND_VECTORS, part_setting, vector_parts
     from cloudsig.catalog.models import MODELS
 
     settings = config.get("recognizer")
@@ -91,8 +91,9 @@ def check_recognizer(config: Mapping[str, Any]) -> None:
             parts = vector_parts(vector)
         except ValueError as error:
             raise ConfigError(f"recognizer.vectors[{k}]", str(error)) from None
+        bases = [part_setting(p)[0] for p in parts]
         for section in ("shape_functions", "views"):
-            needed = any(BEYOND_VECTORS[p].histograms == section for p in parts if p in BEYOND_VECTORS)
+            needed = any(BEYOND_VECTORS[b].histograms == section for b in bases if b in BEYOND_VECTORS)
             if needed and not (config.get(section) or {}).get("enabled"):
                 raise ConfigError(f"recognizer.vectors[{k}]", f"{vector!r} needs {section}.enabled: true")
     for name, spec in settings["models"].items():

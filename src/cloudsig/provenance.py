@@ -35,6 +35,7 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "matrix": ("cloudsig.features.matrices",),
     "learning": ("cloudsig.learning.study",),
     "final_model": ("cloudsig.recognizer.final_model",),
+    "population": ("cloudsig.features.populations",),
     "recognizer": ("cloudsig.recognizer.training", "cloudsig.recognizer.persistence", "cloudsig.recognizer.card"),
     "figures": ("cloudsig.figures", "cloudsig.figures.plots", "cloudsig.figures.contact_sheet"),
     "reproduction": ("cloudsig.reproduction",),

@@ -40,6 +40,7 @@ views: {enabled: true, grid: 4}
 recognizer:               # the recognizer stage with a small catalog (the choice is tested in test_selection)
   choice: auto
   vectors: [fourier_polynomial, ensemble_polynomial, view_polynomial]
+  populations: [{sampling_rate: 2.0, bins: 32}]   # FP at 2 N tuples, 32 bins, too (recognizer_population)
   models:
     forest_20: {model: forest, hyperparameters: {forest: {n_estimators: 20}}}
     tree: {model: tree}

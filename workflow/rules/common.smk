@@ -12,6 +12,7 @@ from cloudsig.catalog.models import MODEL_FAMILIES, hyperparameter_sections
 from cloudsig.config import check_config, validate_schema
 from cloudsig.data.dataset import max_file_bytes
 from cloudsig.features.extraction import feature_params as features_of_config
+from cloudsig.features.populations import uniform_setting
 from cloudsig.learning.model_selection.settings import learning_seed
 from cloudsig.plan import LONG_JOB_SHARE, STUDY_PRIORITY, figures as figplan, targets as plan_targets
 from cloudsig.provenance import code_digest
@@ -157,6 +158,16 @@ def ablation_priority(wildcards):
 
 def ablation_population_names():
     return plan_targets.ablation_populations(config["ablation"]["sampling_rates"])
+
+
+def recognizer_population_files():
+    """The descriptors at each population setting the recognizer's candidates read."""
+    return expand(LAYOUT.recognizer_population, setting=plan_targets.recognizer_populations(config))
+
+
+def run_setting():
+    """The population setting of the run's own descriptors (None when they differ)."""
+    return uniform_setting(features_of_config(config))
 
 
 def feature_params():

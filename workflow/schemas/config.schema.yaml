@@ -197,8 +197,24 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {type: string, pattern: "^[a-z_]+(\\+[a-z_]+)*$"}
-        description: Candidate vectors, study vectors or vectors beyond the text, joined by "+".
+        items: {type: string, pattern: "^[a-z_]+(:rate[0-9.e-]+_bins[0-9]+)?(\\+[a-z_]+(:rate[0-9.e-]+_bins[0-9]+)?)*$"}
+        description: >-
+          Candidate vectors, study vectors or vectors beyond the text, joined by "+"; a part that
+          depends on the shape distributions may be marked ":rate<r>_bins<b>" (computed at that
+          population and bin count).
+      populations:
+        type: array
+        uniqueItems: true
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            sampling_rate: {type: number, exclusiveMinimum: 0, description: Tuples per point.}
+            bins: {type: integer, minimum: 2}
+          required: [sampling_rate, bins]
+        description: >-
+          Population settings of the ablation as candidates: every vector is also tried with its
+          shape distributions re-computed at each of these settings (results/recognizer/populations/).
       models:
         type: object
         minProperties: 1

@@ -23,9 +23,16 @@ __all__ = [
     "VECTOR_NAMES",
     "BEYOND_VECTORS",
     "BeyondVector",
+    "AT",
     "JOIN",
+    "at_setting",
+    "depends_on_distributions",
+    "parse_setting",
+    "part_setting",
+    "setting_name",
     "vector_label",
     "vector_parts",
+    "vector_settings",
     "Descriptor",
     "FitFamily",
     "Group",
@@ -221,25 +228,103 @@ BEYOND_VECTORS: dict[str, BeyondVector] = {
 JOIN = "+"
 
 
-def vector_parts(name: str) -> tuple[str, ...]:
-    """The known vectors a (possibly joined) vector name is made of.
+#: The mark of a part computed at another population and bin count than the run's:
+#: ``fourier_polynomial:rate2_bins32`` is the Fourier-Polynomial vector whose ten distributions
+#: were drawn with 2 N tuples and binned at 32 bins (a recognizer candidate, docs/deviations.md).
+AT = ":"
+
+
+def setting_name(sampling_rate: float, bins: int) -> str:
+    """The name of one population and bin count (a file name and a vector qualifier): ``rate0.5_bins64``."""
+    return f"rate{float(sampling_rate):g}_bins{int(bins)}"
+
+
+def parse_setting(name: str) -> tuple[float, int]:
+    """Inverse of :func:`setting_name`.
 
     Raises
     ------
     ValueError
-        A part that is neither a study vector nor one beyond the text, or a part named twice.
+        A name that is not ``rate<r>_bins<b>`` with a positive rate and at least two bins.
+    """
+    rate, _, bins = name.partition("_")
+    try:
+        if not (rate.startswith("rate") and bins.startswith("bins")):
+            raise ValueError
+        sampling_rate, count = float(rate[4:]), int(bins[4:])
+        if not (sampling_rate > 0 and count >= 2):
+            raise ValueError
+    except ValueError:
+        raise ValueError(f"not a population setting: {name!r} (expected rate<r>_bins<b>, "
+                         "a positive rate and at least 2 bins)") from None
+    return sampling_rate, count
+
+
+def depends_on_distributions(vector: str) -> bool:
+    """Whether a (single, unqualified) vector's attributes change with the shape distributions'
+    population and bins: the study vectors' fits and the raw histograms do, the shape functions
+    and the views do not."""
+    return vector in VECTORS or (vector in BEYOND_VECTORS and BEYOND_VECTORS[vector].histograms == "descriptors")
+
+
+def part_setting(part: str) -> tuple[str, str | None]:
+    """A part's vector and its population setting (None: the run's own)."""
+    vector, mark, setting = part.partition(AT)
+    return vector, (setting if mark else None)
+
+
+def vector_parts(name: str) -> tuple[str, ...]:
+    """The known vectors a (possibly joined) vector name is made of, each with its setting mark
+    when it has one (:data:`AT`).
+
+    Raises
+    ------
+    ValueError
+        A part that is neither a study vector nor one beyond the text, a part named twice, a bad
+        setting, or a setting on a vector that does not depend on the distributions.
     """
     parts = tuple(name.split(JOIN))
-    unknown = [p for p in parts if p not in VECTORS and p not in BEYOND_VECTORS]
-    if unknown or len(set(parts)) != len(parts):
-        known = sorted([*VECTORS, *BEYOND_VECTORS])
-        raise ValueError(f"unknown or repeated vector in {name!r}; join with '{JOIN}' any of {known}")
-    return parts
+    known = sorted([*VECTORS, *BEYOND_VECTORS])
+    for part in parts:
+        vector, setting = part_setting(part)
+        if vector not in VECTORS and vector not in BEYOND_VECTORS:
+            break
+        if setting is not None:
+            parse_setting(setting)
+            if not depends_on_distributions(vector):
+                raise ValueError(f"{part!r} in {name!r}: {vector} does not depend on the shape distributions, "
+                                 "so it has no population setting")
+    else:
+        if len(set(parts)) == len(parts):
+            return parts
+    raise ValueError(f"unknown or repeated vector in {name!r}; join with '{JOIN}' any of {known}"
+                     f" (each may be marked '{AT}rate<r>_bins<b>')")
+
+
+def vector_settings(name: str) -> list[str]:
+    """The population settings a vector's parts are marked with, each once, in order."""
+    return list(dict.fromkeys(s for s in (part_setting(p)[1] for p in vector_parts(name)) if s is not None))
+
+
+def at_setting(name: str, setting: str) -> str | None:
+    """``name`` with every part that depends on the distributions computed at ``setting``
+    (``fourier_polynomial+view_polynomial`` -> ``fourier_polynomial:rate2_bins32+view_polynomial``);
+    None when no part depends on them (the vector would be the same)."""
+    parse_setting(setting)
+    parts = [part_setting(p) for p in vector_parts(name)]
+    if not any(depends_on_distributions(v) for v, _ in parts):
+        return None
+    return JOIN.join(f"{v}{AT}{setting}" if depends_on_distributions(v) else v for v, _ in parts)
 
 
 def vector_label(name: str) -> str:
-    """A (possibly joined) vector's short label: ``FP``, ``EP``, ``FP+EP``."""
-    return JOIN.join(VECTORS[p].short if p in VECTORS else BEYOND_VECTORS[p].short for p in vector_parts(name))
+    """A (possibly joined) vector's short label: ``FP``, ``EP``, ``FP+EP``, ``FP:rate2_bins32``."""
+    labels = []
+    for part in vector_parts(name):
+        vector, setting = part_setting(part)
+        short = VECTORS[vector].short if vector in VECTORS else BEYOND_VECTORS[vector].short
+        labels.append(short if setting is None else f"{short}{AT}{setting}")
+    return JOIN.join(labels)
 
 
 @dataclass(frozen=True)

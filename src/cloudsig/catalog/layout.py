@@ -152,6 +152,12 @@ class Layout:
         return self._p("recognizer/selection.json")
 
     @property
+    def recognizer_population(self) -> str:
+        """Every object's ten descriptors at one population setting the recognizer's candidates
+        read (``recognizer.populations``; wildcard ``setting``, e.g. ``rate2_bins32``)."""
+        return self._p("recognizer/populations/{setting}.json")
+
+    @property
     def recognizer_reliability(self) -> str:
         """The recognizer's reliability diagram (calibration, the "unknown" threshold)."""
         return self._p("recognizer/reliability.png")

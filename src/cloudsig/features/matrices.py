@@ -16,10 +16,11 @@ from pathlib import Path
 from typing import Any
 
 from cloudsig.atomic import atomic_write, atomic_write_text
-from cloudsig.catalog.descriptors import BEYOND_VECTORS, vector_parts
+from cloudsig.catalog.descriptors import AT, BEYOND_VECTORS, part_setting, vector_parts
 from cloudsig.errors import CloudsigError
 from cloudsig.features.extraction import DESCRIPTORS, VECTORS, failed_fits
 from cloudsig.features.geometry import SIZE_CLASSES
+from cloudsig.features.populations import at_population
 
 ID_COLUMNS = ("object_id", "label", "split")
 
@@ -65,18 +66,30 @@ def _beyond_histograms(features: Mapping[str, Any], vector: str) -> list[tuple[s
             for k, v in enumerate(values)]
 
 
+def _part_attributes(features: Mapping[str, Any], part: str) -> list[tuple[str, Any]]:
+    """(name, value) of one part's attributes: a study vector or one beyond the text, at the
+    run's setting or, marked with another (``fourier_polynomial:rate2_bins32``), from the
+    descriptors at that setting, the names of the attributes that depend on them marked too."""
+    vector, setting = part_setting(part)
+    features = at_population(features, setting)
+    if vector in VECTORS:
+        pairs = list(zip(attribute_names(features, vector), attribute_values(features, vector), strict=True))
+    else:
+        names = features["poly_surface"]["coefficient_names"]
+        pairs = [("size_class", features["size_class"]), ("symmetry", float(features["symmetry"])),
+                 *_beyond_histograms(features, vector),
+                 *((f"poly.{c}", _number(v)) for c, v in zip(names, features["poly_surface"]["coefficients"],
+                                                              strict=True))]
+    if setting is None:
+        return pairs
+    return [(f"{name}{AT}{setting}" if name.partition(".")[0] in DESCRIPTORS else name, value)
+            for name, value in pairs]
+
+
 def _attributes(features: Mapping[str, Any], vector: str) -> list[tuple[str, Any]]:
     """(name, value) of every attribute of a study vector, a vector beyond the text or vectors
-    joined by ``+`` (each name once, the first part's value)."""
-    pairs: list[tuple[str, Any]] = []
-    for part in vector_parts(vector):
-        if part in VECTORS:
-            pairs += zip(attribute_names(features, part), attribute_values(features, part), strict=True)
-            continue
-        pairs += [("size_class", features["size_class"]), ("symmetry", float(features["symmetry"]))]
-        pairs += _beyond_histograms(features, part)
-        names = features["poly_surface"]["coefficient_names"]
-        pairs += [(f"poly.{c}", _number(v)) for c, v in zip(names, features["poly_surface"]["coefficients"], strict=True)]
+    joined by ``+``, each part at its own setting (each name once, the first part's value)."""
+    pairs = [pair for part in vector_parts(vector) for pair in _part_attributes(features, part)]
     seen: set[str] = set()
     return [(name, value) for name, value in pairs if not (name in seen or seen.add(name))]
 
@@ -95,8 +108,11 @@ def vector_failures(features: Mapping[str, Any], vector: str) -> list[str]:
     surface): :func:`cloudsig.features.extraction.failed_fits` of each part."""
     bad: list[str] = []
     for part in vector_parts(vector):
-        part_failures = failed_fits(features, part) if part in VECTORS else (
+        base, setting = part_setting(part)
+        part_failures = failed_fits(at_population(features, setting), base) if base in VECTORS else (
             ["poly: failed"] if features["poly_surface"]["status"] == "failed" else [])
+        if setting is not None:
+            part_failures = [f if f.startswith("poly") else f"{f} ({setting})" for f in part_failures]
         bad += [b for b in part_failures if b not in bad]
     return bad
 

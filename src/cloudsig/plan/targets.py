@@ -77,6 +77,19 @@ def recognizer_targets(recognizer: Mapping[str, Any], layout: Layout = RESULTS) 
     return [layout.recognizer_model, layout.recognizer_report, layout.recognizer_reliability]
 
 
+def recognizer_populations(config: Mapping[str, Any]) -> list[str]:
+    """The population settings whose descriptors the recognizer's candidate vectors read
+    (``recognizer.populations`` and the settings marked in ``recognizer.vectors``, less the
+    run's own): one recognizer_population job each; none without a recognizer."""
+    from cloudsig.features.extraction import feature_params
+    from cloudsig.features.populations import uniform_setting
+    from cloudsig.recognizer.training import population_settings
+
+    if config["recognizer"]["choice"] != "auto":
+        return []
+    return population_settings(config["recognizer"], uniform_setting(feature_params(config)))
+
+
 def rule_targets(
     config: Mapping[str, Any], holdout: bool, slots: Sequence[Slot], layout: Layout = RESULTS
 ) -> dict[str, list[str]]:

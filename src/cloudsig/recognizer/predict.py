@@ -54,22 +54,32 @@ def read_input(path: str, max_bytes: int) -> bytes:
     return read_input_bytes(path, max_bytes)
 
 
-def file_features(path: str, pipeline: Mapping[str, Any], seed: int) -> dict[str, Any]:
+def file_features(path: str, pipeline: Mapping[str, Any], seed: int,
+                  populations: Sequence[str] = ()) -> dict[str, Any]:
     """Feature document of one mesh or cloud file, made exactly as the workflow makes it.
 
     Every setting comes from ``pipeline`` (a model's stored ``cloud``, ``units``, ``features``
     and, if stored, ``max_bytes``). One object seed, from ``seed`` and the file's content,
     drives both the surface sampling and the shape-distribution tuples, as the workflow's one
-    object seed drives both.
+    object seed drives both. The ten descriptors are also computed at each population setting
+    of ``populations`` (the settings a model's vector is marked with), as the workflow's
+    recognizer_population rule computes them (:mod:`cloudsig.features.populations`).
     """
+    from cloudsig.catalog.descriptors import parse_setting
     from cloudsig.data.clouds import make_cloud
     from cloudsig.features.extraction import extract_features
+    from cloudsig.features.populations import descriptors_at_population, with_population
 
     max_bytes = input_limit(pipeline)
     object_seed = content_seed(seed, read_input(path, max_bytes))
     row = {"path": path, "source": "mesh", "seed": object_seed}
     points = make_cloud(row, pipeline["cloud"], pipeline["units"], max_bytes)
-    return extract_features(points, pipeline["features"], object_seed, source=str(path))
+    document = {"features": extract_features(points, pipeline["features"], object_seed, source=str(path))}
+    for setting in populations:
+        rate, bins = parse_setting(setting)
+        descriptors, _ = descriptors_at_population(points, pipeline["features"], rate, [bins], object_seed)[bins]
+        document = with_population(document, setting, descriptors)
+    return document["features"]
 
 
 def model_pipeline(model_path: str, metadata: Mapping[str, Any]) -> tuple[dict[str, Any], int]:
@@ -194,8 +204,10 @@ class Recognizer:
         from cloudsig.features.matrices import vector_attributes
         from cloudsig.learning.models import encode_features
 
+        from cloudsig.catalog.descriptors import vector_settings
+
         vector = self.metadata["vector"]
-        features = file_features(path, self.pipeline, self.seed)
+        features = file_features(path, self.pipeline, self.seed, vector_settings(vector))
         names, values = vector_attributes(features, vector)
         if names != self.columns:
             raise CloudsigError(f"{path}: feature layout differs from the model's")

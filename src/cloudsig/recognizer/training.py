@@ -21,7 +21,9 @@ import numpy as np
 
 __all__ = [
     "DEFAULT_CONFIDENCE",
+    "candidate_vectors",
     "candidates_of",
+    "population_settings",
     "save_recognizer",
     "recognizer_from_matrices",
     "recognizer_matrices",
@@ -32,12 +34,40 @@ __all__ = [
 ]
 
 
+def candidate_vectors(settings: Mapping[str, Any], run_setting: str | None = None) -> list[str]:
+    """The candidate vectors of the ``recognizer`` section: its ``vectors``, then each of them
+    with its shape distributions at every setting of ``populations`` (the ablation's settings as
+    candidates; :func:`cloudsig.catalog.descriptors.at_setting`). A setting equal to the run's
+    own (``run_setting``) and a vector that does not depend on the distributions add nothing."""
+    from cloudsig.catalog.descriptors import at_setting, setting_name
+
+    vectors = list(settings["vectors"])
+    for population in settings.get("populations") or []:
+        setting = setting_name(population["sampling_rate"], population["bins"])
+        if setting == run_setting:
+            continue
+        for vector in settings["vectors"]:
+            qualified = at_setting(vector, setting)
+            if qualified is not None and qualified not in vectors:
+                vectors.append(qualified)
+    return vectors
+
+
+def population_settings(settings: Mapping[str, Any], run_setting: str | None = None) -> list[str]:
+    """The population settings the candidate vectors read (:func:`candidate_vectors`), each
+    once: the descriptors the workflow re-computes for the recognizer."""
+    from cloudsig.catalog.descriptors import vector_settings
+
+    return list(dict.fromkeys(s for v in candidate_vectors(settings, run_setting) for s in vector_settings(v)))
+
+
 def candidates_of(settings: Mapping[str, Any], rows_per_class: float = math.inf) -> tuple[list[Any], list[str]]:
     """The catalog of the ``recognizer`` section for training data of ``rows_per_class`` objects
     a class on average: every vector with every model whose ``min_rows_per_class`` it reaches,
     vectors in the outer order (``<model name>@<vector>``); and the models left out, with why.
 
-    A model's ``min_rows_per_class`` scales the catalog with the data: gradient boosting, for
+    ``settings["vectors"]`` are taken as they are (:func:`candidate_vectors` expands the
+    population settings). A model's ``min_rows_per_class`` scales the catalog with the data: gradient boosting, for
     example, over-fits a few objects a class and fits a tree per class and round, so on the
     embedded data (6 a class) it is slow and weak (docs/benchmarks.md).
     """
@@ -123,13 +153,19 @@ def train_recognizer(
     seed: int,
     jobs: int = 1,
     on_bad_object: str = "fail",
+    run_setting: str | None = None,
 ) -> tuple[Any, dict[str, Any], dict[str, Any]]:
     """Choose, estimate and fit the recognizer (module docstring).
+
+    ``run_setting`` is the population setting of the documents' own descriptors
+    (:func:`cloudsig.features.populations.uniform_setting`); a vector at another setting reads
+    the descriptors each document holds at it (:func:`cloudsig.features.populations.with_population`).
 
     Returns the fitted estimator, its metadata for the model file (vector, model, columns,
     classes, hyperparameters, seed and the ``recognizer`` evidence of the card) and the full
     selection report (every round, the finalists, the nested estimate, the test report).
     """
+    settings = {**settings, "vectors": candidate_vectors(settings, run_setting)}
     ids, matrices, columns, excluded = recognizer_matrices(documents, list(settings["vectors"]), on_bad_object)
     estimator, metadata, report = recognizer_from_matrices(ids, matrices, columns, settings, hyperparameters,
                                                            seed, jobs)

@@ -19,16 +19,39 @@ standard error of the best.
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import math
-import time
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from cloudsig.catalog.descriptors import parse_setting, setting_name
+from cloudsig.features.populations import uniform_setting, with_setting
+
+__all__ = [
+    "ALPHA",
+    "FAITHFUL_SETTING",
+    "ablation_markdown",
+    "cap_per_class",
+    "compare_settings",
+    "evaluate_vectors",
+    "objects_digest",
+    "own_feature_seconds",
+    "parse_population",
+    "parse_setting",
+    "population_name",
+    "recompute_population",
+    "reference_setting",
+    "settings",
+    "setting_name",
+    "training_documents",
+    "uniform_setting",
+    "verdicts",
+    "with_setting",
+]
 
 
 #: The dissertation's own setting: the text's population (50 % of the points, 4.3.5: 0.5 N
@@ -38,19 +61,6 @@ FAITHFUL_SETTING = "rate0.5_bins64"
 
 #: The level of the ablation's tests and intervals (Weka Experimenter's default).
 ALPHA = 0.05
-
-
-def setting_name(sampling_rate: float, bins: int) -> str:
-    """The file-name form of one setting: ``rate0.5_bins64``."""
-    return f"rate{float(sampling_rate):g}_bins{int(bins)}"
-
-
-def parse_setting(name: str) -> tuple[float, int]:
-    """Inverse of :func:`setting_name`."""
-    rate, bins = name.split("_")
-    if not (rate.startswith("rate") and bins.startswith("bins")):
-        raise ValueError(f"not an ablation setting name: {name!r} (expected rate<r>_bins<b>)")
-    return float(rate[4:]), int(bins[4:])
 
 
 def settings(sampling_rates: Iterable[float], bins: Iterable[int]) -> list[str]:
@@ -89,13 +99,6 @@ def training_documents(
     return train, {**dict(evaluation), "protocol": "cv"}
 
 
-def uniform_setting(params: Mapping[str, Any]) -> str | None:
-    """The setting name of feature parameters whose descriptors all share one population and
-    bin count (the run's own setting); None when they differ."""
-    found = {(float(d["sampling_rate"]), int(d["bins"])) for d in params["descriptors"].values()}
-    return setting_name(*found.pop()) if len(found) == 1 else None
-
-
 def reference_setting(names: Iterable[str], run_setting: str | None = None) -> str | None:
     """The setting the others are tested against: :data:`FAITHFUL_SETTING` when the grid has
     it, else the run's own setting when the grid has that, else None (no paired tests)."""
@@ -112,14 +115,6 @@ def objects_digest(object_ids: Iterable[Any]) -> str:
     and the seed), so their per-fold accuracies pair."""
     joined = "\n".join(str(o) for o in object_ids)
     return hashlib.sha256(joined.encode("utf-8")).hexdigest()[:16]
-
-
-def with_setting(params: Mapping[str, Any], sampling_rate: float, bins: int) -> dict[str, Any]:
-    """Feature parameters with every descriptor's ``sampling_rate`` and ``bins`` replaced."""
-    changed = copy.deepcopy(dict(params))
-    for descriptor in changed["descriptors"]:
-        changed["descriptors"][descriptor] = {"sampling_rate": float(sampling_rate), "bins": int(bins)}
-    return changed
 
 
 def population_name(sampling_rate: float) -> str:
@@ -143,35 +138,14 @@ def recompute_population(
     object_seed: int,
 ) -> dict[int, tuple[dict[str, Any], float]]:
     """Copies of an object's feature document whose ten descriptors are re-computed at one
-    population (``sampling_rate`` tuples per point) for each bin count of ``bins``, with the
-    seconds each setting costs (the shared sampling plus that count's fits).
+    population for each bin count of ``bins``, with the seconds each setting costs
+    (:func:`cloudsig.features.populations.descriptors_at_population`: a setting equal to the
+    run's reproduces its descriptors exactly)."""
+    from cloudsig.features.populations import descriptors_at_population
 
-    The tuples are drawn once per descriptor and binned at every count
-    (:func:`cloudsig.features.extraction.compute_descriptor_bins`), exactly as the feature stage
-    would draw and bin them at that setting; the normalization is the feature stage's own, and
-    the object's seed the one its features were made with, so a setting equal to the run's
-    reproduces its descriptors exactly.
-    """
-    from cloudsig.features.distributions import DESCRIPTORS
-    from cloudsig.features.extraction import compute_descriptor_bins, fit_style, stored_digits
-    from cloudsig.features.geometry import normalize
-
-    start = time.perf_counter()
-    norm = params["normalization"]
-    normalized = normalize(points, cube_side=float(norm["cube_side"]), align=str(norm["align"]))
-    shared = time.perf_counter() - start
-    per_bins: dict[int, dict[str, Any]] = {int(b): {} for b in bins}
-    seconds = {int(b): shared for b in bins}
-    for descriptor in DESCRIPTORS:
-        entries = compute_descriptor_bins(
-            normalized, descriptor, sampling_rate, list(per_bins), int(params["fits"]["order"]),
-            float(norm["cube_side"]), object_seed, style=fit_style(params), digits=stored_digits(params),
-        )
-        for b, entry in entries.items():
-            per_bins[b][descriptor] = entry
-            seconds[b] += sum(entry["timings_s"].values())
-    return {b: ({**document, "features": {**document["features"], "descriptors": descriptors}}, seconds[b])
-            for b, descriptors in per_bins.items()}
+    return {b: ({**document, "features": {**document["features"], "descriptors": descriptors}}, seconds)
+            for b, (descriptors, seconds) in descriptors_at_population(points, params, sampling_rate, bins,
+                                                                      object_seed).items()}
 
 
 def own_feature_seconds(document: Mapping[str, Any]) -> float:
