@@ -116,6 +116,7 @@ recognizer:               # beyond the dissertation: a vector and a model chosen
     - fourier_polynomial+gaussian_sinusoid_polynomial
     - histogram_polynomial
     - fourier_polynomial+histogram_polynomial
+  populations: []          # the ablation's settings as candidates: every vector also at each {sampling_rate, bins} (e.g. {sampling_rate: 2.0, bins: 32}), its distributions re-computed (results/recognizer/populations/)
   models:                 # candidate models: a model of learning.models' catalog, its hyperparameter sections, and the fewest training objects a class it is tried on
     forest_500: {model: forest, hyperparameters: {forest: {n_estimators: 500}}}
     gradient_boosting_300: {model: gradient_boosting, hyperparameters: {gradient_boosting: {max_iter: 300}}, min_rows_per_class: 15}

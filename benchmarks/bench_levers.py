@@ -5,12 +5,15 @@ recognizer catalog's tree candidates on ``--vectors`` and the learners that are 
 network and the linear model) on the same vectors, then the soft vote of the best three tree
 candidates and of the best three of all, each scored from out-of-fold probabilities as the
 choice scores it (:func:`cloudsig.learning.estimators.soft_vote.cross_fitted_vote`). Every
-candidate is tested against the best tree candidate by the corrected resampled t-test; the
+candidate is tested against the best tree candidate at the run's own population setting by the
+corrected resampled t-test (``--populations`` adds every vector at other settings, the ablation's
+settings as candidates, re-computed from the run's clouds); the
 table gives each mean with its corrected standard error, the difference with its 95 % interval
 and p, and the time, with the machine's load.
 
     .venv/bin/python benchmarks/bench_levers.py RUN/results --vectors fourier_polynomial histogram_polynomial
     .venv/bin/python benchmarks/bench_levers.py RUN/results --per-class 38 -o levers.json
+    .venv/bin/python benchmarks/bench_levers.py RUN/results --trees-only --populations rate2_bins32 rate10_bins32
 """
 
 from __future__ import annotations
@@ -45,19 +48,31 @@ def main() -> None:
     parser.add_argument("--vectors", nargs="+", default=["fourier_polynomial", "histogram_polynomial"])
     parser.add_argument("--per-class", type=int, default=None, help="training objects kept a class")
     parser.add_argument("--views", type=int, default=None, help="add the views (this grid) from the run's clouds")
+    parser.add_argument("--populations", nargs="*", default=[],
+                        help="population settings (rate2_bins32 ...): every vector at each, too, from the run's clouds")
+    parser.add_argument("--trees-only", action="store_true", help="leave out the network and the linear model")
     parser.add_argument("--folds", type=int, default=5)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("-o", "--output", type=Path, default=None)
     args = parser.parse_args()
     config = merged_config(args.config)
-    settings = {**config["recognizer"], "vectors": args.vectors}
+    from cloudsig.catalog.descriptors import parse_setting
+    from cloudsig.recognizer.training import candidate_vectors
+
+    populations = [dict(zip(("sampling_rate", "bins"), parse_setting(name), strict=True)) for name in args.populations]
+    vectors = candidate_vectors({"vectors": args.vectors, "populations": populations})
+    settings = {**config["recognizer"], "vectors": vectors}
     hyperparameters = config["learning"]["hyperparameters"]
-    ids, matrices, _, _ = recognizer_matrices(documents(args.results, args.per_class, args.views), args.vectors, "skip")
+    start = time.perf_counter()
+    docs = documents(args.results, args.per_class, args.views, tuple(args.populations))
+    feature_seconds = time.perf_counter() - start
+    ids, matrices, _, _ = recognizer_matrices(docs, vectors, "skip")
     labels = ids["label"].to_numpy().astype(str)
     rows = np.flatnonzero(training_mask(ids["split"]))
     n_classes = len(set(labels[rows]))
     trees, _ = candidates_of(settings, len(rows) / n_classes)
-    others = [Candidate(f"{name}@{v}", v, model, hp) for v in args.vectors for name, (model, hp) in OTHER_LEARNERS.items()]
+    others = [] if args.trees_only else [Candidate(f"{name}@{v}", v, model, hp) for v in args.vectors
+                                          for name, (model, hp) in OTHER_LEARNERS.items()]
     seed = int(config["seed"])
     load, start = os.getloadavg()[0], time.perf_counter()
     result = _cross_validate(matrices, labels, rows, [*trees, *others], args.folds, seed, hyperparameters, args.jobs,
@@ -74,7 +89,8 @@ def main() -> None:
         accuracies, _, _ = cross_fitted_vote([out_of_fold[n] for n in pool], truth, result.folds)
         name = f"{label} ({', '.join(pool)})"
         scores[name] = accuracies
-    best_tree = max(tree_names, key=lambda n: np.mean(scores[n]))
+    own_setting = [n for n in tree_names if ":" not in n]  # a population setting marks its vector's parts
+    best_tree = max(own_setting, key=lambda n: np.mean(scores[n]))
     ratio = test_train_ratio(args.folds)
     table = []
     for name, folds in scores.items():
@@ -84,7 +100,8 @@ def main() -> None:
                       **({"difference": test.mean_difference, "ci": [test.ci_low, test.ci_high], "p": test.p_value}
                          if test else {})})
     print(f"{len(rows)} training rows, {n_classes} classes, {args.folds}-fold CV; {seconds:.0f} s "
-          f"(load {load:.1f} -> {os.getloadavg()[0]:.1f}); against the best tree candidate {best_tree}")
+          f"(load {load:.1f} -> {os.getloadavg()[0]:.1f}), the documents {feature_seconds:.0f} s; "
+          f"against the best tree candidate at the run's own setting {best_tree}")
     print("| candidate | accuracy ± corrected SE | vs best tree (95 % interval) | p |\n|---|---|---|---|")
     for row in sorted(table, key=lambda r: -r["accuracy"]):
         versus = (f"{100 * row['difference']:+.1f} pp [{100 * row['ci'][0]:+.1f}, {100 * row['ci'][1]:+.1f}]"
@@ -93,7 +110,8 @@ def main() -> None:
         print(f"| {row['candidate']} | {row['accuracy']:.3f} ± {row['accuracy_se']:.3f} | {versus} | {p} |")
     if args.output:
         args.output.write_text(json.dumps({"rows": int(len(rows)), "classes": n_classes, "folds": args.folds,
-                                           "seconds": seconds, "load_before": load, "best_tree": best_tree,
+                                           "seconds": seconds, "document_seconds": feature_seconds, "load_before": load,
+                                           "best_tree": best_tree, "populations": args.populations,
                                            "table": table}, indent=1, default=float) + "\n", encoding="utf-8")
 
 

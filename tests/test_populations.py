@@ -106,6 +106,16 @@ def test_the_population_settings_expand_the_candidate_vectors_once_each():
     assert candidate_vectors({"vectors": ["fourier_polynomial"]}) == ["fourier_polynomial"]
 
 
+def test_documents_without_a_candidate_s_setting_are_refused_before_any_fit(feature_params, cloud):
+    from cloudsig.recognizer.training import train_recognizer
+
+    document = {"object_id": "a", "label": "x", "split": "all", "parameters": feature_params,
+                "features": extract_features(cloud, feature_params, 1)}
+    settings = {"vectors": ["fourier_polynomial"], "populations": [{"sampling_rate": 2.0, "bins": 32}]}
+    with pytest.raises(CloudsigError, match="read the descriptors at rate2_bins32, which the feature documents lack"):
+        train_recognizer([document], settings, {}, 1)
+
+
 def test_a_population_file_that_lacks_an_object_is_refused_by_name():
     documents = [{"object_id": "a", "features": {}}, {"object_id": "b", "features": {}}]
     with pytest.raises(CloudsigError, match=r"pop\.json: no descriptors at rate2_bins32 for 1 objects \(first b\)"):

@@ -90,7 +90,7 @@ def test_a_recognizer_on_a_vector_beyond_the_text_predicts_new_files(small_workf
     run = small_workflow_run / "results"
     documents = [read_feature_document(p) for p in sorted((run / "features").glob("*.json"))]
     config = yaml.safe_load((run / "report" / "config_used.yaml").read_text(encoding="utf-8"))
-    settings = {**config["recognizer"], "vectors": ["fourier_polynomial+ensemble_polynomial"],
+    settings = {**config["recognizer"], "vectors": ["fourier_polynomial+ensemble_polynomial"], "populations": [],
                 "models": {"forest_20": config["recognizer"]["models"]["forest_20"]}}
     estimator, metadata, report = train_recognizer(documents, settings, config["learning"]["hyperparameters"], 7)
     assert report["selection"]["runner_up"] is None  # one candidate: no runner-up

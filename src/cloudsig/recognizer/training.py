@@ -158,19 +158,38 @@ def train_recognizer(
     """Choose, estimate and fit the recognizer (module docstring).
 
     ``run_setting`` is the population setting of the documents' own descriptors
-    (:func:`cloudsig.features.populations.uniform_setting`); a vector at another setting reads
-    the descriptors each document holds at it (:func:`cloudsig.features.populations.with_population`).
+    (:func:`cloudsig.features.populations.uniform_setting`; by default that of the first
+    document's ``parameters``); a vector at another setting reads the descriptors each document
+    holds at it (:func:`cloudsig.features.populations.with_population`).
 
     Returns the fitted estimator, its metadata for the model file (vector, model, columns,
     classes, hyperparameters, seed and the ``recognizer`` evidence of the card) and the full
     selection report (every round, the finalists, the nested estimate, the test report).
     """
+    from cloudsig.features.populations import uniform_setting
+
+    if run_setting is None and documents and "parameters" in documents[0]:
+        run_setting = uniform_setting(documents[0]["parameters"])
+    _check_populations(documents, population_settings(settings, run_setting))
     settings = {**settings, "vectors": candidate_vectors(settings, run_setting)}
     ids, matrices, columns, excluded = recognizer_matrices(documents, list(settings["vectors"]), on_bad_object)
     estimator, metadata, report = recognizer_from_matrices(ids, matrices, columns, settings, hyperparameters,
                                                            seed, jobs)
     report["excluded"] = excluded
     return estimator, metadata, report
+
+
+def _check_populations(documents: Sequence[Mapping[str, Any]], needed: Sequence[str]) -> None:
+    """Raise a :class:`~cloudsig.errors.CloudsigError` naming the population settings the
+    candidates read that some document lacks."""
+    from cloudsig.errors import CloudsigError
+    from cloudsig.features.populations import POPULATIONS_KEY
+
+    lacking = [s for s in needed if any(s not in (d["features"].get(POPULATIONS_KEY) or {}) for d in documents)]
+    if lacking:
+        raise CloudsigError(f"recognizer: the candidate vectors read the descriptors at {', '.join(lacking)}, "
+                            "which the feature documents lack (the workflow's recognizer_population rule "
+                            "computes them; cloudsig.features.populations.with_population attaches them)")
 
 
 def recognizer_from_matrices(
