@@ -15,6 +15,7 @@ from cloudsig.features.populations import (
     at_population,
     attach_population,
     descriptors_at_population,
+    merged_populations,
     uniform_setting,
     with_population,
 )
@@ -122,6 +123,17 @@ def test_a_population_file_that_lacks_an_object_is_refused_by_name():
         attach_population(documents, {"setting": "rate2_bins32", "descriptors": {"a": {}}}, "pop.json")
 
 
+def test_batches_merge_by_setting_and_an_object_in_two_batches_is_refused():
+    parts = [("b1.json", {"setting": "rate2_bins32", "descriptors": {"a": {}}}),
+             ("b2.json", {"setting": "rate2_bins32", "descriptors": {"b": {}}}),
+             ("c1.json", {"setting": "rate10_bins32", "descriptors": {"a": {}, "b": {}}})]
+    merged = merged_populations(parts)
+    assert {s: sorted(p["descriptors"]) for s, p in merged.items()} == {"rate2_bins32": ["a", "b"],
+                                                                         "rate10_bins32": ["a", "b"]}
+    with pytest.raises(CloudsigError, match=r"b3\.json: object b is in another batch's descriptors at rate2_bins32"):
+        merged_populations([*parts, ("b3.json", {"setting": "rate2_bins32", "descriptors": {"b": {}}})])
+
+
 def _documents_whose_own_descriptors_are_shuffled(run):
     """The small run's documents with their true descriptors at ``rate7_bins32`` and, as their
     own, the descriptors of other objects (a fixed permutation): only the marked vector carries
@@ -167,7 +179,7 @@ def test_the_choice_reads_the_marked_setting_s_descriptors(small_workflow_run):
 @pytest.mark.slow
 def test_the_workflow_computes_each_setting_once_and_a_marked_model_predicts_a_new_file(small_workflow_run, tmp_path):
     """The small configuration's recognizer tries FP at 2 N tuples and 32 bins: the population
-    job holds every object's descriptors with its provenance, and a recognizer on that vector
+    jobs (one a batch) hold every object's descriptors once, with their provenance, and a recognizer on that vector
     predicts a new mesh, re-computing the setting's descriptors for it."""
     import yaml
 
@@ -179,11 +191,15 @@ def test_the_workflow_computes_each_setting_once_and_a_marked_model_predicts_a_n
     from test_public_api import BOX_OBJ
 
     run = small_workflow_run / "results"
-    population = json.loads((run / "recognizer/populations/rate2_bins32.json").read_text(encoding="utf-8"))
+    batches = sorted((run / "recognizer/populations/rate2_bins32").glob("*.json"))
+    parts = [(str(path), json.loads(path.read_text(encoding="utf-8"))) for path in batches]
+    assert len(parts) == 2  # the small run's two batches
+    population = merged_populations(parts)["rate2_bins32"]
     documents = [d for d in (read_feature_document(p) for p in sorted((run / "features").glob("*.json")))
                  if "excluded" not in d]
     assert sorted(population["descriptors"]) == sorted(d["object_id"] for d in documents)
-    assert population["provenance"]["stage"] == "population" and population["provenance"]["code"]["git"]
+    for _, part in parts:
+        assert part["provenance"]["stage"] == "population" and part["provenance"]["code"]["git"]
     report = json.loads((run / "recognizer/selection.json").read_text(encoding="utf-8"))
     assert "fourier_polynomial:rate2_bins32" in report["recognizer_settings"]["vectors"]
     config = yaml.safe_load((run / "report" / "config_used.yaml").read_text(encoding="utf-8"))

@@ -161,8 +161,9 @@ def ablation_population_names():
 
 
 def recognizer_population_files():
-    """The descriptors at each population setting the recognizer's candidates read."""
-    return expand(LAYOUT.recognizer_population, setting=plan_targets.recognizer_populations(config))
+    """The descriptors at each population setting the recognizer's candidates read, a file a batch."""
+    return expand(LAYOUT.recognizer_population, setting=plan_targets.recognizer_populations(config),
+                  batch=[batch.name for batch in BATCHES])
 
 
 def run_setting():

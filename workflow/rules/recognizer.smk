@@ -4,36 +4,39 @@
 # estimates that choice by nested cross-validation, fits it on the training rows and, where the
 # dataset has a test split, tests it there once (cloudsig.recognizer.training). A candidate
 # vector at another population setting (recognizer.populations) reads that setting's descriptors,
-# re-computed for every object by one recognizer_population job.
+# re-computed for each batch of objects by one recognizer_population job (the features' batches).
 
 
-rule recognizer_population:
-    input:
-        manifest=LAYOUT.manifest,
-        cloud_batches=[batch_index("clouds", batch) for batch in BATCHES],
-        feature_batches=feature_batch_indexes(),
-    output:
-        descriptors=LAYOUT.recognizer_population,
-    params:
-        features=feature_params(),
-        object_seeds={o: int(row["seed"]) for o, row in OBJECTS.items()},
-        cloud_pattern=lambda wildcards: LAYOUT.cloud,
-        code=code_digest("population"),
-    wildcard_constraints:
-        setting=r"rate[0-9.e-]+_bins[0-9]+",
-    log:
-        log_path("recognizer", "population_{setting}"),
-    benchmark:
-        LAYOUT.benchmark("recognizer_population", "{setting}")
-    priority: STUDY_PRIORITY
-    threads: 1
-    resources:
-        mem_mb=2000 + config["cloud"]["n_points"] // 100,
-        runtime=360,
-    conda:
-        "../../envs/cloudsig.yaml"
-    script:
-        "../scripts/recognizer_population.py"
+for batch in BATCHES:
+
+    rule:
+        name:
+            f"recognizer_population_{batch.name}"
+        input:
+            clouds=batch_index("clouds", batch),
+            features=batch_index("features", batch),
+        output:
+            descriptors=LAYOUT.recognizer_population.replace("{batch}", batch.name),
+        params:
+            features=feature_params(),
+            object_seeds={o: int(OBJECTS[o]["seed"]) for o in batch.objects},
+            cloud_pattern=lambda wildcards: LAYOUT.cloud,
+            code=code_digest("population"),
+        wildcard_constraints:
+            setting=r"rate[0-9.e-]+_bins[0-9]+",
+        log:
+            log_path("recognizer", f"population_{{setting}}_{batch.name}"),
+        benchmark:
+            LAYOUT.benchmark("recognizer_population", f"{{setting}}_{batch.name}")
+        priority: STUDY_PRIORITY
+        threads: 1
+        resources:
+            mem_mb=400 + config["cloud"]["n_points"] // 1000,
+            runtime=batch_runtime(batch),
+        conda:
+            "../../envs/cloudsig.yaml"
+        script:
+            "../scripts/recognizer_population.py"
 
 
 rule recognizer:

@@ -8,14 +8,17 @@ def main(snakemake):
 
     from cloudsig.batches import indexed_files
     from cloudsig.features.extraction import read_feature_document
-    from cloudsig.features.populations import attach_population
+    from cloudsig.features.populations import attach_population, merged_populations
     from cloudsig.recognizer.training import save_recognizer, train_recognizer
 
     documents = [d for d in map(read_feature_document, indexed_files(snakemake.input.feature_batches))
                  if "excluded" not in d]
+    parts = []
     for path in snakemake.input.populations:
         with open(path, encoding="utf-8") as handle:
-            documents = attach_population(documents, json.load(handle), path)
+            parts.append((path, json.load(handle)))
+    for setting, population in merged_populations(parts).items():
+        documents = attach_population(documents, population, f"the {setting} files of rule recognizer_population")
     params = snakemake.params
     estimator, metadata, report = train_recognizer(
         documents, params.settings, params.hyperparameters, params.seed, jobs=snakemake.threads,

@@ -1,5 +1,6 @@
-"""Rule recognizer_population: every object's ten descriptors re-computed at one population
-setting (cloudsig.features.populations), for the recognizer's candidate vectors marked with it."""
+"""Rules recognizer_population_<batch>: each object of a batch gets its ten descriptors
+re-computed at one population setting (cloudsig.features.populations), for the recognizer's
+candidate vectors marked with it."""
 
 from _glue import run
 
@@ -21,9 +22,9 @@ def main(snakemake):
     setting = snakemake.wildcards.setting
     sampling_rate, bins = parse_setting(setting)
     params = snakemake.params
-    documents = [d for d in map(read_feature_document, indexed_files(snakemake.input.feature_batches))
+    documents = [d for d in map(read_feature_document, indexed_files([snakemake.input.features]))
                  if "excluded" not in d]
-    progress = Progress(f"recognizer_population {setting}", len(documents), "object")
+    progress = Progress(f"{snakemake.rule} {setting}", len(documents), "object")
     start = time.perf_counter()
     descriptors, seconds = {}, 0.0
     for document in documents:

@@ -153,9 +153,10 @@ class Layout:
 
     @property
     def recognizer_population(self) -> str:
-        """Every object's ten descriptors at one population setting the recognizer's candidates
-        read (``recognizer.populations``; wildcard ``setting``, e.g. ``rate2_bins32``)."""
-        return self._p("recognizer/populations/{setting}.json")
+        """A batch's ten descriptors of every object at one population setting the recognizer's
+        candidates read (``recognizer.populations``; wildcards ``setting``, e.g. ``rate2_bins32``,
+        and ``batch``)."""
+        return self._p("recognizer/populations/{setting}/{batch}.json")
 
     @property
     def recognizer_reliability(self) -> str:

@@ -29,6 +29,7 @@ __all__ = [
     "POPULATIONS_KEY",
     "at_population",
     "attach_population",
+    "merged_populations",
     "descriptors_at_population",
     "uniform_setting",
     "with_population",
@@ -137,3 +138,25 @@ def attach_population(documents: Sequence[Mapping[str, Any]], population: Mappin
         raise CloudsigError(f"{source}: no descriptors at {population['setting']} for {len(missing)} "
                             f"objects (first {missing[0]}); its recognizer_population job ran on other objects")
     return [with_population(d, str(population["setting"]), held[d["object_id"]]) for d in documents]
+
+
+def merged_populations(parts: Sequence[tuple[str, Mapping[str, Any]]]) -> dict[str, dict[str, Any]]:
+    """Batches' recognizer_population results, ``(source, result)`` each, merged by setting:
+    setting -> ``{"setting", "descriptors"}`` holding every batch's objects.
+
+    Raises
+    ------
+    CloudsigError
+        An object in two batches' results of one setting.
+    """
+    from cloudsig.errors import CloudsigError
+
+    merged: dict[str, dict[str, Any]] = {}
+    for source, part in parts:
+        setting = str(part["setting"])
+        held = merged.setdefault(setting, {"setting": setting, "descriptors": {}})["descriptors"]
+        twice = sorted(set(held) & set(part["descriptors"]))
+        if twice:
+            raise CloudsigError(f"{source}: object {twice[0]} is in another batch's descriptors at {setting} too")
+        held.update(part["descriptors"])
+    return merged
