@@ -90,13 +90,13 @@ def test_a_second_run_on_a_running_folder_is_refused_by_the_lock(tmp_path):
     first = subprocess.Popen([sys.executable, "-m", "snakemake", "results/learning/summary.csv", *options],
                              cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
-        deadline = time.monotonic() + 120
+        deadline = time.monotonic() + 300  # safety limits, not timings: a loaded machine plans slowly
         locks = workdir / ".snakemake" / "locks"
         while not (locks.is_dir() and any(locks.iterdir())):
             assert first.poll() is None and time.monotonic() < deadline, "the first run never took its lock"
             time.sleep(0.2)
         second = subprocess.run([sys.executable, "-m", "snakemake", "results/learning/summary.csv", *options],
-                                cwd=workdir, capture_output=True, text=True, timeout=120)
+                                cwd=workdir, capture_output=True, text=True, timeout=300)
         assert second.returncode != 0
         # Refused either by the lock or, when the first run's jobs are already running, by their
         # outputs being marked incomplete (Snakemake checks those before it locks): both stop
