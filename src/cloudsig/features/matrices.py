@@ -5,6 +5,9 @@ attributes: ``size_class`` (ordered nominal), ``symmetry``, one column per fitte
 named ``<descriptor>.<model>.<coefficient>`` (e.g. ``D2.fourier.a3``, ``A1.sin.b2``) in the
 order of :data:`cloudsig.features.distributions.DESCRIPTORS`, and the 21 ``poly.pij`` coefficients in
 MATLAB's poly55 order. Fourier–Polynomial has 203 attributes, Gaussian–Sinusoid–Polynomial 263.
+A vector part at another population setting (``fourier_polynomial:rate2_bins32``, a recognizer
+candidate; :mod:`cloudsig.features.populations`) names its distribution attributes with that
+mark too (``D2.fourier.a3:rate2_bins32``).
 """
 
 from __future__ import annotations
