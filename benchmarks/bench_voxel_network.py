@@ -9,7 +9,9 @@ multi-layer perceptron (scikit-learn's ``MLPClassifier``: ``--hidden`` ReLU laye
 is fitted on the first N training objects of each class by id, as
 ``bench_learning_curve.py`` cuts them, and tested once on every test object: accuracy with its
 95 % interval and the mean per-class accuracy. It is a dense network on voxels, not a
-convolutional one (no deep-learning package is installed here). The per-object test
+convolutional one (no deep-learning package is installed here). With ``--rotate`` every object
+is first turned by its own random rotation, so no pose is given, as for scans in arbitrary
+orientation. The per-object test
 predictions are kept in the output, so a later run can pair them.
 
     .venv/bin/python benchmarks/bench_voxel_network.py RUN/results --sizes 5 10 20 38 60 0 -o voxels.json
@@ -29,10 +31,24 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
-def occupancy(points: np.ndarray, grid: int) -> np.ndarray:
-    """The ``grid``³ occupancy (0/1) of a cloud normalized into the cube [-1/2, 1/2]³."""
+def random_rotation(object_id: str, seed: int) -> np.ndarray:
+    """A uniformly random rotation, fixed by the object's id and the seed (a unit quaternion
+    from four normal draws)."""
+    import zlib
+
+    from cloudsig.rotations import quaternion_matrix
+
+    rng = np.random.default_rng([seed, zlib.crc32(object_id.encode("utf-8"))])
+    return quaternion_matrix(rng.normal(size=4))
+
+
+def occupancy(points: np.ndarray, grid: int, rotation: np.ndarray | None = None) -> np.ndarray:
+    """The ``grid``³ occupancy (0/1) of a cloud normalized into the cube [-1/2, 1/2]³, after
+    ``rotation`` when one is given."""
     from cloudsig.features.geometry import normalize
 
+    if rotation is not None:
+        points = points @ rotation.T
     cells = np.clip(((normalize(points) + 0.5) * grid).astype(int), 0, grid - 1)
     volume = np.zeros((grid, grid, grid), dtype=np.float32)
     volume[cells[:, 0], cells[:, 1], cells[:, 2]] = 1.0
@@ -54,11 +70,14 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=200)
     parser.add_argument("--alpha", type=float, default=1e-3)
     parser.add_argument("--seed", type=int, default=20161212)
+    parser.add_argument("--rotate", action="store_true",
+                        help="rotate every object (training and test) by its own random rotation first: no given pose")
     parser.add_argument("-o", "--output", type=Path, default=None)
     args = parser.parse_args()
     docs = documents(args.results, None)
     start = time.perf_counter()
-    X = np.stack([occupancy(read_ply_points(args.results / "clouds" / f"{d['object_id']}.ply"), args.grid) for d in docs])
+    X = np.stack([occupancy(read_ply_points(args.results / "clouds" / f"{d['object_id']}.ply"), args.grid,
+                            random_rotation(d["object_id"], args.seed) if args.rotate else None) for d in docs])
     voxel_seconds = time.perf_counter() - start
     ids = np.array([d["object_id"] for d in docs])
     labels = np.array([d["label"] for d in docs]).astype(str)
@@ -88,6 +107,7 @@ def main() -> None:
               f"load {load:.1f}", flush=True)
     if args.output:
         args.output.write_text(json.dumps({"grid": args.grid, "hidden": args.hidden, "epochs": args.epochs,
+                                           "rotate": args.rotate,
                                            "alpha": args.alpha, "voxel_seconds": voxel_seconds, "points": points},
                                           indent=1) + "\n", encoding="utf-8")
 
