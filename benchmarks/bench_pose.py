@@ -47,6 +47,7 @@ def _rotated(task: tuple[str, int]) -> tuple[dict, np.ndarray]:
 
 
 def main() -> None:
+    from bench_voxel_network import first_per_class, voxel_network
     from recognizer_bench import documents, merged_config
 
     from cloudsig.features.matrices import build_matrix
@@ -54,7 +55,6 @@ def main() -> None:
     from cloudsig.learning.metrics.paired_tests import mcnemar_test
     from cloudsig.learning.models import build_model
     from cloudsig.recognizer.training import holdout_report
-    from sklearn.neural_network import MLPClassifier
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (features, clouds, manifest), with a test split")
@@ -92,14 +92,11 @@ def main() -> None:
     test, classes = np.flatnonzero(split == "test"), sorted(set(labels))
     points = []
     for size in args.sizes:
-        by_id = np.flatnonzero(split == "train")
-        by_id = by_id[np.argsort(ids[by_id], kind="stable")]
-        train = np.concatenate([by_id[labels[by_id] == c][:size] for c in classes])
+        train = first_per_class(ids, labels, np.flatnonzero(split == "train"), size)
         load, begin = os.getloadavg()[0], time.perf_counter()
         descriptor = build_model(spec["model"], hyperparameters, X.shape[1], len(classes), args.seed)
         described = descriptor.fit(X[train], labels[train]).predict(X[test])
-        network = MLPClassifier(hidden_layer_sizes=tuple(args.hidden), alpha=args.alpha, max_iter=args.epochs,
-                                random_state=args.seed, batch_size=min(200, len(train)))
+        network = voxel_network(args.hidden, args.alpha, args.epochs, args.seed, len(train))
         learnt = network.fit(voxels[train], labels[train]).predict(voxels[test])
         truth = labels[test]
         versus = mcnemar_test(described == truth, learnt == truth)

@@ -55,12 +55,28 @@ def occupancy(points: np.ndarray, grid: int, rotation: np.ndarray | None = None)
     return volume.ravel()
 
 
+def first_per_class(ids: np.ndarray, labels: np.ndarray, rows: np.ndarray, size: int) -> np.ndarray:
+    """The first ``size`` of ``rows`` of each class by id (all of them for ``size`` 0), as the
+    learning curve cuts its training rows."""
+    if not size:
+        return rows
+    by_id = rows[np.argsort(ids[rows], kind="stable")]
+    return np.concatenate([by_id[labels[by_id] == c][:size] for c in sorted(set(labels))])
+
+
+def voxel_network(hidden: list[int], alpha: float, epochs: int, seed: int, rows: int):
+    """The benchmark's network: scikit-learn's MLPClassifier with fixed settings."""
+    from sklearn.neural_network import MLPClassifier
+
+    return MLPClassifier(hidden_layer_sizes=tuple(hidden), alpha=alpha, max_iter=epochs, random_state=seed,
+                         batch_size=min(200, rows))
+
+
 def main() -> None:
     from recognizer_bench import documents
 
     from cloudsig.data.io.ply import read_ply_points
     from cloudsig.recognizer.training import holdout_report
-    from sklearn.neural_network import MLPClassifier
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path, help="a finished run's results/ folder (features, clouds), with a test split")
@@ -86,13 +102,9 @@ def main() -> None:
     classes = sorted(set(labels))
     points = []
     for size in args.sizes:
-        train = np.flatnonzero(split == "train")
-        if size:
-            by_id = train[np.argsort(ids[train], kind="stable")]
-            train = np.concatenate([by_id[labels[by_id] == c][:size] for c in classes])
+        train = first_per_class(ids, labels, np.flatnonzero(split == "train"), size)
         load, start = os.getloadavg()[0], time.perf_counter()
-        network = MLPClassifier(hidden_layer_sizes=tuple(args.hidden), alpha=args.alpha, max_iter=args.epochs,
-                                random_state=args.seed, batch_size=min(200, len(train)))
+        network = voxel_network(args.hidden, args.alpha, args.epochs, args.seed, len(train))
         network.fit(X[train], labels[train])
         predicted = network.predict(X[test])
         report = holdout_report(labels[test], predicted, classes)
