@@ -17,7 +17,6 @@ rotated test objects by McNemar's exact test.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import os
 import sys
@@ -48,7 +47,7 @@ def _rotated(task: tuple[str, int]) -> tuple[dict, np.ndarray]:
 
 def main() -> None:
     from bench_voxel_network import first_per_class, voxel_network
-    from recognizer_bench import documents, merged_config
+    from recognizer_bench import documents, merged_config, object_seeds
 
     from cloudsig.features.matrices import build_matrix
     from cloudsig.learning.columns import attribute_columns, encode_features
@@ -74,8 +73,7 @@ def main() -> None:
     spec = config["recognizer"]["models"][args.model]
     hyperparameters = {**config["learning"]["hyperparameters"], **(spec.get("hyperparameters") or {})}
     docs = documents(args.results, max(args.sizes))
-    with open(args.results / "dataset" / "manifest.tsv", encoding="utf-8") as handle:
-        seeds = {row["object_id"]: int(row["seed"]) for row in csv.DictReader(handle, delimiter="\t")}
+    seeds = object_seeds(args.results)
     _JOB.update(results=args.results, seed=args.seed, grid=args.grid,
                 params={**docs[0]["parameters"], "views": {"enabled": True, "grid": args.views}})
     start = time.perf_counter()

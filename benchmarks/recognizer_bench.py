@@ -70,16 +70,21 @@ def documents(results: Path, per_class: int | None, views: int | None = None,
     return docs
 
 
-def with_populations(results: Path, docs: list[dict], settings: tuple[str, ...]) -> list[dict]:
-    """``docs`` with their descriptors at each of ``settings`` attached (:func:`documents`)."""
+def object_seeds(results: Path) -> dict[str, int]:
+    """Each object's seed, from the run's manifest: the seed its cloud and features were made with."""
     import csv
 
+    with open(results / "dataset" / "manifest.tsv", encoding="utf-8") as handle:
+        return {row["object_id"]: int(row["seed"]) for row in csv.DictReader(handle, delimiter="\t")}
+
+
+def with_populations(results: Path, docs: list[dict], settings: tuple[str, ...]) -> list[dict]:
+    """``docs`` with their descriptors at each of ``settings`` attached (:func:`documents`)."""
     from cloudsig.catalog.descriptors import parse_setting
     from cloudsig.data.io.ply import read_ply_points
     from cloudsig.features.populations import descriptors_at_population, with_population
 
-    with open(results / "dataset" / "manifest.tsv", encoding="utf-8") as handle:
-        seeds = {row["object_id"]: int(row["seed"]) for row in csv.DictReader(handle, delimiter="\t")}
+    seeds = object_seeds(results)
     out = []
     for doc in docs:
         points = read_ply_points(results / "clouds" / f"{doc['object_id']}.ply")

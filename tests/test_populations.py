@@ -21,13 +21,7 @@ from cloudsig.features.populations import (
 )
 from cloudsig.recognizer.training import candidate_vectors, population_settings
 
-
-def without_timings(value):
-    if isinstance(value, dict):
-        return {k: without_timings(v) for k, v in value.items() if k != "timings_s"}
-    if isinstance(value, list):
-        return [without_timings(v) for v in value]
-    return value
+from test_predict import without_timings
 
 
 def numbers(descriptor):
